@@ -1,0 +1,18 @@
+# Scene model, object geometry, collision and the quasi-static mechanics (stability LP).
+add_library(model
+  src/atomic_file.cpp
+  src/body.cpp
+  src/candidates.cpp
+  src/collision.cpp
+  src/glpk_lp.cpp
+  src/json_reader.cpp
+  src/mechanics.cpp
+  src/plan.cpp
+  src/pose.cpp
+  src/scene.cpp
+)
+add_library(graspless::model ALIAS model)
+target_include_directories(model PUBLIC include PRIVATE src)
+target_link_libraries(model
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE graspless_build_flags fcl GLPK::GLPK)

@@ -1,0 +1,76 @@
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "graspless/model/scene.hpp"
+
+namespace graspless {
+
+// A fingertip location on a face: the point c + u t1 + v t2 of that face, in the object frame.
+struct FingerLocation {
+  int face = 0;
+  double u = 0.0;
+  double v = 0.0;
+
+  friend bool operator==(const FingerLocation&, const FingerLocation&) = default;
+};
+
+struct Face {
+  Eigen::Vector3d center;  // centroid of the face polygon, object frame
+  Eigen::Vector3d normal;  // outward unit normal
+  Eigen::Vector3d t1;      // tangent axes, t1 x t2 = normal
+  Eigen::Vector3d t2;
+  std::vector<Eigen::Vector2d> outline;  // face polygon in (u, v), counter-clockwise about normal
+  bool is_bottom = false;
+};
+
+// Rectangle in face coordinates; the Halton candidates are mapped onto it.
+struct UvBox {
+  Eigen::Vector2d lo;
+  Eigen::Vector2d hi;
+  bool empty() const { return (hi.array() < lo.array()).any(); }
+};
+
+// The rigid object's geometry in its own frame (origin at the footprint centroid on the floor).
+class Body {
+ public:
+  explicit Body(const ObjectSpec& spec);
+
+  const std::vector<Face>& faces() const { return faces_; }
+  int face_count() const { return static_cast<int>(faces_.size()); }
+  const Face& face(int index) const;
+  int top_face() const { return top_face_; }
+  int bottom_face() const { return bottom_face_; }
+
+  // Footprint vertices (CCW), i.e. the floor contacts.
+  const std::vector<Eigen::Vector2d>& footprint() const { return footprint_; }
+  double height() const { return height_; }
+  double mass() const { return mass_; }
+  Eigen::Vector3d center_of_mass() const { return {0.0, 0.0, height_ / 2}; }
+  // Radius of the smallest circle about the centroid holding the footprint.
+  double footprint_radius() const { return footprint_radius_; }
+
+  // Object-frame point of a finger location, and the finger sphere's centre.
+  Eigen::Vector3d location_point(const FingerLocation& location) const;
+  Eigen::Vector3d sphere_center(const FingerLocation& location, double radius) const;
+
+  // Pose-independent part of usability: a finger may go there (not the bottom, inside the face by
+  // edge_margin, sphere centre at least `radius` above the floor).
+  bool location_on_usable_area(const FingerLocation& location, const FingerSpec& fingers) const;
+  // Bounding rectangle of a face's usable area; empty when the face can carry no finger.
+  UvBox usable_box(int face, const FingerSpec& fingers) const;
+
+ private:
+  std::vector<Face> faces_;
+  std::vector<Eigen::Vector2d> footprint_;
+  double height_ = 0.0;
+  double mass_ = 0.0;
+  double footprint_radius_ = 0.0;
+  int top_face_ = 0;
+  int bottom_face_ = 0;
+};
+
+}  // namespace graspless

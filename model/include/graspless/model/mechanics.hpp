@@ -1,0 +1,83 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "graspless/model/body.hpp"
+#include "graspless/model/pose.hpp"
+#include "graspless/model/scene.hpp"
+
+namespace graspless {
+
+enum class ControlMode { kPosition, kForce };
+
+const char* to_string(ControlMode mode);
+
+// A finger's control: mode and, for a force-controlled finger, its commanded normal force.
+struct FingerControl {
+  ControlMode mode = ControlMode::kPosition;
+  double normal_force = 0.0;  // meaningful only for kForce
+
+  friend bool operator==(const FingerControl&, const FingerControl&) = default;
+};
+
+inline constexpr double kInfeasibleZ = -1.0;
+inline constexpr double kZCap = 1000.0;
+
+struct StabilityResult {
+  // Largest disturbance bound r (capped at kZCap); kInfeasibleZ when no equilibrium exists even
+  // without disturbance.
+  double z = kInfeasibleZ;
+  std::vector<FingerControl> controls;  // one per finger, chosen modes and commands
+  bool feasible() const { return z >= 0.0; }
+};
+
+// The quasi-static mechanics of SPEC section 3: equilibrium of one step and the stability z.
+// Owns its LP solver; one evaluator per thread.
+class StabilityEvaluator {
+ public:
+  StabilityEvaluator(const Scene& scene, const Body& body);
+  ~StabilityEvaluator();
+  StabilityEvaluator(StabilityEvaluator&&) noexcept;
+  StabilityEvaluator& operator=(StabilityEvaluator&&) noexcept;
+
+  // z with the given modes; commands of force-controlled fingers are optimised.
+  StabilityResult evaluate_modes(const Pose& pose, const Eigen::Vector3d& step,
+                                 std::span<const FingerLocation> fingers,
+                                 std::span<const ControlMode> modes);
+
+  // z with modes and commands fixed (what a plan checker recomputes).
+  double evaluate_fixed(const Pose& pose, const Eigen::Vector3d& step,
+                        std::span<const FingerLocation> fingers,
+                        std::span<const FingerControl> controls);
+
+  // Modes from the rules of SPEC section 3, trying each admissible choice; keeps the largest z.
+  StabilityResult evaluate_auto(const Pose& pose, const Eigen::Vector3d& step,
+                                std::span<const FingerLocation> fingers);
+
+  // The planner's step check. With `previous` (controls of the step before), keeps those controls
+  // when they still reach z_min, else prefers, among commands reaching z_min, the ones closest to
+  // them. The returned z is the stability at the returned controls.
+  StabilityResult evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
+                                std::span<const FingerLocation> fingers, double z_min,
+                                std::span<const FingerControl> previous = {});
+
+  // The admissible mode assignments of SPEC section 3 for a finger set.
+  std::vector<std::vector<ControlMode>> admissible_modes(
+      std::span<const FingerLocation> fingers) const;
+  // Whether a mode assignment obeys the rules.
+  bool modes_admissible(std::span<const FingerLocation> fingers,
+                        std::span<const ControlMode> modes) const;
+
+  std::int64_t lp_solves() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace graspless

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace graspless {
+
+// Planar pose of the object frame in the world: position of the footprint centroid and heading.
+struct Pose {
+  double x = 0.0;
+  double y = 0.0;
+  double theta = 0.0;
+
+  friend bool operator==(const Pose&, const Pose&) = default;
+};
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+// Wraps an angle into (-pi, pi].
+double wrap_angle(double angle);
+
+// X' - X with the angle difference wrapped into (-pi, pi].
+Eigen::Vector3d pose_difference(const Pose& from, const Pose& to);
+
+// X + s, angle wrapped into (-pi, pi].
+Pose pose_plus(const Pose& pose, const Eigen::Vector3d& step);
+
+// Rigid transform object frame -> world frame.
+Eigen::Isometry3d pose_transform(const Pose& pose);
+
+// Object-frame point -> world point.
+Eigen::Vector3d to_world(const Pose& pose, const Eigen::Vector3d& object_point);
+
+// World-frame planar vector -> object frame (rotation by -theta).
+Eigen::Vector2d world_to_object_direction(const Pose& pose, const Eigen::Vector2d& world_vector);
+
+}  // namespace graspless

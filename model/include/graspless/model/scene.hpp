@@ -1,0 +1,95 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+
+#include "graspless/model/pose.hpp"
+
+namespace graspless {
+
+// Bad input (a scene, plan or trace file, or a command-line value). The message names the file,
+// the key and what would be accepted.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class ShapeKind { kBox, kPrism };
+
+struct ObjectSpec {
+  ShapeKind shape = ShapeKind::kBox;
+  Eigen::Vector3d size{5.0, 5.0, 10.0};  // box only: full side lengths x, y, z
+  std::vector<Eigen::Vector2d> polygon;  // prism only: CCW footprint, centroid at the origin
+  double height = 10.0;                  // prism only
+  double mass = 1.0;
+
+  // Height of the object (size.z for a box).
+  double object_height() const { return shape == ShapeKind::kBox ? size.z() : height; }
+};
+
+struct FingerSpec {
+  int count = 2;
+  double radius = 1.0;
+  double max_normal_force = 50.0;
+  double edge_margin = 0.5;
+};
+
+struct FrictionSpec {
+  double object_floor = 0.5;
+  double object_finger = 0.7;
+  int cone_edges = 8;
+};
+
+struct Obstacle {
+  Eigen::Vector2d center{0.0, 0.0};
+  Eigen::Vector3d size{1.0, 1.0, 1.0};  // full side lengths; the box stands on the floor
+  double yaw = 0.0;
+};
+
+struct PlannerParams {
+  double z_min = 0.5;
+  Eigen::Vector3d weights{1.0, 1.0, (50.0 / kPi) * (50.0 / kPi)};
+  double step = 0.1;
+  double p_regrasp = 0.05;
+  double goal_bias = 0.05;
+  double R_f = 0.8;
+  int M_f = 10;
+  int initial_candidates = 4;
+  std::int64_t max_iterations = 1000000;
+  double time_limit_s = 60.0;
+  std::uint64_t seed = 1;
+  std::string profile = "paper";
+};
+
+// An immutable, validated problem description. All defaults live in the member initialisers above.
+struct Scene {
+  ObjectSpec object;
+  FingerSpec fingers;
+  FrictionSpec friction;
+  double gravity = 9.8;
+  Eigen::Vector2d field{100.0, 100.0};
+  std::vector<Obstacle> obstacles;
+  Pose start{10.0, 10.0, 0.0};
+  Pose goal{50.0, 50.0, kPi / 2};
+  PlannerParams planner;
+};
+
+// Parses and validates a scene. `source` names the input in error messages (usually the path).
+// Throws InputError naming the source, the key and what would be accepted.
+Scene parse_scene(const nlohmann::json& json, std::string_view source);
+Scene load_scene(const std::filesystem::path& path);
+
+// The scene with every default filled in, in the file format of SPEC section 5.
+nlohmann::json scene_to_json(const Scene& scene);
+
+// Reads a JSON document, throwing InputError (with the path) when it cannot be read or parsed.
+nlohmann::json read_json_file(const std::filesystem::path& path);
+
+}  // namespace graspless

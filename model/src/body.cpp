@@ -1,0 +1,150 @@
+#include "graspless/model/body.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+
+namespace graspless {
+namespace {
+
+const Eigen::Vector3d kUp = Eigen::Vector3d::UnitZ();
+
+std::vector<Eigen::Vector2d> box_footprint(const Eigen::Vector3d& size) {
+  const double hx = size.x() / 2;
+  const double hy = size.y() / 2;
+  return {{hx, -hy}, {hx, hy}, {-hx, hy}, {-hx, -hy}};
+}
+
+std::vector<Eigen::Vector2d> rectangle_outline(double length, double height) {
+  return {{-length / 2, -height / 2},
+          {length / 2, -height / 2},
+          {length / 2, height / 2},
+          {-length / 2, height / 2}};
+}
+
+// A vertical side face through `center` with horizontal outward normal `normal`.
+Face side_face(const Eigen::Vector3d& center, const Eigen::Vector3d& normal, double length,
+               double height) {
+  Face face;
+  face.center = center;
+  face.normal = normal;
+  face.t1 = kUp.cross(normal);
+  face.t2 = kUp;
+  face.outline = rectangle_outline(length, height);
+  return face;
+}
+
+Face make_top_face(const std::vector<Eigen::Vector2d>& footprint, double height) {
+  Face face;
+  face.center = {0.0, 0.0, height};
+  face.normal = kUp;
+  face.t1 = Eigen::Vector3d::UnitX();
+  face.t2 = Eigen::Vector3d::UnitY();
+  face.outline = footprint;
+  return face;
+}
+
+Face make_bottom_face(const std::vector<Eigen::Vector2d>& footprint) {
+  Face face;
+  face.center = Eigen::Vector3d::Zero();
+  face.normal = -kUp;
+  face.t1 = Eigen::Vector3d::UnitX();
+  face.t2 = -Eigen::Vector3d::UnitY();
+  // (u, v) = (x, -y) mirrors the footprint; reversing keeps the outline counter-clockwise.
+  for (auto it = footprint.rbegin(); it != footprint.rend(); ++it) {
+    face.outline.emplace_back(it->x(), -it->y());
+  }
+  face.is_bottom = true;
+  return face;
+}
+
+// Smallest signed distance from `point` to the edges of a convex CCW polygon (positive inside).
+double inset_distance(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& point) {
+  double smallest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d edge = polygon[(i + 1) % polygon.size()] - a;
+    const Eigen::Vector2d inward(-edge.y(), edge.x());
+    smallest = std::min(smallest, inward.dot(point - a) / inward.norm());
+  }
+  return smallest;
+}
+
+}  // namespace
+
+Body::Body(const ObjectSpec& spec) : height_(spec.object_height()), mass_(spec.mass) {
+  if (spec.shape == ShapeKind::kBox) {
+    const Eigen::Vector3d& s = spec.size;
+    const double h = s.z();
+    footprint_ = box_footprint(s);
+    faces_.push_back(side_face({s.x() / 2, 0, h / 2}, Eigen::Vector3d::UnitX(), s.y(), h));
+    faces_.push_back(side_face({-s.x() / 2, 0, h / 2}, -Eigen::Vector3d::UnitX(), s.y(), h));
+    faces_.push_back(side_face({0, s.y() / 2, h / 2}, Eigen::Vector3d::UnitY(), s.x(), h));
+    faces_.push_back(side_face({0, -s.y() / 2, h / 2}, -Eigen::Vector3d::UnitY(), s.x(), h));
+  } else {
+    footprint_ = spec.polygon;
+    for (std::size_t i = 0; i < footprint_.size(); ++i) {
+      const Eigen::Vector2d a = footprint_[i];
+      const Eigen::Vector2d b = footprint_[(i + 1) % footprint_.size()];
+      const Eigen::Vector2d edge = b - a;
+      const Eigen::Vector3d normal = Eigen::Vector3d(edge.y(), -edge.x(), 0.0).normalized();
+      const Eigen::Vector2d middle = (a + b) / 2;
+      faces_.push_back(side_face({middle.x(), middle.y(), height_ / 2}, normal, edge.norm(),
+                                 height_));
+    }
+  }
+  top_face_ = static_cast<int>(faces_.size());
+  faces_.push_back(make_top_face(footprint_, height_));
+  bottom_face_ = static_cast<int>(faces_.size());
+  faces_.push_back(make_bottom_face(footprint_));
+  for (const auto& vertex : footprint_) {
+    footprint_radius_ = std::max(footprint_radius_, vertex.norm());
+  }
+}
+
+const Face& Body::face(int index) const {
+  assert(index >= 0 && index < face_count());
+  return faces_[static_cast<std::size_t>(index)];
+}
+
+Eigen::Vector3d Body::location_point(const FingerLocation& location) const {
+  const Face& f = face(location.face);
+  return f.center + location.u * f.t1 + location.v * f.t2;
+}
+
+Eigen::Vector3d Body::sphere_center(const FingerLocation& location, double radius) const {
+  return location_point(location) + radius * face(location.face).normal;
+}
+
+bool Body::location_on_usable_area(const FingerLocation& location,
+                                   const FingerSpec& fingers) const {
+  if (location.face < 0 || location.face >= face_count()) return false;
+  const Face& f = face(location.face);
+  if (f.is_bottom) return false;
+  constexpr double kTolerance = 1e-9;
+  if (inset_distance(f.outline, {location.u, location.v}) < fingers.edge_margin - kTolerance) {
+    return false;
+  }
+  return sphere_center(location, fingers.radius).z() >= fingers.radius - kTolerance;
+}
+
+UvBox Body::usable_box(int index, const FingerSpec& fingers) const {
+  const Face& f = face(index);
+  UvBox box{Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()),
+            Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity())};
+  if (f.is_bottom) return {Eigen::Vector2d::Ones(), Eigen::Vector2d::Zero()};
+  for (const auto& p : f.outline) {
+    box.lo = box.lo.cwiseMin(p);
+    box.hi = box.hi.cwiseMax(p);
+  }
+  box.lo.array() += fingers.edge_margin;
+  box.hi.array() -= fingers.edge_margin;
+  // Side faces (t2 = +z): the sphere centre sits at height c.z + v; it must be >= radius.
+  if (f.t2.z() > 0.5 && std::abs(f.normal.z()) < 1e-12) {
+    box.lo.y() = std::max(box.lo.y(), fingers.radius - f.center.z());
+  }
+  return box;
+}
+
+}  // namespace graspless

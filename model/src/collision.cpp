@@ -1,0 +1,171 @@
+#include "graspless/model/collision.hpp"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+namespace graspless {
+namespace {
+
+struct PlacedObstacle {
+  std::shared_ptr<fcl::Boxd> shape;
+  fcl::Transform3d transform;
+  // A circle about the obstacle centre holding its footprint: a cheap reject before FCL.
+  Eigen::Vector2d center;
+  double footprint_radius;
+};
+
+std::shared_ptr<fcl::CollisionGeometryd> make_object_shape(const Scene& scene, const Body& body) {
+  if (scene.object.shape == ShapeKind::kBox) {
+    return std::make_shared<fcl::Boxd>(scene.object.size);
+  }
+  // Vertices: bottom ring then top ring, centred on the centre of mass like the box.
+  const auto& footprint = body.footprint();
+  const int n = static_cast<int>(footprint.size());
+  const double half = body.height() / 2;
+  auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>();
+  for (const auto& p : footprint) vertices->emplace_back(p.x(), p.y(), -half);
+  for (const auto& p : footprint) vertices->emplace_back(p.x(), p.y(), half);
+  auto faces = std::make_shared<std::vector<int>>();
+  faces->push_back(n);  // top, counter-clockwise seen from above
+  for (int i = 0; i < n; ++i) faces->push_back(n + i);
+  faces->push_back(n);  // bottom, counter-clockwise seen from below
+  for (int i = n - 1; i >= 0; --i) faces->push_back(i);
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    faces->insert(faces->end(), {4, i, j, n + j, n + i});
+  }
+  return std::make_shared<fcl::Convexd>(vertices, n + 2, faces);
+}
+
+fcl::Transform3d planar_transform(double x, double y, double z, double yaw) {
+  fcl::Transform3d transform = fcl::Transform3d::Identity();
+  transform.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  transform.translation() = Eigen::Vector3d(x, y, z);
+  return transform;
+}
+
+}  // namespace
+
+struct CollisionChecker::Impl {
+  Eigen::Vector2d field;
+  std::vector<Eigen::Vector2d> footprint;
+  double object_height = 0.0;
+  double object_radius = 0.0;
+  double finger_radius = 0.0;
+  std::shared_ptr<fcl::CollisionGeometryd> object_shape;
+  std::shared_ptr<fcl::Sphered> finger_shape;
+  std::vector<PlacedObstacle> obstacles;
+  const Body* body = nullptr;
+
+  fcl::Transform3d object_transform(const Pose& pose) const {
+    return planar_transform(pose.x, pose.y, object_height / 2, pose.theta);
+  }
+
+  bool collides(const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta,
+                const PlacedObstacle& obstacle) const {
+    fcl::CollisionRequestd request;
+    request.gjk_solver_type = fcl::GST_INDEP;
+    fcl::CollisionResultd result;
+    return fcl::collide(&a, ta, obstacle.shape.get(), obstacle.transform, request, result) > 0;
+  }
+};
+
+CollisionChecker::CollisionChecker(const Scene& scene, const Body& body)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->field = scene.field;
+  impl_->footprint = body.footprint();
+  impl_->object_height = body.height();
+  impl_->object_radius = std::hypot(body.footprint_radius(), body.height() / 2);
+  impl_->finger_radius = scene.fingers.radius;
+  impl_->object_shape = make_object_shape(scene, body);
+  impl_->finger_shape = std::make_shared<fcl::Sphered>(scene.fingers.radius);
+  impl_->body = &body;
+  for (const auto& obstacle : scene.obstacles) {
+    impl_->obstacles.push_back(
+        {std::make_shared<fcl::Boxd>(obstacle.size),
+         planar_transform(obstacle.center.x(), obstacle.center.y(), obstacle.size.z() / 2,
+                          obstacle.yaw),
+         obstacle.center, std::hypot(obstacle.size.x(), obstacle.size.y()) / 2});
+  }
+}
+
+CollisionChecker::~CollisionChecker() = default;
+CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
+CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
+
+bool CollisionChecker::object_inside_field(const Pose& pose) const {
+  for (const auto& vertex : impl_->footprint) {
+    const Eigen::Vector3d world = to_world(pose, {vertex.x(), vertex.y(), 0.0});
+    if (world.x() < 0.0 || world.y() < 0.0 || world.x() > impl_->field.x() ||
+        world.y() > impl_->field.y()) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CollisionChecker::object_clear_of_obstacles(const Pose& pose) const {
+  const fcl::Transform3d transform = impl_->object_transform(pose);
+  for (const auto& obstacle : impl_->obstacles) {
+    const double reach = impl_->body->footprint_radius() + obstacle.footprint_radius;
+    if ((obstacle.center - Eigen::Vector2d(pose.x, pose.y)).norm() > reach) continue;
+    if (impl_->collides(*impl_->object_shape, transform, obstacle)) return false;
+  }
+  return true;
+}
+
+bool CollisionChecker::sphere_free(const Eigen::Vector3d& world_center) const {
+  const double radius = impl_->finger_radius;
+  if (world_center.z() < radius - 1e-9) return false;
+  const fcl::Transform3d transform =
+      planar_transform(world_center.x(), world_center.y(), world_center.z(), 0.0);
+  for (const auto& obstacle : impl_->obstacles) {
+    if ((obstacle.center - world_center.head<2>()).norm() > radius + obstacle.footprint_radius) {
+      continue;
+    }
+    if (impl_->collides(*impl_->finger_shape, transform, obstacle)) return false;
+  }
+  return true;
+}
+
+bool CollisionChecker::fingers_free(const Pose& pose,
+                                    std::span<const FingerLocation> fingers) const {
+  const double radius = impl_->finger_radius;
+  std::vector<Eigen::Vector3d> centers;
+  centers.reserve(fingers.size());
+  for (const auto& finger : fingers) {
+    centers.push_back(to_world(pose, impl_->body->sphere_center(finger, radius)));
+    if (!sphere_free(centers.back())) return false;
+  }
+  for (std::size_t i = 0; i < centers.size(); ++i) {
+    for (std::size_t j = i + 1; j < centers.size(); ++j) {
+      if ((centers[i] - centers[j]).norm() < 2 * radius) return false;
+    }
+  }
+  return true;
+}
+
+double CollisionChecker::object_obstacle_distance(const Pose& pose) const {
+  double nearest = std::numeric_limits<double>::max();
+  const fcl::Transform3d transform = impl_->object_transform(pose);
+  for (const auto& obstacle : impl_->obstacles) {
+    fcl::DistanceRequestd request;
+    request.gjk_solver_type = fcl::GST_INDEP;
+    request.enable_signed_distance = true;
+    fcl::DistanceResultd result;
+    fcl::distance(impl_->object_shape.get(), transform, obstacle.shape.get(), obstacle.transform,
+                  request, result);
+    nearest = std::min(nearest, result.min_distance);
+  }
+  return nearest;
+}
+
+}  // namespace graspless

@@ -1,0 +1,167 @@
+#include "graspless/model/plan.hpp"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "graspless/model/atomic_file.hpp"
+#include "graspless/model/json_reader.hpp"
+
+namespace graspless {
+namespace {
+
+using nlohmann::json;
+
+constexpr int kPlanVersion = 1;
+
+json finger_to_json(const PlannedFinger& finger) {
+  json out = {{"face", finger.location.face},
+              {"u", finger.location.u},
+              {"v", finger.location.v},
+              {"mode", to_string(finger.control.mode)}};
+  if (finger.control.mode == ControlMode::kForce) {
+    out["normal_force"] = finger.control.normal_force;
+  } else {
+    out["normal_force"] = nullptr;
+  }
+  return out;
+}
+
+json waypoint_to_json(const Waypoint& waypoint) {
+  json fingers = json::array();
+  for (const auto& finger : waypoint.fingers) fingers.push_back(finger_to_json(finger));
+  json out = {{"action", to_string(waypoint.action)},
+              {"pose", {waypoint.pose.x, waypoint.pose.y, waypoint.pose.theta}},
+              {"fingers", fingers}};
+  if (waypoint.z) {
+    out["z"] = *waypoint.z;
+  } else {
+    out["z"] = nullptr;
+  }
+  return out;
+}
+
+PlannedFinger read_finger(const JsonNode& node, int face_count) {
+  node.require_object({"face", "u", "v", "mode", "normal_force"});
+  PlannedFinger finger;
+  finger.location.face = static_cast<int>(node.child("face").integer(0, face_count - 1));
+  finger.location.u = node.child("u").number();
+  finger.location.v = node.child("v").number();
+  const std::string mode = node.child("mode").one_of({"position", "force"});
+  finger.control.mode = mode == "force" ? ControlMode::kForce : ControlMode::kPosition;
+  const JsonNode force = node.child("normal_force");
+  if (finger.control.mode == ControlMode::kForce) {
+    finger.control.normal_force = force.non_negative();
+  } else if (!force.raw().is_null()) {
+    force.fail("null for a position-controlled finger");
+  }
+  return finger;
+}
+
+Waypoint read_waypoint(const JsonNode& node, int face_count, int finger_count) {
+  node.require_object({"action", "pose", "fingers", "z"});
+  Waypoint waypoint;
+  const std::string action = node.child("action").one_of({"start", "move", "regrasp"});
+  waypoint.action = action == "start"  ? WaypointAction::kStart
+                    : action == "move" ? WaypointAction::kMove
+                                       : WaypointAction::kRegrasp;
+  const auto pose = node.child("pose").numbers(3);
+  waypoint.pose = {pose[0], pose[1], pose[2]};
+  const JsonNode fingers = node.child("fingers");
+  if (fingers.array_size() != static_cast<std::size_t>(finger_count)) {
+    fingers.fail("an array of " + std::to_string(finger_count) + " fingers (scene fingers.count)");
+  }
+  for (std::size_t i = 0; i < fingers.array_size(); ++i) {
+    waypoint.fingers.push_back(read_finger(fingers.element(i), face_count));
+  }
+  const JsonNode z = node.child("z");
+  if (!z.raw().is_null()) waypoint.z = z.number();
+  return waypoint;
+}
+
+PlanStats read_stats(const JsonNode& node) {
+  node.require_object({"cpu_time_s", "regrasps", "candidates_per_face", "samples", "iterations",
+                       "tree_nodes", "step_checks", "lp_solves"});
+  PlanStats stats;
+  stats.cpu_time_s = node.child("cpu_time_s").non_negative();
+  stats.regrasps = static_cast<int>(node.child("regrasps").integer(0, INT32_MAX));
+  stats.candidates_per_face = node.child("candidates_per_face").non_negative();
+  stats.samples = node.child("samples").integer(0, INT64_MAX);
+  stats.iterations = node.child("iterations").integer(0, INT64_MAX);
+  stats.tree_nodes = node.child("tree_nodes").integer(0, INT64_MAX);
+  stats.step_checks = node.child("step_checks").integer(0, INT64_MAX);
+  stats.lp_solves = node.child("lp_solves").integer(0, INT64_MAX);
+  return stats;
+}
+
+}  // namespace
+
+const char* to_string(WaypointAction action) {
+  switch (action) {
+    case WaypointAction::kStart:
+      return "start";
+    case WaypointAction::kMove:
+      return "move";
+    case WaypointAction::kRegrasp:
+      return "regrasp";
+  }
+  return "?";
+}
+
+json plan_to_json(const Plan& plan) {
+  json path = json::array();
+  for (const auto& waypoint : plan.path) path.push_back(waypoint_to_json(waypoint));
+  json out = {{"format", "graspless-plan"},
+              {"version", kPlanVersion},
+              {"status", plan.reached ? "reached" : "failed"}};
+  if (!plan.reached) out["reason"] = plan.reason;
+  out["seed"] = plan.seed;
+  out["profile"] = plan.profile;
+  out["scene"] = scene_to_json(plan.scene);
+  out["stats"] = {{"cpu_time_s", plan.stats.cpu_time_s},
+                  {"regrasps", plan.stats.regrasps},
+                  {"candidates_per_face", plan.stats.candidates_per_face},
+                  {"samples", plan.stats.samples},
+                  {"iterations", plan.stats.iterations},
+                  {"tree_nodes", plan.stats.tree_nodes},
+                  {"step_checks", plan.stats.step_checks},
+                  {"lp_solves", plan.stats.lp_solves}};
+  out["path"] = path;
+  return out;
+}
+
+Plan parse_plan(const json& document, std::string_view source_view) {
+  const std::string source(source_view);
+  const JsonNode root(document, source, "");
+  root.require_object(
+      {"format", "version", "status", "reason", "seed", "profile", "scene", "stats", "path"});
+  const JsonNode format = root.child("format");
+  if (!format.raw().is_string() || format.raw().get<std::string>() != "graspless-plan") {
+    format.fail("\"graspless-plan\" (this is not a graspless plan file)");
+  }
+  root.child("version").integer(kPlanVersion, kPlanVersion);
+  Plan plan;
+  plan.reached = root.child("status").one_of({"reached", "failed"}) == "reached";
+  if (!plan.reached) plan.reason = root.child("reason").string();
+  plan.seed = root.child("seed").unsigned_integer();
+  plan.profile = root.child("profile").string();
+  plan.scene = parse_scene(root.child("scene").raw(), source + " (key 'scene')");
+  plan.stats = read_stats(root.child("stats"));
+  const Body body(plan.scene.object);
+  const JsonNode path = root.child("path");
+  for (std::size_t i = 0; i < path.array_size(); ++i) {
+    plan.path.push_back(
+        read_waypoint(path.element(i), body.face_count(), plan.scene.fingers.count));
+  }
+  return plan;
+}
+
+Plan load_plan(const std::filesystem::path& path) {
+  return parse_plan(read_json_file(path), path.string());
+}
+
+void save_plan(const Plan& plan, const std::filesystem::path& path) {
+  write_file_atomically(path, plan_to_json(plan).dump(1) + "\n");
+}
+
+}  // namespace graspless

@@ -1,0 +1,26 @@
+include(GoogleTest)
+
+# graspless_add_test(NAME SOURCES ... LIBS ... [LABELS ...])
+# Registers every GoogleTest case of one test binary with CTest. Tests labelled `nightly` are the
+# slow physics suite (ctest -L nightly); everything else is the fast default run.
+function(graspless_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
+    graspless_build_flags)
+  target_compile_definitions(${name} PRIVATE
+    GRASPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GRASPLESS_BINARY="$<TARGET_FILE:graspless>")
+  set(labels ${ARG_LABELS})
+  if(NOT labels)
+    set(labels unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
+endfunction()
+
+add_subdirectory(model)
+#add_subdirectory(planner)
+#add_subdirectory(sim)
+#add_subdirectory(validate)
+#add_subdirectory(render)
+add_subdirectory(tools)
