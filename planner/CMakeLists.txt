@@ -1,1 +1,11 @@
-# planner module (in progress).
+# GMRRT planner, the move checker, the plan checker and the benchmark runner.
+add_library(planner
+  src/bench.cpp
+  src/gmrrt.cpp
+  src/move_checker.cpp
+  src/plan_checker.cpp
+  src/random.cpp
+)
+add_library(graspless::planner ALIAS planner)
+target_include_directories(planner PUBLIC include PRIVATE src)
+target_link_libraries(planner PUBLIC model Threads::Threads PRIVATE graspless_build_flags)

@@ -19,7 +19,7 @@ function(graspless_add_test name)
 endfunction()
 
 add_subdirectory(model)
-#add_subdirectory(planner)
+add_subdirectory(planner)
 #add_subdirectory(sim)
 #add_subdirectory(validate)
 #add_subdirectory(render)

@@ -1,2 +1,9 @@
-add_executable(graspless main.cpp)
-target_link_libraries(graspless PRIVATE model graspless_build_flags)
+# The `graspless` command line: one binary, one file per group of subcommands.
+add_executable(graspless
+  main.cpp
+  cli_support.cpp
+  cmd_bench.cpp
+  cmd_plan.cpp
+  cmd_stability.cpp
+)
+target_link_libraries(graspless PRIVATE model planner CLI11::CLI11 graspless_build_flags)

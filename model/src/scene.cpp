@@ -165,13 +165,24 @@ PlannerParams read_planner(const JsonNode& node) {
   return planner;
 }
 
-void require_free_pose(const JsonNode& node, const Pose& pose, const CollisionChecker& collision) {
+// Start and goal must be free; a missing one takes the paper's pose, and the message says so.
+Pose read_free_pose(const JsonNode& root, std::string_view key, const Pose& fallback,
+                    const CollisionChecker& collision) {
+  const auto node = root.optional_child(key);
+  const Pose pose = node ? read_pose(*node) : fallback;
+  std::string problem;
   if (!collision.object_inside_field(pose)) {
-    node.fail("a pose [x, y, theta] whose footprint lies inside the field");
+    problem = "a pose [x, y, theta] whose footprint lies inside the field";
+  } else if (!collision.object_clear_of_obstacles(pose)) {
+    problem = "a pose [x, y, theta] where the object overlaps no obstacle";
+  } else {
+    return pose;
   }
-  if (!collision.object_clear_of_obstacles(pose)) {
-    node.fail("a pose [x, y, theta] where the object overlaps no obstacle");
-  }
+  if (node) node->fail(problem);
+  std::ostringstream message;
+  message << root.source() << ": key '" << key << "' (not given, so the paper's [" << pose.x
+          << ", " << pose.y << ", " << pose.theta << "]): expected " << problem;
+  throw InputError(message.str());
 }
 
 void require_usable_faces(const std::string& source, const Scene& scene, const Body& body) {
@@ -213,18 +224,8 @@ Scene parse_scene(const json& document, std::string_view source_view) {
   const Body body(scene.object);
   require_usable_faces(source, scene, body);
   const CollisionChecker collision(scene, body);
-  if (auto v = root.optional_child("start")) {
-    scene.start = read_pose(*v);
-    require_free_pose(*v, scene.start, collision);
-  } else {
-    require_free_pose(root, scene.start, collision);
-  }
-  if (auto v = root.optional_child("goal")) {
-    scene.goal = read_pose(*v);
-    require_free_pose(*v, scene.goal, collision);
-  } else {
-    require_free_pose(root, scene.goal, collision);
-  }
+  scene.start = read_free_pose(root, "start", scene.start, collision);
+  scene.goal = read_free_pose(root, "goal", scene.goal, collision);
   return scene;
 }
 
@@ -237,7 +238,7 @@ json read_json_file(const std::filesystem::path& path) {
   text << stream.rdbuf();
   try {
     return json::parse(text.str());
-  } catch (const json::parse_error& error) {
+  } catch (const json::exception& error) {  // parse errors, and overflow such as 1e999
     throw InputError(path.string() + ": not valid JSON (" + error.what() + ")");
   }
 }

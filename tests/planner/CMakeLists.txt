@@ -1,1 +1,3 @@
-# Tests of the planner module.
+graspless_add_test(planner_tests
+  SOURCES planner_test.cpp plan_checker_test.cpp
+  LIBS planner)

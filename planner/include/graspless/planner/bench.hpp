@@ -1,0 +1,82 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "graspless/model/plan.hpp"
+#include "graspless/model/scene.hpp"
+
+namespace graspless {
+
+struct TrialResult {
+  int index = 0;
+  std::uint64_t seed = 0;
+  bool reached = false;
+  std::string reason;
+  PlanStats stats;
+  int path_waypoints = 0;
+  bool plan_valid = true;  // the returned plan passed check_plan
+  std::string check_reason;
+};
+
+struct BenchOptions {
+  int trials = 100;
+  int jobs = 1;
+  std::uint64_t seed = 1;
+  std::optional<std::string> profile;
+  std::optional<double> time_limit_s;
+  std::optional<std::int64_t> max_iterations;
+  // Called after each finished trial (from worker threads, serialised by the runner).
+  std::function<void(int finished, int total)> on_trial;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// Trial i plans with seed derive_seed(options.seed, i), so results do not depend on `jobs`.
+// Trials not run because of `cancel` are left out of the result.
+std::vector<TrialResult> run_bench(const Scene& scene, const BenchOptions& options);
+
+struct BenchSummary {
+  int trials = 0;
+  int reached = 0;
+  int invalid_plans = 0;
+  double mean_cpu_s = 0.0;
+  double median_cpu_s = 0.0;
+  double p90_cpu_s = 0.0;
+  double p95_cpu_s = 0.0;
+  double min_cpu_s = 0.0;
+  double max_cpu_s = 0.0;
+  // Means over the trials that reached the goal.
+  double mean_regrasps = 0.0;
+  double mean_candidates_per_face = 0.0;
+  double mean_samples = 0.0;
+  double mean_tree_nodes = 0.0;
+  double mean_step_checks = 0.0;
+  double mean_lp_solves = 0.0;
+};
+
+BenchSummary summarize(const std::vector<TrialResult>& trials);
+
+// The paper's Table 1 row for this scene's start and goal, if it is one of the paper's problems.
+struct PaperRow {
+  std::string name;
+  double mean_cpu_min;
+  double min_cpu_min;
+  double max_cpu_min;
+  double regrasps;
+  double candidates_per_face;
+  double samples;
+};
+std::optional<PaperRow> paper_row_for(const Scene& scene);
+
+std::string format_bench_table(const Scene& scene, const std::string& label,
+                               const BenchSummary& summary);
+nlohmann::json bench_to_json(const std::string& label, const BenchSummary& summary,
+                             const std::vector<TrialResult>& trials);
+
+}  // namespace graspless

@@ -1,0 +1,62 @@
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "graspless/model/body.hpp"
+#include "graspless/model/collision.hpp"
+#include "graspless/model/mechanics.hpp"
+#include "graspless/model/scene.hpp"
+
+namespace graspless {
+
+// The weighted pose distance d of SPEC section 4 (angle difference wrapped).
+double pose_distance(const Eigen::Vector3d& weights, const Pose& a, const Pose& b);
+
+enum class MoveStop {
+  kReached,         // every step was connectable
+  kObjectCollision, // the object would leave the field or hit an obstacle
+  kFingerCollision, // a finger sphere would hit the floor, an obstacle or another finger
+  kUnstable,        // z below z_min (or no equilibrium at all)
+};
+const char* to_string(MoveStop stop);
+
+// One connectable step: the pose it reaches and the controls and stability of the step.
+struct MoveStep {
+  Pose pose;
+  std::vector<FingerControl> controls;
+  double z = 0.0;
+};
+
+struct MoveResult {
+  int steps_planned = 0;        // n = ceil(d / Delta)
+  std::vector<MoveStep> steps;  // the connectable prefix
+  MoveStop stop = MoveStop::kReached;
+  int steps_done() const { return static_cast<int>(steps.size()); }
+  double failure_rate() const {
+    return steps_planned == 0 ? 0.0 : 1.0 - static_cast<double>(steps_done()) / steps_planned;
+  }
+};
+
+// Checks a straight move of the object with the fingers fixed on it, step by step, as far as it
+// is connectable (the role of a motion validator).
+class MoveChecker {
+ public:
+  MoveChecker(const Scene& scene, const Body& body, const CollisionChecker& collision,
+              StabilityEvaluator& stability);
+
+  // Steps X_i = from + i s, s = (to - from) / n; the last step lands exactly on `to`.
+  // `previous` are the controls in force before the move (empty when none).
+  MoveResult check(const Pose& from, const Pose& to, std::span<const FingerLocation> fingers,
+                   std::span<const FingerControl> previous);
+
+  std::int64_t step_checks() const { return step_checks_; }
+
+ private:
+  const Scene* scene_;
+  const CollisionChecker* collision_;
+  StabilityEvaluator* stability_;
+  std::int64_t step_checks_ = 0;
+};
+
+}  // namespace graspless

@@ -1,0 +1,213 @@
+#include "graspless/planner/bench.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <numeric>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "graspless/planner/gmrrt.hpp"
+#include "graspless/planner/plan_checker.hpp"
+#include "graspless/planner/random.hpp"
+
+namespace graspless {
+namespace {
+
+TrialResult run_trial(const Scene& scene, const BenchOptions& options, int index) {
+  PlannerOptions planner;
+  planner.seed = derive_seed(options.seed, static_cast<std::uint64_t>(index));
+  planner.profile = options.profile;
+  planner.time_limit_s = options.time_limit_s;
+  planner.max_iterations = options.max_iterations;
+  planner.cancel = options.cancel;
+  const Plan plan = plan_manipulation(scene, planner);
+  TrialResult result;
+  result.index = index;
+  result.seed = *planner.seed;
+  result.reached = plan.reached;
+  result.reason = plan.reason;
+  result.stats = plan.stats;
+  result.path_waypoints = static_cast<int>(plan.path.size());
+  if (plan.reached) {
+    const PlanCheck check = check_plan(plan);
+    result.plan_valid = check.valid;
+    if (!check.valid) {
+      result.check_reason = "waypoint " + std::to_string(check.waypoint) + ": " + check.reason;
+    }
+  }
+  return result;
+}
+
+// Linear interpolation between closest ranks.
+double percentile(std::vector<double> values, double fraction) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double rank = fraction * static_cast<double>(values.size() - 1);
+  const auto lower = static_cast<std::size_t>(std::floor(rank));
+  const std::size_t upper = std::min(lower + 1, values.size() - 1);
+  return values[lower] + (rank - static_cast<double>(lower)) * (values[upper] - values[lower]);
+}
+
+}  // namespace
+
+std::vector<TrialResult> run_bench(const Scene& scene, const BenchOptions& options) {
+  std::vector<std::optional<TrialResult>> slots(static_cast<std::size_t>(options.trials));
+  std::atomic<int> next{0};
+  std::mutex report_mutex;
+  int finished = 0;
+  const auto worker = [&] {
+    while (true) {
+      if (options.cancel != nullptr && options.cancel->load()) return;
+      const int index = next.fetch_add(1);
+      if (index >= options.trials) return;
+      TrialResult result = run_trial(scene, options, index);
+      if (result.reason == "interrupted") return;
+      const std::lock_guard<std::mutex> lock(report_mutex);
+      slots[static_cast<std::size_t>(index)] = std::move(result);
+      ++finished;
+      if (options.on_trial) options.on_trial(finished, options.trials);
+    }
+  };
+  const int jobs = std::max(1, std::min(options.jobs, options.trials));
+  std::vector<std::thread> threads;
+  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& thread : threads) thread.join();
+  std::vector<TrialResult> results;
+  for (auto& slot : slots) {
+    if (slot) results.push_back(std::move(*slot));
+  }
+  return results;
+}
+
+BenchSummary summarize(const std::vector<TrialResult>& trials) {
+  BenchSummary summary;
+  summary.trials = static_cast<int>(trials.size());
+  std::vector<double> cpu;
+  for (const TrialResult& trial : trials) {
+    cpu.push_back(trial.stats.cpu_time_s);
+    if (!trial.plan_valid) ++summary.invalid_plans;
+    if (!trial.reached) continue;
+    ++summary.reached;
+    summary.mean_regrasps += trial.stats.regrasps;
+    summary.mean_candidates_per_face += trial.stats.candidates_per_face;
+    summary.mean_samples += static_cast<double>(trial.stats.samples);
+    summary.mean_tree_nodes += static_cast<double>(trial.stats.tree_nodes);
+    summary.mean_step_checks += static_cast<double>(trial.stats.step_checks);
+    summary.mean_lp_solves += static_cast<double>(trial.stats.lp_solves);
+  }
+  if (summary.reached > 0) {
+    const double n = summary.reached;
+    summary.mean_regrasps /= n;
+    summary.mean_candidates_per_face /= n;
+    summary.mean_samples /= n;
+    summary.mean_tree_nodes /= n;
+    summary.mean_step_checks /= n;
+    summary.mean_lp_solves /= n;
+  }
+  if (!cpu.empty()) {
+    summary.mean_cpu_s = std::accumulate(cpu.begin(), cpu.end(), 0.0) / static_cast<double>(cpu.size());
+    summary.median_cpu_s = percentile(cpu, 0.5);
+    summary.p90_cpu_s = percentile(cpu, 0.9);
+    summary.p95_cpu_s = percentile(cpu, 0.95);
+    summary.min_cpu_s = *std::min_element(cpu.begin(), cpu.end());
+    summary.max_cpu_s = *std::max_element(cpu.begin(), cpu.end());
+  }
+  return summary;
+}
+
+std::optional<PaperRow> paper_row_for(const Scene& scene) {
+  const auto same = [](const Pose& a, const Pose& b) {
+    return std::abs(a.x - b.x) < 1e-9 && std::abs(a.y - b.y) < 1e-9 &&
+           std::abs(a.theta - b.theta) < 1e-9;
+  };
+  if (same(scene.start, {10, 10, 0}) && same(scene.goal, {50, 50, kPi / 2}) &&
+      scene.obstacles.empty()) {
+    return PaperRow{"Plan A (paper)", 13.0, 0.180, 78.8, 1.50, 4.08, 25.8};
+  }
+  if (same(scene.start, {50, 10, 0}) && same(scene.goal, {50, 60, 0}) &&
+      scene.obstacles.size() == 1) {
+    return PaperRow{"Plan B (paper)", 15.1, 0.936, 57.0, 2.31, 5.62, 47.1};
+  }
+  return std::nullopt;
+}
+
+std::string format_bench_table(const Scene& scene, const std::string& label,
+                               const BenchSummary& s) {
+  std::string out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-22s %9s %9s %9s %9s %9s %9s %9s %9s %8s %10s %8s\n",
+                "problem", "success", "mean CPU", "median", "p90", "p95", "min", "max",
+                "regrasps", "cand/face", "samples", "nodes");
+  out += line;
+  const double rate = s.trials == 0 ? 0.0 : 100.0 * s.reached / s.trials;
+  std::snprintf(line, sizeof line,
+                "%-22s %8.1f%% %8.4fs %8.4fs %8.4fs %8.4fs %8.4fs %8.4fs %9.2f %9.2f %10.1f %8.1f\n",
+                label.c_str(), rate, s.mean_cpu_s, s.median_cpu_s, s.p90_cpu_s, s.p95_cpu_s,
+                s.min_cpu_s, s.max_cpu_s, s.mean_regrasps, s.mean_candidates_per_face,
+                s.mean_samples, s.mean_tree_nodes);
+  out += line;
+  if (const auto paper = paper_row_for(scene)) {
+    std::snprintf(line, sizeof line,
+                  "%-22s %9s %7.1fmin %9s %9s %9s %6.3fmin %6.1fmin %9.2f %9.2f %10.1f %8s\n",
+                  paper->name.c_str(), "100 runs", paper->mean_cpu_min, "-", "-", "-",
+                  paper->min_cpu_min, paper->max_cpu_min, paper->regrasps,
+                  paper->candidates_per_face, paper->samples, "-");
+    out += line;
+    if (s.mean_cpu_s > 0.0) {
+      std::snprintf(line, sizeof line,
+                    "mean CPU time %.0fx below the paper's (a Pentium 4 then, this machine now)\n",
+                    paper->mean_cpu_min * 60.0 / s.mean_cpu_s);
+      out += line;
+    }
+  }
+  std::snprintf(line, sizeof line,
+                "trials %d, reached %d, plans failing check-plan %d; mean step checks %.0f, LP "
+                "solves %.0f\n",
+                s.trials, s.reached, s.invalid_plans, s.mean_step_checks, s.mean_lp_solves);
+  out += line;
+  return out;
+}
+
+nlohmann::json bench_to_json(const std::string& label, const BenchSummary& s,
+                             const std::vector<TrialResult>& trials) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const TrialResult& t : trials) {
+    rows.push_back({{"index", t.index},
+                    {"seed", t.seed},
+                    {"reached", t.reached},
+                    {"reason", t.reason},
+                    {"cpu_time_s", t.stats.cpu_time_s},
+                    {"regrasps", t.stats.regrasps},
+                    {"candidates_per_face", t.stats.candidates_per_face},
+                    {"samples", t.stats.samples},
+                    {"iterations", t.stats.iterations},
+                    {"tree_nodes", t.stats.tree_nodes},
+                    {"step_checks", t.stats.step_checks},
+                    {"lp_solves", t.stats.lp_solves},
+                    {"path_waypoints", t.path_waypoints},
+                    {"plan_valid", t.plan_valid},
+                    {"check_reason", t.check_reason}});
+  }
+  return {{"problem", label},
+          {"summary",
+           {{"trials", s.trials},
+            {"reached", s.reached},
+            {"invalid_plans", s.invalid_plans},
+            {"mean_cpu_s", s.mean_cpu_s},
+            {"median_cpu_s", s.median_cpu_s},
+            {"p90_cpu_s", s.p90_cpu_s},
+            {"p95_cpu_s", s.p95_cpu_s},
+            {"min_cpu_s", s.min_cpu_s},
+            {"max_cpu_s", s.max_cpu_s},
+            {"mean_regrasps", s.mean_regrasps},
+            {"mean_candidates_per_face", s.mean_candidates_per_face},
+            {"mean_samples", s.mean_samples},
+            {"mean_tree_nodes", s.mean_tree_nodes}}},
+          {"trials", rows}};
+}
+
+}  // namespace graspless

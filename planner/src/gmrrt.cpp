@@ -1,0 +1,313 @@
+#include "graspless/planner/gmrrt.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cmath>
+
+#include "graspless/model/body.hpp"
+#include "graspless/model/candidates.hpp"
+#include "graspless/model/collision.hpp"
+#include "graspless/model/mechanics.hpp"
+#include "graspless/planner/move_checker.hpp"
+#include "graspless/planner/random.hpp"
+
+namespace graspless {
+namespace {
+
+constexpr double kGoalTolerance = 1e-9;
+constexpr int kFingerDraws = 100;
+constexpr int kStateDraws = 100000;
+constexpr double kProgressPeriodS = 0.25;
+
+double thread_cpu_seconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+struct Node {
+  Pose pose;
+  std::vector<FingerLocation> fingers;
+  std::vector<FingerControl> controls;  // of the step that reached it; empty after start/regrasp
+  int parent = -1;
+  WaypointAction action = WaypointAction::kStart;
+  std::vector<MoveStep> steps;  // a move's steps from the parent's pose
+};
+
+// Running average A of the connection failure rates C_k since the last candidate addition.
+class FailureAverage {
+ public:
+  void add(double failure_rate) {
+    sum_ += failure_rate;
+    ++count_;
+  }
+  void restart() { *this = {}; }
+  int count() const { return count_; }
+  double mean() const { return count_ == 0 ? 0.0 : sum_ / count_; }
+
+ private:
+  double sum_ = 0.0;
+  int count_ = 0;
+};
+
+Scene effective_scene(const Scene& scene, const PlannerOptions& options) {
+  Scene effective = scene;
+  PlannerParams& params = effective.planner;
+  if (options.seed) params.seed = *options.seed;
+  if (options.time_limit_s) params.time_limit_s = *options.time_limit_s;
+  if (options.max_iterations) params.max_iterations = *options.max_iterations;
+  if (options.profile) params.profile = *options.profile;
+  return effective;
+}
+
+class Gmrrt {
+ public:
+  Gmrrt(const Scene& scene, const PlannerOptions& options)
+      : scene_(scene),
+        params_(scene_.planner),
+        options_(options),
+        body_(scene_.object),
+        collision_(scene_, body_),
+        stability_(scene_, body_),
+        mover_(scene_, body_, collision_, stability_),
+        candidates_(body_, scene_.fingers, params_.initial_candidates),
+        random_(params_.seed) {}
+
+  Plan run();
+
+ private:
+  Pose random_state();
+  std::optional<std::vector<FingerLocation>> random_fingers(
+      const Pose& pose, std::span<const FingerLocation> avoid);
+  int nearest_neighbor(const Pose& target);
+  double extend(const Pose& target);
+  double extend_by_move(int near, const Pose& target);
+  double extend_by_regrasp(int near);
+  void report_progress(std::chrono::steady_clock::time_point start);
+  Plan finish(bool reached, std::string reason);
+  std::vector<Waypoint> read_path(int goal_node) const;
+  std::vector<FingerControl> default_controls(std::span<const FingerLocation> fingers) const;
+
+  Scene scene_;
+  const PlannerParams& params_;
+  const PlannerOptions& options_;
+  Body body_;
+  CollisionChecker collision_;
+  StabilityEvaluator stability_;
+  MoveChecker mover_;
+  CandidateSet candidates_;
+  Random random_;
+  std::vector<Node> tree_;
+  FailureAverage average_;
+  std::int64_t samples_ = 0;
+  std::int64_t iterations_ = 0;
+  int goal_node_ = -1;
+  double cpu_start_ = 0.0;
+  std::chrono::steady_clock::time_point last_progress_{};
+};
+
+Pose Gmrrt::random_state() {
+  ++samples_;
+  if (random_.chance(params_.goal_bias)) return scene_.goal;
+  for (int draw = 0; draw < kStateDraws; ++draw) {
+    const Pose pose{random_.uniform(0.0, scene_.field.x()), random_.uniform(0.0, scene_.field.y()),
+                    random_.uniform(-kPi, kPi)};
+    if (collision_.object_free(pose)) return pose;
+  }
+  return scene_.goal;  // a field almost filled by obstacles; the goal is free by validation
+}
+
+std::optional<std::vector<FingerLocation>> Gmrrt::random_fingers(
+    const Pose& pose, std::span<const FingerLocation> avoid) {
+  const auto& all = candidates_.all();
+  const auto count = static_cast<std::size_t>(scene_.fingers.count);
+  if (all.size() < count) return std::nullopt;
+  std::vector<std::size_t> chosen;
+  for (int draw = 0; draw < kFingerDraws; ++draw) {
+    // `count` distinct candidates, uniformly: redraw duplicates (count is tiny, the set is not).
+    chosen.clear();
+    while (chosen.size() < count) {
+      const std::size_t index = random_.below(all.size());
+      if (std::find(chosen.begin(), chosen.end(), index) == chosen.end()) chosen.push_back(index);
+    }
+    std::vector<FingerLocation> fingers;
+    for (std::size_t index : chosen) fingers.push_back(all[index]);
+    const bool same = std::equal(fingers.begin(), fingers.end(), avoid.begin(), avoid.end());
+    if (!same && collision_.fingers_free(pose, fingers)) return fingers;
+  }
+  return std::nullopt;
+}
+
+int Gmrrt::nearest_neighbor(const Pose& target) {
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<int> ties;
+  for (int i = 0; i < static_cast<int>(tree_.size()); ++i) {
+    const double d = pose_distance(params_.weights, tree_[static_cast<std::size_t>(i)].pose, target);
+    if (d < best - 1e-12) {
+      best = d;
+      ties.assign(1, i);
+    } else if (d <= best + 1e-12) {
+      ties.push_back(i);
+    }
+  }
+  if (ties.size() == 1) return ties.front();
+  return ties[random_.below(ties.size())];
+}
+
+double Gmrrt::extend_by_move(int near, const Pose& target) {
+  const Node& from = tree_[static_cast<std::size_t>(near)];
+  MoveResult move = mover_.check(from.pose, target, from.fingers, from.controls);
+  if (move.steps_planned == 0) return 0.0;
+  if (move.steps_done() >= 1) {
+    Node node;
+    node.pose = move.steps.back().pose;
+    node.fingers = from.fingers;
+    node.controls = move.steps.back().controls;
+    node.parent = near;
+    node.action = WaypointAction::kMove;
+    node.steps = std::move(move.steps);
+    tree_.push_back(std::move(node));
+    const Pose& reached = tree_.back().pose;
+    if (pose_distance(params_.weights, reached, scene_.goal) <= kGoalTolerance) {
+      goal_node_ = static_cast<int>(tree_.size()) - 1;
+    }
+  }
+  return move.failure_rate();
+}
+
+double Gmrrt::extend_by_regrasp(int near) {
+  const Pose pose = tree_[static_cast<std::size_t>(near)].pose;
+  auto fingers = random_fingers(pose, tree_[static_cast<std::size_t>(near)].fingers);
+  if (!fingers) return 1.0;
+  Node node;
+  node.pose = pose;
+  node.fingers = std::move(*fingers);
+  node.parent = near;
+  node.action = WaypointAction::kRegrasp;
+  tree_.push_back(std::move(node));
+  return 0.0;
+}
+
+double Gmrrt::extend(const Pose& target) {
+  const int near = nearest_neighbor(target);
+  if (random_.chance(params_.p_regrasp)) return extend_by_regrasp(near);
+  return extend_by_move(near, target);
+}
+
+void Gmrrt::report_progress(std::chrono::steady_clock::time_point start) {
+  if (!options_.on_progress) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (std::chrono::duration<double>(now - last_progress_).count() < kProgressPeriodS) return;
+  last_progress_ = now;
+  double best = std::numeric_limits<double>::infinity();
+  for (const Node& node : tree_) {
+    best = std::min(best, pose_distance(params_.weights, node.pose, scene_.goal));
+  }
+  options_.on_progress({iterations_, static_cast<std::int64_t>(tree_.size()),
+                        std::chrono::duration<double>(now - start).count(), best});
+}
+
+Plan Gmrrt::run() {
+  cpu_start_ = thread_cpu_seconds();
+  const auto start = std::chrono::steady_clock::now();
+  last_progress_ = start;
+  auto initial = random_fingers(scene_.start, {});
+  if (!initial) return finish(false, "no_usable_fingers");
+  tree_.push_back({scene_.start, std::move(*initial), {}, -1, WaypointAction::kStart, {}});
+  while (true) {
+    if (iterations_ >= params_.max_iterations) return finish(false, "max_iterations");
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed >= params_.time_limit_s) return finish(false, "time_limit");
+    if (options_.cancel != nullptr && options_.cancel->load()) return finish(false, "interrupted");
+    ++iterations_;
+    const double failure_rate = extend(random_state());
+    if (goal_node_ >= 0) return finish(true, "");
+    average_.add(failure_rate);
+    if (average_.count() > params_.M_f && average_.mean() > params_.R_f) {
+      candidates_.add_locations();
+      average_.restart();
+    }
+    report_progress(start);
+  }
+}
+
+std::vector<FingerControl> Gmrrt::default_controls(std::span<const FingerLocation> fingers) const {
+  const auto assignments = stability_.admissible_modes(fingers);
+  std::vector<FingerControl> controls;
+  for (ControlMode mode : assignments.front()) controls.push_back({mode, 0.0});
+  return controls;
+}
+
+std::vector<Waypoint> Gmrrt::read_path(int goal_node) const {
+  std::vector<int> chain;
+  for (int node = goal_node; node >= 0; node = tree_[static_cast<std::size_t>(node)].parent) {
+    chain.push_back(node);
+  }
+  std::reverse(chain.begin(), chain.end());
+  std::vector<Waypoint> path;
+  const auto with_controls = [](std::span<const FingerLocation> fingers,
+                                std::span<const FingerControl> controls) {
+    std::vector<PlannedFinger> planned;
+    for (std::size_t i = 0; i < fingers.size(); ++i) planned.push_back({fingers[i], controls[i]});
+    return planned;
+  };
+  for (int index : chain) {
+    const Node& node = tree_[static_cast<std::size_t>(index)];
+    if (node.action != WaypointAction::kMove) {
+      // At rest the fingers hold the controls of the move that follows (filled in below).
+      path.push_back({node.action, node.pose, with_controls(node.fingers, default_controls(node.fingers)),
+                      std::nullopt});
+      continue;
+    }
+    for (const MoveStep& step : node.steps) {
+      path.push_back({WaypointAction::kMove, step.pose, with_controls(node.fingers, step.controls),
+                      step.z});
+    }
+  }
+  for (std::size_t i = path.size(); i-- > 1;) {
+    if (path[i - 1].action != WaypointAction::kMove && path[i].action == WaypointAction::kMove) {
+      path[i - 1].fingers = path[i].fingers;
+    }
+  }
+  return path;
+}
+
+Plan Gmrrt::finish(bool reached, std::string reason) {
+  Plan plan;
+  plan.reached = reached;
+  plan.reason = std::move(reason);
+  plan.seed = params_.seed;
+  plan.profile = params_.profile;
+  plan.scene = scene_;
+  if (reached) plan.path = read_path(goal_node_);
+  for (const Waypoint& waypoint : plan.path) {
+    if (waypoint.action == WaypointAction::kRegrasp) ++plan.stats.regrasps;
+  }
+  plan.stats.cpu_time_s = thread_cpu_seconds() - cpu_start_;
+  plan.stats.candidates_per_face = candidates_.mean_per_face();
+  plan.stats.samples = samples_;
+  plan.stats.iterations = iterations_;
+  plan.stats.tree_nodes = static_cast<std::int64_t>(tree_.size());
+  plan.stats.step_checks = mover_.step_checks();
+  plan.stats.lp_solves = stability_.lp_solves();
+  return plan;
+}
+
+}  // namespace
+
+bool planner_profile_known(std::string_view profile) { return profile == "paper"; }
+
+Plan plan_manipulation(const Scene& scene, const PlannerOptions& options) {
+  const Scene effective = effective_scene(scene, options);
+  if (!planner_profile_known(effective.planner.profile)) {
+    throw InputError("profile '" + effective.planner.profile +
+                     "' is not available (accepted: \"paper\")");
+  }
+  Gmrrt planner(effective, options);
+  return planner.run();
+}
+
+}  // namespace graspless

@@ -1,0 +1,65 @@
+#include "graspless/planner/move_checker.hpp"
+
+#include <cmath>
+
+namespace graspless {
+
+double pose_distance(const Eigen::Vector3d& weights, const Pose& a, const Pose& b) {
+  const Eigen::Vector3d delta = pose_difference(a, b);
+  return std::sqrt(weights.dot(delta.cwiseProduct(delta)));
+}
+
+const char* to_string(MoveStop stop) {
+  switch (stop) {
+    case MoveStop::kReached:
+      return "reached";
+    case MoveStop::kObjectCollision:
+      return "object collision";
+    case MoveStop::kFingerCollision:
+      return "finger collision";
+    case MoveStop::kUnstable:
+      return "unstable";
+  }
+  return "?";
+}
+
+MoveChecker::MoveChecker(const Scene& scene, const Body& /*body*/,
+                         const CollisionChecker& collision, StabilityEvaluator& stability)
+    : scene_(&scene), collision_(&collision), stability_(&stability) {}
+
+MoveResult MoveChecker::check(const Pose& from, const Pose& to,
+                              std::span<const FingerLocation> fingers,
+                              std::span<const FingerControl> previous) {
+  MoveResult result;
+  const PlannerParams& params = scene_->planner;
+  const double distance = pose_distance(params.weights, from, to);
+  result.steps_planned = static_cast<int>(std::ceil(distance / params.step - 1e-12));
+  if (result.steps_planned == 0) return result;
+  const Eigen::Vector3d step = pose_difference(from, to) / result.steps_planned;
+  Pose current = from;
+  std::vector<FingerControl> controls(previous.begin(), previous.end());
+  for (int i = 1; i <= result.steps_planned; ++i) {
+    ++step_checks_;
+    const Pose next = i == result.steps_planned ? to : pose_plus(from, step * i);
+    if (!collision_->object_free(next)) {
+      result.stop = MoveStop::kObjectCollision;
+      return result;
+    }
+    if (!collision_->fingers_free(next, fingers)) {
+      result.stop = MoveStop::kFingerCollision;
+      return result;
+    }
+    StabilityResult stability =
+        stability_->evaluate_step(current, step, fingers, params.z_min, controls);
+    if (stability.z < params.z_min) {
+      result.stop = MoveStop::kUnstable;
+      return result;
+    }
+    controls = stability.controls;
+    result.steps.push_back({next, std::move(stability.controls), stability.z});
+    current = next;
+  }
+  return result;
+}
+
+}  // namespace graspless

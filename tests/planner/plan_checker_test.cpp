@@ -1,0 +1,108 @@
+#include <gtest/gtest.h>
+
+#include "graspless/model/plan.hpp"
+#include "graspless/planner/move_checker.hpp"
+#include "graspless/planner/plan_checker.hpp"
+
+namespace graspless {
+namespace {
+
+// A hand-made valid plan: a pinch across the x faces drags the box 1 unit along +y in 10 steps.
+Plan pinch_drag_plan() {
+  Plan plan;
+  plan.scene.start = {20, 20, 0};
+  plan.scene.goal = {20, 21, 0};
+  plan.reached = true;
+  const Body body(plan.scene.object);
+  const CollisionChecker collision(plan.scene, body);
+  StabilityEvaluator stability(plan.scene, body);
+  MoveChecker mover(plan.scene, body, collision, stability);
+  const std::vector<FingerLocation> pinch{{0, 0, -2}, {1, 0, -2}};
+  const MoveResult move = mover.check(plan.scene.start, plan.scene.goal, pinch, {});
+  EXPECT_EQ(move.stop, MoveStop::kReached);
+  const auto planned = [&](const std::vector<FingerControl>& controls) {
+    return std::vector<PlannedFinger>{{pinch[0], controls[0]}, {pinch[1], controls[1]}};
+  };
+  plan.path.push_back({WaypointAction::kStart, plan.scene.start,
+                       planned(move.steps.front().controls), std::nullopt});
+  for (const MoveStep& step : move.steps) {
+    plan.path.push_back({WaypointAction::kMove, step.pose, planned(step.controls), step.z});
+  }
+  return plan;
+}
+
+void expect_invalid(const Plan& plan, int waypoint, const std::string& words) {
+  const PlanCheck check = check_plan(plan);
+  EXPECT_FALSE(check.valid);
+  EXPECT_EQ(check.waypoint, waypoint) << check.reason;
+  EXPECT_NE(check.reason.find(words), std::string::npos) << check.reason;
+}
+
+TEST(PlanChecker, AcceptsAValidPlan) {
+  const Plan plan = pinch_drag_plan();
+  ASSERT_EQ(plan.path.size(), 11u);
+  EXPECT_EQ(plan.path[1].fingers[0].control.mode, ControlMode::kForce);
+  const PlanCheck check = check_plan(plan);
+  EXPECT_TRUE(check.valid) << check.waypoint << ": " << check.reason;
+}
+
+TEST(PlanChecker, RejectsAMovedWaypoint) {
+  Plan plan = pinch_drag_plan();
+  plan.path[5].pose.x += 0.3;
+  expect_invalid(plan, 5, "longer than Delta");
+}
+
+TEST(PlanChecker, RejectsAFingerInsideTheFloor) {
+  Plan plan = pinch_drag_plan();
+  for (Waypoint& waypoint : plan.path) waypoint.fingers[1].location.v = -4.5;
+  expect_invalid(plan, 0, "usable");
+}
+
+TEST(PlanChecker, RejectsAForceOverTheLimit) {
+  Plan plan = pinch_drag_plan();
+  plan.path[3].fingers[0].control.normal_force = 60;
+  expect_invalid(plan, 3, "normal force outside");
+}
+
+TEST(PlanChecker, RejectsASkippedStep) {
+  Plan plan = pinch_drag_plan();
+  plan.path.erase(plan.path.begin() + 4);
+  expect_invalid(plan, 4, "longer than Delta");
+}
+
+TEST(PlanChecker, RejectsAWrongMode) {
+  Plan plan = pinch_drag_plan();
+  plan.path[2].fingers[0].control.mode = ControlMode::kPosition;
+  expect_invalid(plan, 2, "control modes");
+}
+
+TEST(PlanChecker, RejectsAWrongZAndAWeakCommand) {
+  Plan plan = pinch_drag_plan();
+  plan.path[2].z = 99.0;
+  expect_invalid(plan, 2, "the plan says z");
+  plan = pinch_drag_plan();
+  plan.path[6].fingers[0].control.normal_force = 1.0;  // too weak to carry the friction
+  expect_invalid(plan, 6, "below z_min");
+}
+
+TEST(PlanChecker, RejectsARegraspThatMovesAndAMissedGoal) {
+  Plan plan = pinch_drag_plan();
+  Waypoint regrasp = plan.path[3];
+  regrasp.action = WaypointAction::kRegrasp;
+  regrasp.z.reset();
+  regrasp.pose.y += 0.05;
+  plan.path.insert(plan.path.begin() + 4, regrasp);
+  expect_invalid(plan, 4, "keep the pose");
+  plan = pinch_drag_plan();
+  plan.path.pop_back();
+  expect_invalid(plan, 9, "not the scene's goal");
+}
+
+TEST(PlanChecker, RejectsFingersThatChangeDuringAMove) {
+  Plan plan = pinch_drag_plan();
+  for (std::size_t i = 5; i < plan.path.size(); ++i) plan.path[i].fingers[1].location.u = 1.0;
+  expect_invalid(plan, 5, "fingers change during a move");
+}
+
+}  // namespace
+}  // namespace graspless

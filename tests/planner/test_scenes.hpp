@@ -1,0 +1,20 @@
+#pragma once
+
+#include "graspless/model/scene.hpp"
+
+namespace graspless::testing {
+
+// A short problem the paper profile solves quickly: the paper's box in a small field (so the
+// random states fall near the goal), a few units and a small turn. Budgets are iterations, not
+// seconds, so results do not depend on the machine's load.
+inline Scene short_problem() {
+  Scene scene;
+  scene.field = {30, 30};
+  scene.start = {10, 10, 0};
+  scene.goal = {18, 14, 0.5};
+  scene.planner.time_limit_s = 600;
+  scene.planner.max_iterations = 20000;
+  return scene;
+}
+
+}  // namespace graspless::testing

@@ -1,0 +1,144 @@
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+const std::string kBinary = GRASPLESS_BINARY;
+const std::string kScenes = std::string(GRASPLESS_SOURCE_DIR) + "/assets/scenes/";
+
+struct CommandResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult run(const std::string& arguments) {
+  const std::string command = kBinary + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  EXPECT_NE(pipe, nullptr);
+  std::string output;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct Row {
+  std::string fingers;
+  std::string step;
+  double z;  // -1 infeasible
+};
+
+// SPEC section 3's reference table through the command line.
+TEST(StabilityCommand, ReproducesTheReferenceTable) {
+  const std::vector<Row> rows = {
+      {"--finger 1,0,-3,position", "1 0 0", 0.0},
+      {"--finger 1,-1.5,-3,position --finger 1,1.5,-3,position", "1 0 0", 0.751},
+      {"--finger 1,-1.5,3,position --finger 1,1.5,3,position", "1 0 0", -1},
+      {"--finger 0,0,-2,force --finger 1,0,-2,position", "0 1 0", 12.426},
+      {"--finger 4,0,0,force --finger 1,0,-3,position", "1 0 0", 19.615},
+      {"--finger 4,0,0,force --finger 1,0,-3,position", "0 1 0", -1},
+      {"--finger 1,-1.5,-3,position --finger 3,1.5,-3,position", "1 0.5 0.02", 1.387},
+  };
+  for (const Row& row : rows) {
+    const CommandResult result = run("stability " + kScenes + "plan_a.json --pose 0 0 0 --step " + row.step +
+                           " " + row.fingers + " --json");
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    const auto json = nlohmann::json::parse(result.output);
+    if (row.z < 0) {
+      EXPECT_FALSE(json["feasible"].get<bool>()) << row.fingers;
+      EXPECT_EQ(json["z"].get<double>(), -1.0);
+    } else {
+      EXPECT_TRUE(json["feasible"].get<bool>()) << row.fingers;
+      EXPECT_NEAR(json["z"].get<double>(), row.z, std::max(1e-3 * row.z, 1e-6)) << row.fingers;
+    }
+  }
+}
+
+TEST(StabilityCommand, RulesChooseMissingModes) {
+  const CommandResult result = run("stability " + kScenes +
+                         "plan_a.json --pose 0 0 0 --step 1 0 0 --finger 4,0,0 --finger 1,0,-3 "
+                         "--json");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto json = nlohmann::json::parse(result.output);
+  EXPECT_EQ(json["fingers"][0]["mode"], "force");
+  EXPECT_EQ(json["fingers"][1]["mode"], "position");
+  EXPECT_TRUE(json["fingers"][1]["normal_force"].is_null());
+  EXPECT_NEAR(json["z"].get<double>(), 19.615, 0.02);
+}
+
+TEST(StabilityCommand, BadFingerArgumentsAreUsageErrors) {
+  for (const char* finger : {"9,0,0", "1,0", "1,a,0", "5,0,0", "1,0,-4.5", "1,0,0,sideways"}) {
+    const CommandResult result = run("stability " + kScenes + "plan_a.json --pose 0 0 0 --step 1 0 0 " +
+                           "--finger " + finger);
+    EXPECT_EQ(result.exit_code, 2) << finger << ": " << result.output;
+    EXPECT_NE(result.output.find("--finger"), std::string::npos) << result.output;
+  }
+}
+
+TEST(SceneErrors, ExitTwoNamingFileAndKey) {
+  const std::string path =
+      write_temp("bad_scene.json", R"({"object": {"shape": "box", "size": [5, -5, 10]}})");
+  const CommandResult result = run("plan " + path + " -o /tmp/never.json");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.output.find("bad_scene.json"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("object.size[1]"), std::string::npos) << result.output;
+  const CommandResult missing = run("plan /nonexistent.json -o /tmp/never.json");
+  EXPECT_EQ(missing.exit_code, 2);
+  const CommandResult unknown = run("plan " + write_temp("unknown.json", R"({"speed": 3})") + " -o x.json");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("'speed'"), std::string::npos) << unknown.output;
+}
+
+TEST(UsageErrors, ExitTwoAndHelpExitsZero) {
+  EXPECT_EQ(run("").exit_code, 2);
+  EXPECT_EQ(run("frobnicate").exit_code, 2);
+  EXPECT_EQ(run("plan").exit_code, 2);
+  EXPECT_EQ(run("plan " + kScenes + "plan_a.json -o x.json --seed -3").exit_code, 2);
+  for (const char* command : {"", "stability ", "plan ", "check-plan ", "bench "}) {
+    const CommandResult help = run(std::string(command) + "--help");
+    EXPECT_EQ(help.exit_code, 0) << command;
+    EXPECT_NE(help.output.find("Usage"), std::string::npos) << command;
+  }
+}
+
+TEST(PlanCommand, ExitOneWhenTheBudgetEndsAndTheFileSaysWhy) {
+  const std::string out = ::testing::TempDir() + "capped_plan.json";
+  const CommandResult result = run("plan " + kScenes + "plan_a.json -o " + out + " --max-iterations 1");
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  std::ifstream stream(out);
+  const auto plan = nlohmann::json::parse(stream);
+  EXPECT_EQ(plan["status"], "failed");
+  EXPECT_EQ(plan["reason"], "max_iterations");
+  EXPECT_EQ(plan["format"], "graspless-plan");
+}
+
+TEST(PlanCommand, PlansThenChecksAndRejectsACorruptedCopy) {
+  const std::string out = ::testing::TempDir() + "cli_plan.json";
+  const CommandResult planned = run("plan " + kScenes + "plan_a.json -o " + out + " --seed 5");
+  ASSERT_EQ(planned.exit_code, 0) << planned.output;
+  EXPECT_EQ(run("check-plan " + out).exit_code, 0);
+  std::ifstream stream(out);
+  auto plan = nlohmann::json::parse(stream);
+  plan["path"][3]["pose"][0] = plan["path"][3]["pose"][0].get<double>() + 1.0;
+  const std::string corrupted = write_temp("corrupted_plan.json", plan.dump());
+  const CommandResult check = run("check-plan " + corrupted);
+  EXPECT_EQ(check.exit_code, 1) << check.output;
+  EXPECT_NE(check.output.find("waypoint 3"), std::string::npos) << check.output;
+  const std::string other = write_temp("not_a_plan.json", R"({"format": "something"})");
+  EXPECT_EQ(run("check-plan " + other).exit_code, 2);
+}
+
+}  // namespace

@@ -1,0 +1,122 @@
+#include <cstdio>
+#include <iostream>
+
+#include "cli_support.hpp"
+#include "graspless/model/plan.hpp"
+#include "graspless/model/scene.hpp"
+#include "graspless/planner/gmrrt.hpp"
+#include "graspless/planner/plan_checker.hpp"
+
+namespace graspless::cli {
+namespace {
+
+struct PlanArguments {
+  std::string scene;
+  std::string output;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> time_limit;
+  std::optional<std::int64_t> max_iterations;
+  std::optional<std::string> profile;
+};
+
+void print_plan_summary(const Plan& plan) {
+  const PlanStats& s = plan.stats;
+  if (plan.reached) {
+    std::printf("reached the goal: %zu waypoints, %d regrasps\n", plan.path.size(), s.regrasps);
+  } else {
+    std::printf("no plan found: %s\n", plan.reason.c_str());
+  }
+  std::printf(
+      "cpu %.3f s, iterations %lld, samples %lld, tree nodes %lld, candidates per face %.2f, "
+      "step checks %lld, LP solves %lld (seed %llu, profile %s)\n",
+      s.cpu_time_s, static_cast<long long>(s.iterations), static_cast<long long>(s.samples),
+      static_cast<long long>(s.tree_nodes), s.candidates_per_face,
+      static_cast<long long>(s.step_checks), static_cast<long long>(s.lp_solves),
+      static_cast<unsigned long long>(plan.seed), plan.profile.c_str());
+}
+
+}  // namespace
+
+// Shared with `verify`: plans with a progress line and an interrupt flag.
+Plan plan_with_progress(const Scene& scene, PlannerOptions options, const InterruptGuard& guard) {
+  ProgressLine progress;
+  options.cancel = &guard.flag();
+  options.on_progress = [&progress, &scene](const PlannerProgress& p) {
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "planning: %.1f/%.0f s, %lld iterations, %lld nodes, nearest d to goal %.2f",
+                  p.elapsed_s, scene.planner.time_limit_s, static_cast<long long>(p.iterations),
+                  static_cast<long long>(p.tree_nodes), p.best_distance);
+    progress.update(line);
+  };
+  return plan_manipulation(scene, options);
+}
+
+void add_plan_command(CLI::App& app, Action& action) {
+  auto* command = app.add_subcommand(
+      "plan", "Plan a graspless manipulation for a scene with GMRRT and write the plan (JSON). "
+              "Exit 0 when the goal was reached, 1 when not (the file then says why).");
+  auto args = std::make_shared<PlanArguments>();
+  command->add_option("scene", args->scene, "Scene file (JSON)")->required();
+  command->add_option("-o,--output", args->output, "Plan file to write")->required();
+  command->add_option("--seed", args->seed, "Random seed (default: the scene's planner.seed)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--time-limit", args->time_limit,
+                      "Wall-clock budget in seconds (default: the scene's planner.time_limit_s)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--max-iterations", args->max_iterations,
+                      "Iteration cap (default: the scene's planner.max_iterations)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--profile", args->profile, "Planner profile")
+      ->check(CLI::IsMember({"paper"}));
+  command->callback([args, &action] {
+    action = [args] {
+      const Scene scene = load_scene(args->scene);
+      prepare_output_path(args->output, "--output");
+      PlannerOptions options;
+      options.seed = args->seed;
+      options.time_limit_s = args->time_limit;
+      options.max_iterations = args->max_iterations;
+      options.profile = args->profile;
+      const InterruptGuard guard;
+      const Plan plan = plan_with_progress(scene, options, guard);
+      if (guard.interrupted()) {
+        print_error("interrupted; no plan written");
+        return guard.exit_code();
+      }
+      save_plan(plan, args->output);
+      print_plan_summary(plan);
+      std::printf("wrote %s\n", args->output.c_str());
+      return plan.reached ? kSuccess : kNegative;
+    };
+  });
+}
+
+void add_check_plan_command(CLI::App& app, Action& action) {
+  auto* command = app.add_subcommand(
+      "check-plan",
+      "Re-verify a plan from the file alone: start and goal, single steps no longer than Delta, "
+      "regrasps that keep the pose, collisions, z of every step at the plan's modes and "
+      "commands, mode rules and force limits. Exit 0 valid, 1 invalid.");
+  auto plan_path = std::make_shared<std::string>();
+  command->add_option("plan", *plan_path, "Plan file (JSON)")->required();
+  command->callback([plan_path, &action] {
+    action = [plan_path] {
+      const Plan plan = load_plan(*plan_path);
+      const PlanCheck check = check_plan(plan);
+      if (!check.valid) {
+        std::printf("invalid: waypoint %d: %s\n", check.waypoint, check.reason.c_str());
+        return kNegative;
+      }
+      if (!plan.reached) {
+        std::printf("valid, but the plan did not reach the goal (%s): %zu waypoints\n",
+                    plan.reason.c_str(), plan.path.size());
+        return kNegative;
+      }
+      std::printf("valid: %zu waypoints, %d regrasps\n", plan.path.size(), plan.stats.regrasps);
+      return kSuccess;
+    };
+  });
+}
+
+}  // namespace graspless::cli

@@ -1,0 +1,193 @@
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+#include "graspless/model/body.hpp"
+#include "graspless/model/mechanics.hpp"
+#include "graspless/model/scene.hpp"
+
+namespace graspless::cli {
+namespace {
+
+struct FingerArgument {
+  FingerLocation location;
+  std::optional<ControlMode> mode;
+};
+
+FingerArgument parse_finger(const std::string& text, const Body& body, const FingerSpec& spec) {
+  const std::string usage = "option --finger '" + text +
+                            "': expected FACE,U,V[,MODE] with FACE an integer 0.." +
+                            std::to_string(body.face_count() - 2) +
+                            ", U and V numbers and MODE position or force";
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  for (std::string part; std::getline(stream, part, ',');) parts.push_back(part);
+  if (parts.size() != 3 && parts.size() != 4) throw InputError(usage);
+  FingerArgument finger;
+  try {
+    std::size_t used = 0;
+    finger.location.face = std::stoi(parts[0], &used);
+    if (used != parts[0].size()) throw InputError(usage);
+    finger.location.u = std::stod(parts[1], &used);
+    if (used != parts[1].size()) throw InputError(usage);
+    finger.location.v = std::stod(parts[2], &used);
+    if (used != parts[2].size()) throw InputError(usage);
+  } catch (const std::logic_error&) {
+    throw InputError(usage);
+  }
+  if (!std::isfinite(finger.location.u) || !std::isfinite(finger.location.v)) {
+    throw InputError(usage);
+  }
+  if (finger.location.face < 0 || finger.location.face >= body.face_count() ||
+      finger.location.face == body.bottom_face()) {
+    throw InputError(usage + " (the bottom face " + std::to_string(body.bottom_face()) +
+                     " carries no finger)");
+  }
+  if (parts.size() == 4) {
+    if (parts[3] == "position") {
+      finger.mode = ControlMode::kPosition;
+    } else if (parts[3] == "force") {
+      finger.mode = ControlMode::kForce;
+    } else {
+      throw InputError(usage);
+    }
+  }
+  if (!body.location_on_usable_area(finger.location, spec)) {
+    throw InputError("option --finger '" + text +
+                     "': not a usable location (it must lie edge_margin inside the face and its "
+                     "sphere must clear the floor)");
+  }
+  return finger;
+}
+
+// Modes the user fixed are kept; the rules choose the others, keeping the largest z.
+StabilityResult evaluate(StabilityEvaluator& evaluator, const Pose& pose,
+                         const Eigen::Vector3d& step, const std::vector<FingerArgument>& fingers) {
+  std::vector<FingerLocation> locations;
+  bool all_given = true;
+  for (const auto& finger : fingers) {
+    locations.push_back(finger.location);
+    all_given = all_given && finger.mode.has_value();
+  }
+  if (all_given) {
+    std::vector<ControlMode> modes;
+    for (const auto& finger : fingers) modes.push_back(*finger.mode);
+    if (!evaluator.modes_admissible(locations, modes)) {
+      print_error("warning: these modes break the control-mode rules of the planner");
+    }
+    return evaluator.evaluate_modes(pose, step, locations, modes);
+  }
+  std::optional<StabilityResult> best;
+  for (const auto& modes : evaluator.admissible_modes(locations)) {
+    bool agrees = true;
+    for (std::size_t i = 0; i < fingers.size(); ++i) {
+      agrees = agrees && (!fingers[i].mode || *fingers[i].mode == modes[i]);
+    }
+    if (!agrees) continue;
+    StabilityResult result = evaluator.evaluate_modes(pose, step, locations, modes);
+    if (!best || result.z > best->z) best = std::move(result);
+  }
+  if (!best) {
+    throw InputError(
+        "option --finger: the given modes leave no assignment the rules allow (top-face fingers "
+        "are force-controlled, at most one finger of a pinch is position-controlled); give every "
+        "finger's mode to evaluate it anyway");
+  }
+  return *best;
+}
+
+void print_text(const StabilityResult& result, const std::vector<FingerArgument>& fingers) {
+  if (result.feasible()) {
+    std::printf("z = %.6g (feasible%s)\n", result.z, result.z >= kZCap ? ", capped" : "");
+  } else {
+    std::printf("z = -1 (infeasible: no equilibrium even without disturbance)\n");
+  }
+  for (std::size_t i = 0; i < fingers.size(); ++i) {
+    const auto& location = fingers[i].location;
+    const auto& control = result.controls[i];
+    std::printf("finger %zu: face %d u %g v %g  %s", i, location.face, location.u, location.v,
+                to_string(control.mode));
+    if (control.mode == ControlMode::kForce && result.feasible()) {
+      std::printf("  N_cmd = %.6g", control.normal_force);
+    }
+    std::printf("\n");
+  }
+}
+
+void print_json(const StabilityResult& result) {
+  nlohmann::json fingers = nlohmann::json::array();
+  for (const auto& control : result.controls) {
+    nlohmann::json finger = {{"mode", to_string(control.mode)}};
+    if (control.mode == ControlMode::kForce && result.feasible()) {
+      finger["normal_force"] = control.normal_force;
+    } else {
+      finger["normal_force"] = nullptr;
+    }
+    fingers.push_back(finger);
+  }
+  const nlohmann::json out = {
+      {"z", result.z}, {"feasible", result.feasible()}, {"fingers", fingers}};
+  std::cout << out.dump() << "\n";
+}
+
+}  // namespace
+
+void add_stability_command(CLI::App& app, Action& action) {
+  auto* command = app.add_subcommand(
+      "stability",
+      "Stability z of one quasi-static step (SPEC section 3): the largest disturbance the "
+      "fingers, floor and friction can resist while the object moves from POSE along STEP.");
+  struct Arguments {
+    std::string scene;
+    std::vector<double> pose;
+    std::vector<double> step;
+    std::vector<std::string> fingers;
+    bool json = false;
+  };
+  auto args = std::make_shared<Arguments>();
+  command->add_option("scene", args->scene, "Scene file (JSON)")->required();
+  command->add_option("--pose", args->pose, "Object pose X Y THETA")->expected(3)->required();
+  command->add_option("--step", args->step, "Step direction DX DY DTHETA (world frame)")
+      ->expected(3)
+      ->required();
+  command
+      ->add_option("--finger", args->fingers,
+                   "FACE,U,V[,MODE]: a fingertip location; MODE is position or force, absent "
+                   "lets the control-mode rules choose (repeat for each finger)")
+      ->required()
+      ->allow_extra_args(false);
+  command->add_flag("--json", args->json,
+                    "Print one JSON object {z, feasible, fingers: [{mode, normal_force}]}");
+  command->callback([args, &action] {
+    action = [args] {
+      const Scene scene = load_scene(args->scene);
+      const Body body(scene.object);
+      std::vector<FingerArgument> fingers;
+      for (const auto& text : args->fingers) {
+        fingers.push_back(parse_finger(text, body, scene.fingers));
+      }
+      for (double value : args->pose) {
+        if (!std::isfinite(value)) throw InputError("option --pose: expected finite numbers");
+      }
+      for (double value : args->step) {
+        if (!std::isfinite(value)) throw InputError("option --step: expected finite numbers");
+      }
+      const Pose pose{args->pose[0], args->pose[1], args->pose[2]};
+      const Eigen::Vector3d step(args->step[0], args->step[1], args->step[2]);
+      StabilityEvaluator evaluator(scene, body);
+      const StabilityResult result = evaluate(evaluator, pose, step, fingers);
+      if (args->json) {
+        print_json(result);
+      } else {
+        print_text(result, fingers);
+      }
+      return kSuccess;
+    };
+  });
+}
+
+}  // namespace graspless::cli
