@@ -27,9 +27,9 @@ endif()
 
 add_subdirectory(model)
 add_subdirectory(planner)
-add_subdirectory(sim)
-add_subdirectory(validate)
-add_subdirectory(render)
+# add_subdirectory(sim)  # lands with its module
+# add_subdirectory(validate)  # lands with its module
+# add_subdirectory(render)  # lands with its module
 add_subdirectory(tools)
 
 if(GRASPLESS_BUILD_TESTS)
