@@ -29,7 +29,7 @@ add_subdirectory(model)
 add_subdirectory(planner)
 # add_subdirectory(sim)  # lands with its module
 # add_subdirectory(validate)  # lands with its module
-# add_subdirectory(render)  # lands with its module
+add_subdirectory(render)
 add_subdirectory(tools)
 
 if(GRASPLESS_BUILD_TESTS)

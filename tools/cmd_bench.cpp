@@ -45,8 +45,9 @@ void add_bench_command(CLI::App& app, Action& action) {
   command->add_option("--seed", args->seed, "Base seed")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  command->add_option("--profile", args->profile, "Planner profile")
-      ->check(CLI::IsMember({"paper"}));
+  command->add_option("--profile", args->profile,
+                      "Planner profile: fast (the default) or paper (the published algorithm)")
+      ->check(CLI::IsMember({"fast", "paper"}));
   command->add_option("--time-limit", args->time_limit,
                       "Wall-clock budget per trial in seconds (default: the scene's)")
       ->check(CLI::PositiveNumber);

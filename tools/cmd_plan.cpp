@@ -67,8 +67,9 @@ void add_plan_command(CLI::App& app, Action& action) {
   command->add_option("--max-iterations", args->max_iterations,
                       "Iteration cap (default: the scene's planner.max_iterations)")
       ->check(CLI::PositiveNumber);
-  command->add_option("--profile", args->profile, "Planner profile")
-      ->check(CLI::IsMember({"paper"}));
+  command->add_option("--profile", args->profile,
+                      "Planner profile: fast (the default) or paper (the published algorithm)")
+      ->check(CLI::IsMember({"fast", "paper"}));
   command->callback([args, &action] {
     action = [args] {
       const Scene scene = load_scene(args->scene);

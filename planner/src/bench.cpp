@@ -7,14 +7,17 @@
 #include <numeric>
 #include <thread>
 
+
 #include <nlohmann/json.hpp>
 
 #include "graspless/planner/gmrrt.hpp"
 #include "graspless/planner/plan_checker.hpp"
 #include "graspless/planner/random.hpp"
+#include "thread_cpu_time.hpp"
 
 namespace graspless {
 namespace {
+
 
 TrialResult run_trial(const Scene& scene, const BenchOptions& options, int index) {
   PlannerOptions planner;
@@ -32,7 +35,9 @@ TrialResult run_trial(const Scene& scene, const BenchOptions& options, int index
   result.stats = plan.stats;
   result.path_waypoints = static_cast<int>(plan.path.size());
   if (plan.reached) {
+    const double check_start = thread_cpu_seconds();
     const PlanCheck check = check_plan(plan);
+    result.check_cpu_s = thread_cpu_seconds() - check_start;
     result.plan_valid = check.valid;
     if (!check.valid) {
       result.check_reason = "waypoint " + std::to_string(check.waypoint) + ": " + check.reason;
@@ -87,11 +92,13 @@ BenchSummary summarize(const std::vector<TrialResult>& trials) {
   BenchSummary summary;
   summary.trials = static_cast<int>(trials.size());
   std::vector<double> cpu;
+  std::vector<double> ratios;
   for (const TrialResult& trial : trials) {
     cpu.push_back(trial.stats.cpu_time_s);
     if (!trial.plan_valid) ++summary.invalid_plans;
     if (!trial.reached) continue;
     ++summary.reached;
+    if (trial.check_cpu_s > 0.0) ratios.push_back(trial.stats.cpu_time_s / trial.check_cpu_s);
     summary.mean_regrasps += trial.stats.regrasps;
     summary.mean_candidates_per_face += trial.stats.candidates_per_face;
     summary.mean_samples += static_cast<double>(trial.stats.samples);
@@ -107,6 +114,11 @@ BenchSummary summarize(const std::vector<TrialResult>& trials) {
     summary.mean_tree_nodes /= n;
     summary.mean_step_checks /= n;
     summary.mean_lp_solves /= n;
+  }
+  if (!ratios.empty()) {
+    summary.mean_plan_to_check_ratio =
+        std::accumulate(ratios.begin(), ratios.end(), 0.0) / static_cast<double>(ratios.size());
+    summary.median_plan_to_check_ratio = percentile(ratios, 0.5);
   }
   if (!cpu.empty()) {
     summary.mean_cpu_s = std::accumulate(cpu.begin(), cpu.end(), 0.0) / static_cast<double>(cpu.size());
@@ -166,8 +178,9 @@ std::string format_bench_table(const Scene& scene, const std::string& label,
   }
   std::snprintf(line, sizeof line,
                 "trials %d, reached %d, plans failing check-plan %d; mean step checks %.0f, LP "
-                "solves %.0f\n",
-                s.trials, s.reached, s.invalid_plans, s.mean_step_checks, s.mean_lp_solves);
+                "solves %.0f; planning / checking the returned path: median %.1fx, mean %.1fx\n",
+                s.trials, s.reached, s.invalid_plans, s.mean_step_checks, s.mean_lp_solves,
+                s.median_plan_to_check_ratio, s.mean_plan_to_check_ratio);
   out += line;
   return out;
 }
@@ -190,7 +203,8 @@ nlohmann::json bench_to_json(const std::string& label, const BenchSummary& s,
                     {"lp_solves", t.stats.lp_solves},
                     {"path_waypoints", t.path_waypoints},
                     {"plan_valid", t.plan_valid},
-                    {"check_reason", t.check_reason}});
+                    {"check_reason", t.check_reason},
+                    {"check_cpu_s", t.check_cpu_s}});
   }
   return {{"problem", label},
           {"summary",
@@ -206,7 +220,9 @@ nlohmann::json bench_to_json(const std::string& label, const BenchSummary& s,
             {"mean_regrasps", s.mean_regrasps},
             {"mean_candidates_per_face", s.mean_candidates_per_face},
             {"mean_samples", s.mean_samples},
-            {"mean_tree_nodes", s.mean_tree_nodes}}},
+            {"mean_tree_nodes", s.mean_tree_nodes},
+            {"mean_plan_to_check_ratio", s.mean_plan_to_check_ratio},
+            {"median_plan_to_check_ratio", s.median_plan_to_check_ratio}}},
           {"trials", rows}};
 }
 

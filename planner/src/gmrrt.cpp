@@ -1,6 +1,5 @@
 #include "graspless/planner/gmrrt.hpp"
 
-#include <time.h>
 
 #include <algorithm>
 #include <cassert>
@@ -13,6 +12,7 @@
 #include "graspless/model/mechanics.hpp"
 #include "graspless/planner/move_checker.hpp"
 #include "graspless/planner/random.hpp"
+#include "thread_cpu_time.hpp"
 
 namespace graspless {
 namespace {
@@ -22,11 +22,11 @@ constexpr int kFingerDraws = 100;
 constexpr int kStateDraws = 100000;
 constexpr double kProgressPeriodS = 0.25;
 
-double thread_cpu_seconds() {
-  timespec now{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
-}
+// The fast profile's knobs (SPEC section 4 allows profiles beyond the paper's).
+constexpr double kFastPinchProbability = 0.8;  // RANDOM_FINGER draws an opposed pair
+constexpr double kFastGoalBias = 0.2;
+constexpr int kFastRegraspCandidates = 6;      // finger sets compared by their first step
+
 
 struct Node {
   Pose pose;
@@ -74,7 +74,19 @@ class Gmrrt {
         stability_(scene_, body_),
         mover_(scene_, body_, collision_, stability_),
         candidates_(body_, scene_.fingers, params_.initial_candidates),
-        random_(params_.seed) {}
+        random_(params_.seed),
+        fast_(params_.profile == "fast") {
+    for (int i = 0; i < body_.face_count(); ++i) {
+      int opposite = -1;
+      for (int j = 0; j < body_.face_count() && opposite < 0; ++j) {
+        if (body_.face(i).normal.dot(body_.face(j).normal) <= -0.5 && !body_.face(j).is_bottom) {
+          opposite = j;
+        }
+      }
+      opposite_face_.push_back(body_.face(i).is_bottom || body_.face(i).normal.z() >= 0.5 ? -1
+                                                                                         : opposite);
+    }
+  }
 
   Plan run();
 
@@ -82,10 +94,15 @@ class Gmrrt {
   Pose random_state();
   std::optional<std::vector<FingerLocation>> random_fingers(
       const Pose& pose, std::span<const FingerLocation> avoid);
+  std::vector<FingerLocation> draw_uniform_fingers();
+  std::vector<FingerLocation> draw_pinch_fingers();
+  std::optional<std::vector<FingerLocation>> best_regrasp_fingers(int near, const Pose& target);
   int nearest_neighbor(const Pose& target);
+  void connect_to_goal(int node);
+  int add_move_node(int parent, MoveResult move);
   double extend(const Pose& target);
   double extend_by_move(int near, const Pose& target);
-  double extend_by_regrasp(int near);
+  double extend_by_regrasp(int near, const Pose& target);
   void report_progress(std::chrono::steady_clock::time_point start);
   Plan finish(bool reached, std::string reason);
   std::vector<Waypoint> read_path(int goal_node) const;
@@ -105,13 +122,15 @@ class Gmrrt {
   std::int64_t samples_ = 0;
   std::int64_t iterations_ = 0;
   int goal_node_ = -1;
+  bool fast_ = false;
+  std::vector<int> opposite_face_;  // per face: a face whose normal opposes it, or -1
   double cpu_start_ = 0.0;
   std::chrono::steady_clock::time_point last_progress_{};
 };
 
 Pose Gmrrt::random_state() {
   ++samples_;
-  if (random_.chance(params_.goal_bias)) return scene_.goal;
+  if (random_.chance(fast_ ? kFastGoalBias : params_.goal_bias)) return scene_.goal;
   for (int draw = 0; draw < kStateDraws; ++draw) {
     const Pose pose{random_.uniform(0.0, scene_.field.x()), random_.uniform(0.0, scene_.field.y()),
                     random_.uniform(-kPi, kPi)};
@@ -120,25 +139,81 @@ Pose Gmrrt::random_state() {
   return scene_.goal;  // a field almost filled by obstacles; the goal is free by validation
 }
 
-std::optional<std::vector<FingerLocation>> Gmrrt::random_fingers(
-    const Pose& pose, std::span<const FingerLocation> avoid) {
+std::vector<FingerLocation> Gmrrt::draw_uniform_fingers() {
+  // `count` distinct candidates, uniformly: redraw duplicates (count is tiny, the set is not).
   const auto& all = candidates_.all();
   const auto count = static_cast<std::size_t>(scene_.fingers.count);
-  if (all.size() < count) return std::nullopt;
   std::vector<std::size_t> chosen;
-  for (int draw = 0; draw < kFingerDraws; ++draw) {
-    // `count` distinct candidates, uniformly: redraw duplicates (count is tiny, the set is not).
-    chosen.clear();
-    while (chosen.size() < count) {
-      const std::size_t index = random_.below(all.size());
-      if (std::find(chosen.begin(), chosen.end(), index) == chosen.end()) chosen.push_back(index);
+  while (chosen.size() < count) {
+    const std::size_t index = random_.below(all.size());
+    if (std::find(chosen.begin(), chosen.end(), index) == chosen.end()) chosen.push_back(index);
+  }
+  std::vector<FingerLocation> fingers;
+  for (std::size_t index : chosen) fingers.push_back(all[index]);
+  return fingers;
+}
+
+// The paper's proposal for less variance: opposed locations that pinch. The first finger is a
+// random side-face candidate, the second the candidate on the opposite face most directly across
+// from it; any further fingers are uniform.
+std::vector<FingerLocation> Gmrrt::draw_pinch_fingers() {
+  std::vector<FingerLocation> fingers = draw_uniform_fingers();
+  const FingerLocation first = fingers.front();
+  const int opposite = opposite_face_[static_cast<std::size_t>(first.face)];
+  if (opposite < 0 || fingers.size() < 2) return fingers;
+  const Eigen::Vector3d normal = body_.face(first.face).normal;
+  const Eigen::Vector3d point = body_.location_point(first);
+  double best_offset = std::numeric_limits<double>::infinity();
+  for (const FingerLocation& candidate : candidates_.on_face(opposite)) {
+    const Eigen::Vector3d across = body_.location_point(candidate) - point;
+    const double offset = (across - across.dot(normal) * normal).norm();
+    if (offset < best_offset) {
+      best_offset = offset;
+      fingers[1] = candidate;
     }
-    std::vector<FingerLocation> fingers;
-    for (std::size_t index : chosen) fingers.push_back(all[index]);
+  }
+  for (std::size_t i = 2; i < fingers.size(); ++i) {
+    if (fingers[i] == fingers[1]) fingers[i] = first;  // keep the set distinct
+  }
+  return fingers;
+}
+
+std::optional<std::vector<FingerLocation>> Gmrrt::random_fingers(
+    const Pose& pose, std::span<const FingerLocation> avoid) {
+  if (candidates_.all().size() < static_cast<std::size_t>(scene_.fingers.count)) {
+    return std::nullopt;
+  }
+  for (int draw = 0; draw < kFingerDraws; ++draw) {
+    const bool pinch = fast_ && random_.chance(kFastPinchProbability);
+    std::vector<FingerLocation> fingers = pinch ? draw_pinch_fingers() : draw_uniform_fingers();
+    std::vector<FingerLocation> sorted = fingers;
+    const bool distinct = std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
     const bool same = std::equal(fingers.begin(), fingers.end(), avoid.begin(), avoid.end());
-    if (!same && collision_.fingers_free(pose, fingers)) return fingers;
+    if (distinct && !same && collision_.fingers_free(pose, fingers)) return fingers;
   }
   return std::nullopt;
+}
+
+// Fast profile: of a few drawn finger sets, the one whose first step towards the target is the
+// most stable.
+std::optional<std::vector<FingerLocation>> Gmrrt::best_regrasp_fingers(int near,
+                                                                       const Pose& target) {
+  const Node& from = tree_[static_cast<std::size_t>(near)];
+  std::optional<std::vector<FingerLocation>> best;
+  double best_z = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < kFastRegraspCandidates; ++k) {
+    auto fingers = random_fingers(from.pose, from.fingers);
+    if (!fingers) continue;
+    const Eigen::Vector3d direction = pose_difference(from.pose, target);
+    const double z = direction.norm() == 0.0
+                         ? 0.0
+                         : stability_.evaluate_auto(from.pose, direction, *fingers).z;
+    if (z > best_z) {
+      best_z = z;
+      best = std::move(fingers);
+    }
+  }
+  return best;
 }
 
 int Gmrrt::nearest_neighbor(const Pose& target) {
@@ -157,30 +232,46 @@ int Gmrrt::nearest_neighbor(const Pose& target) {
   return ties[random_.below(ties.size())];
 }
 
+int Gmrrt::add_move_node(int parent, MoveResult move) {
+  Node node;
+  node.pose = move.steps.back().pose;
+  node.fingers = tree_[static_cast<std::size_t>(parent)].fingers;
+  node.controls = move.steps.back().controls;
+  node.parent = parent;
+  node.action = WaypointAction::kMove;
+  node.steps = std::move(move.steps);
+  tree_.push_back(std::move(node));
+  const int index = static_cast<int>(tree_.size()) - 1;
+  if (pose_distance(params_.weights, tree_.back().pose, scene_.goal) <= kGoalTolerance) {
+    goal_node_ = index;
+  }
+  return index;
+}
+
+// Fast profile: from every new node, a straight move towards the goal with the node's fingers.
+void Gmrrt::connect_to_goal(int node) {
+  if (goal_node_ >= 0) return;
+  const Node& from = tree_[static_cast<std::size_t>(node)];
+  MoveResult move = mover_.check(from.pose, scene_.goal, from.fingers, from.controls);
+  if (move.steps_done() >= 1) add_move_node(node, std::move(move));
+}
+
 double Gmrrt::extend_by_move(int near, const Pose& target) {
   const Node& from = tree_[static_cast<std::size_t>(near)];
   MoveResult move = mover_.check(from.pose, target, from.fingers, from.controls);
   if (move.steps_planned == 0) return 0.0;
+  const double failure_rate = move.failure_rate();
   if (move.steps_done() >= 1) {
-    Node node;
-    node.pose = move.steps.back().pose;
-    node.fingers = from.fingers;
-    node.controls = move.steps.back().controls;
-    node.parent = near;
-    node.action = WaypointAction::kMove;
-    node.steps = std::move(move.steps);
-    tree_.push_back(std::move(node));
-    const Pose& reached = tree_.back().pose;
-    if (pose_distance(params_.weights, reached, scene_.goal) <= kGoalTolerance) {
-      goal_node_ = static_cast<int>(tree_.size()) - 1;
-    }
+    const int node = add_move_node(near, std::move(move));
+    if (fast_) connect_to_goal(node);
   }
-  return move.failure_rate();
+  return failure_rate;
 }
 
-double Gmrrt::extend_by_regrasp(int near) {
+double Gmrrt::extend_by_regrasp(int near, const Pose& target) {
   const Pose pose = tree_[static_cast<std::size_t>(near)].pose;
-  auto fingers = random_fingers(pose, tree_[static_cast<std::size_t>(near)].fingers);
+  auto fingers = fast_ ? best_regrasp_fingers(near, target)
+                       : random_fingers(pose, tree_[static_cast<std::size_t>(near)].fingers);
   if (!fingers) return 1.0;
   Node node;
   node.pose = pose;
@@ -188,12 +279,13 @@ double Gmrrt::extend_by_regrasp(int near) {
   node.parent = near;
   node.action = WaypointAction::kRegrasp;
   tree_.push_back(std::move(node));
+  if (fast_) connect_to_goal(static_cast<int>(tree_.size()) - 1);
   return 0.0;
 }
 
 double Gmrrt::extend(const Pose& target) {
   const int near = nearest_neighbor(target);
-  if (random_.chance(params_.p_regrasp)) return extend_by_regrasp(near);
+  if (random_.chance(params_.p_regrasp)) return extend_by_regrasp(near, target);
   return extend_by_move(near, target);
 }
 
@@ -217,7 +309,9 @@ Plan Gmrrt::run() {
   auto initial = random_fingers(scene_.start, {});
   if (!initial) return finish(false, "no_usable_fingers");
   tree_.push_back({scene_.start, std::move(*initial), {}, -1, WaypointAction::kStart, {}});
+  if (fast_) connect_to_goal(0);
   while (true) {
+    if (goal_node_ >= 0) return finish(true, "");
     if (iterations_ >= params_.max_iterations) return finish(false, "max_iterations");
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (elapsed >= params_.time_limit_s) return finish(false, "time_limit");
@@ -298,13 +392,15 @@ Plan Gmrrt::finish(bool reached, std::string reason) {
 
 }  // namespace
 
-bool planner_profile_known(std::string_view profile) { return profile == "paper"; }
+bool planner_profile_known(std::string_view profile) {
+  return profile == "paper" || profile == "fast";
+}
 
 Plan plan_manipulation(const Scene& scene, const PlannerOptions& options) {
   const Scene effective = effective_scene(scene, options);
   if (!planner_profile_known(effective.planner.profile)) {
     throw InputError("profile '" + effective.planner.profile +
-                     "' is not available (accepted: \"paper\")");
+                     "' is not available (accepted: \"paper\", \"fast\")");
   }
   Gmrrt planner(effective, options);
   return planner.run();

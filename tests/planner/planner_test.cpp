@@ -112,6 +112,26 @@ TEST(Planner, BudgetsEndTheRunAndSayWhich) {
   }
 }
 
+TEST(FastProfile, PlansAreValidDeterministicAndNeedFewIterations) {
+  for (const char* name : {"plan_a.json", "plan_b.json"}) {
+    Scene scene = load_scene(std::string(GRASPLESS_SOURCE_DIR) + "/assets/scenes/" + name);
+    scene.planner.profile = "fast";
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      PlannerOptions options;
+      options.seed = seed;
+      const Plan plan = plan_manipulation(scene, options);
+      ASSERT_TRUE(plan.reached) << name << " seed " << seed;
+      EXPECT_EQ(plan.profile, "fast");
+      const PlanCheck check = check_plan(plan);
+      EXPECT_TRUE(check.valid) << name << " seed " << seed << ": " << check.reason;
+      EXPECT_LT(plan.stats.iterations, 2000) << name;
+      EXPECT_EQ(without_cpu_time(plan), without_cpu_time(plan_manipulation(scene, options)));
+    }
+  }
+}
+
+TEST(FastProfile, IsTheDefault) { EXPECT_EQ(Scene{}.planner.profile, "fast"); }
+
 TEST(Planner, UnknownProfileIsBadInput) {
   PlannerOptions options;
   options.profile = "nonsense";

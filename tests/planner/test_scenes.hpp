@@ -14,6 +14,7 @@ inline Scene short_problem() {
   scene.goal = {18, 14, 0.5};
   scene.planner.time_limit_s = 600;
   scene.planner.max_iterations = 20000;
+  scene.planner.profile = "paper";
   return scene;
 }
 

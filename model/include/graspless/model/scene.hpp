@@ -65,7 +65,9 @@ struct PlannerParams {
   std::int64_t max_iterations = 1000000;
   double time_limit_s = 60.0;
   std::uint64_t seed = 1;
-  std::string profile = "paper";
+  // "fast" goes beyond the paper (pinch-biased fingers, goal connection, chosen regrasps);
+  // "paper" is the algorithm exactly as published.
+  std::string profile = "fast";
 };
 
 // An immutable, validated problem description. All defaults live in the member initialisers above.

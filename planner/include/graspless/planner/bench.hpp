@@ -23,6 +23,9 @@ struct TrialResult {
   int path_waypoints = 0;
   bool plan_valid = true;  // the returned plan passed check_plan
   std::string check_reason;
+  // CPU time of checking the returned path once: the least any planner that checks every step
+  // of its answer must spend.
+  double check_cpu_s = 0.0;
 };
 
 struct BenchOptions {
@@ -58,6 +61,9 @@ struct BenchSummary {
   double mean_tree_nodes = 0.0;
   double mean_step_checks = 0.0;
   double mean_lp_solves = 0.0;
+  // Mean over reached trials of planning CPU time / CPU time of checking the returned path.
+  double mean_plan_to_check_ratio = 0.0;
+  double median_plan_to_check_ratio = 0.0;
 };
 
 BenchSummary summarize(const std::vector<TrialResult>& trials);

@@ -1,0 +1,95 @@
+#include "graspless/render/scene_draw_list.hpp"
+
+#include <gtest/gtest.h>
+
+#include "graspless/model/body.hpp"
+#include "graspless/model/plan.hpp"
+#include "graspless/model/scene.hpp"
+#include "graspless/render/renderer.hpp"
+
+namespace graspless::render {
+namespace {
+
+// The default scene (a 5 x 5 x 10 box on a 100 x 100 field) with one obstacle and a plan of a
+// start and one move, pushed by a position finger on face 1 (-x) and a force finger on face 0 (+x).
+Plan two_waypoint_plan() {
+  Plan plan;
+  plan.scene.obstacles.push_back({.center = {60.0, 60.0}, .size = {10.0, 4.0, 6.0}, .yaw = 0.5});
+  const std::vector<PlannedFinger> fingers{
+      {.location = {.face = 1, .u = 0.0, .v = 0.0},
+       .control = {.mode = ControlMode::kPosition, .normal_force = 0.0}},
+      {.location = {.face = 0, .u = 0.0, .v = 0.0},
+       .control = {.mode = ControlMode::kForce, .normal_force = 5.0}}};
+  plan.path.push_back({.action = WaypointAction::kStart,
+                       .pose = {20.0, 30.0, 0.0},
+                       .fingers = fingers,
+                       .z = std::nullopt});
+  plan.path.push_back(
+      {.action = WaypointAction::kMove, .pose = {40.0, 30.0, 0.0}, .fingers = fingers, .z = 1.0});
+  return plan;
+}
+
+TEST(SceneDrawList, HoldsFloorObstaclesGoalObjectFingersAndPath) {
+  const Plan plan = two_waypoint_plan();
+  const Body body(plan.scene.object);
+  const SceneStyle style;
+  const DrawList list = plan_waypoint_draw_list(plan, body, 1, style);
+  ASSERT_TRUE(list.floor.has_value());
+  EXPECT_EQ(list.floor->size, plan.scene.field);
+  EXPECT_DOUBLE_EQ(list.floor->grid_spacing, 10.0);
+  ASSERT_EQ(list.boxes.size(), 3U);  // obstacle, goal ghost, object
+  EXPECT_TRUE(list.boxes[1].color.translucent());
+  const Box& object = list.boxes[2];
+  EXPECT_TRUE(object.pose.translation().isApprox(Eigen::Vector3d(40.0, 30.0, 5.0)));
+  EXPECT_TRUE(object.half_extents.isApprox(Eigen::Vector3d(2.5, 2.5, 5.0)));
+  ASSERT_EQ(list.spheres.size(), 2U);
+  // Face 1 is -x: the sphere sits radius 1 outside the face centre (-2.5, 0, 5).
+  EXPECT_TRUE(list.spheres[0].center.isApprox(Eigen::Vector3d(36.5, 30.0, 5.0)));
+  EXPECT_EQ(list.spheres[0].color, style.position_finger);
+  EXPECT_TRUE(list.spheres[1].center.isApprox(Eigen::Vector3d(43.5, 30.0, 5.0)));
+  EXPECT_EQ(list.spheres[1].color, style.force_finger);
+  ASSERT_EQ(list.polylines.size(), 1U);
+  EXPECT_EQ(list.polylines[0].points.size(), 2U);
+  EXPECT_THROW(plan_waypoint_draw_list(plan, body, 2, style), std::out_of_range);
+}
+
+TEST(SceneDrawList, PrismObjectsBecomePrisms) {
+  Plan plan = two_waypoint_plan();
+  plan.scene.object.shape = ShapeKind::kPrism;
+  plan.scene.object.polygon = {{-3.0, -2.0}, {3.0, -2.0}, {0.0, 4.0}};
+  plan.scene.object.height = 4.0;
+  for (Waypoint& waypoint : plan.path) {
+    waypoint.fingers.clear();
+  }
+  const Body body(plan.scene.object);
+  const DrawList list = plan_waypoint_draw_list(plan, body, 0);
+  ASSERT_EQ(list.prisms.size(), 2U);  // goal ghost and object
+  EXPECT_EQ(list.prisms[1].footprint.size(), 3U);
+  EXPECT_DOUBLE_EQ(list.prisms[1].height, 4.0);
+}
+
+TEST(SceneDrawList, RenderedFingersShowTheirModeColours) {
+  const Plan plan = two_waypoint_plan();
+  const Body body(plan.scene.object);
+  const SceneStyle style;
+  const DrawList list = plan_waypoint_draw_list(plan, body, 1, style);
+  const Camera camera = top_view(plan.scene.field.x(), plan.scene.field.y());
+  Renderer renderer(RenderSettings{.width = 400, .height = 400});
+  const Image image = renderer.render(list, camera);
+  const auto pixel_above = [&](const Eigen::Vector3d& center) {
+    const Eigen::Vector2d at = camera.project(center + Eigen::Vector3d(0, 0, 1), 400, 400).pixel;
+    return image.pixel(static_cast<int>(at.x()), static_cast<int>(at.y()));
+  };
+  const Rgba8 position = pixel_above(list.spheres[0].center);
+  const Rgba8 force = pixel_above(list.spheres[1].center);
+  EXPECT_GT(position.b, position.r + 60);
+  EXPECT_GT(force.r, force.b + 60);
+  // Every waypoint is inside the perspective camera's view.
+  const Camera perspective = plan_camera(plan, body, 16.0 / 9.0);
+  for (const Eigen::Vector3d& point : plan_points_of_interest(plan, body)) {
+    EXPECT_TRUE(perspective.project(point, 1280, 720).visible);
+  }
+}
+
+}  // namespace
+}  // namespace graspless::render
