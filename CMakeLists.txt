@@ -27,10 +27,12 @@ endif()
 
 add_subdirectory(model)
 add_subdirectory(planner)
-# add_subdirectory(sim)  # lands with its module
-# add_subdirectory(validate)  # lands with its module
+add_subdirectory(sim)
+add_subdirectory(validate)
 add_subdirectory(render)
+add_subdirectory(report)
 add_subdirectory(tools)
+add_subdirectory(bench)
 
 if(GRASPLESS_BUILD_TESTS)
   enable_testing()

@@ -4,15 +4,21 @@ add_library(model
   src/body.cpp
   src/candidates.cpp
   src/collision.cpp
+  src/command_search.cpp
+  src/contact_model.cpp
+  src/corner_solver.cpp
+  src/dense_simplex.cpp
   src/glpk_lp.cpp
   src/json_reader.cpp
   src/mechanics.cpp
   src/plan.cpp
   src/pose.cpp
+  src/reference_stability.cpp
   src/scene.cpp
 )
 add_library(graspless::model ALIAS model)
 target_include_directories(model PUBLIC include PRIVATE src)
+target_compile_features(model PUBLIC cxx_std_20)
 target_link_libraries(model
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE graspless_build_flags fcl GLPK::GLPK)

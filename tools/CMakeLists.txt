@@ -4,6 +4,8 @@ add_executable(graspless
   cli_support.cpp
   cmd_bench.cpp
   cmd_plan.cpp
+  cmd_render.cpp
   cmd_stability.cpp
+  cmd_verify.cpp
 )
-target_link_libraries(graspless PRIVATE model planner CLI11::CLI11 graspless_build_flags)
+target_link_libraries(graspless PRIVATE model planner sim validate report CLI11::CLI11 graspless_build_flags)

@@ -65,5 +65,8 @@ void add_stability_command(CLI::App& app, Action& action);
 void add_plan_command(CLI::App& app, Action& action);
 void add_check_plan_command(CLI::App& app, Action& action);
 void add_bench_command(CLI::App& app, Action& action);
+// replay, validate and verify.
+void add_replay_commands(CLI::App& app, Action& action);
+void add_render_command(CLI::App& app, Action& action);
 
 }  // namespace graspless::cli

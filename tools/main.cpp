@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   cli::add_plan_command(app, action);
   cli::add_check_plan_command(app, action);
   cli::add_bench_command(app, action);
+  cli::add_replay_commands(app, action);
+  cli::add_render_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -8,6 +8,8 @@
 namespace graspless {
 namespace {
 
+constexpr int kIterationLimit = 5000;
+
 void set_bounds(glp_prob* problem, bool is_row, int index, double lo, double hi) {
   int type = GLP_FR;
   const bool has_lo = std::isfinite(lo);
@@ -30,9 +32,7 @@ void set_bounds(glp_prob* problem, bool is_row, int index, double lo, double hi)
 
 }  // namespace
 
-LinearProgram::LinearProgram() : problem_(glp_create_prob()) {
-  glp_set_obj_dir(problem_, GLP_MAX);
-}
+LinearProgram::LinearProgram() : problem_(glp_create_prob()) { glp_set_obj_dir(problem_, GLP_MAX); }
 
 LinearProgram::~LinearProgram() { glp_delete_prob(problem_); }
 
@@ -94,9 +94,14 @@ LinearProgram::Status LinearProgram::maximize() {
   glp_init_smcp(&parameters);
   parameters.msg_lev = GLP_MSG_OFF;
   parameters.presolve = GLP_OFF;
+  // GLPK has no limit by default, and from a kept basis it was seen to stall forever on a
+  // coupled LP (one random prism configuration in 6000); these LPs need a few hundred.
+  parameters.it_lim = kIterationLimit;
   int code = glp_simplex(problem_, &parameters);
-  if (code == GLP_EBADB || code == GLP_ESING || code == GLP_ECOND) {
-    // The kept basis does not fit the new coefficients: start from the standard basis.
+  if (code != 0) {
+    // The kept basis does not fit the new coefficients (GLP_EBADB, GLP_ESING, GLP_ECOND), or
+    // GLPK failed from it (GLP_EFAIL, seen on about 1 in 200 random step configurations, or
+    // GLP_EITLIM): start from the standard basis.
     glp_std_basis(problem_);
     code = glp_simplex(problem_, &parameters);
   }

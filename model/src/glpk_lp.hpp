@@ -9,7 +9,14 @@ struct glp_prob;
 namespace graspless {
 
 // The one place GLPK is used: a small RAII linear program "maximise c^T x subject to row and
-// column bounds". Rows and columns are 0-based here. Not thread-safe; one per thread.
+// column bounds". Rows and columns are 0-based here.
+//
+// Threads: Debian's GLPK 5.0 keeps its environment in thread-local storage (glp_config("TLS") is
+// "_Thread_local"), so problems in different threads are independent. But every block a problem
+// allocates is linked into the environment of the thread that allocated it, so a problem must be
+// created, used and destroyed in one thread: deleting it in another aborts ("glp_free: memory
+// allocation error"). Each thread's environment lives until the process ends unless that thread
+// calls glp_free_env().
 class LinearProgram {
  public:
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();

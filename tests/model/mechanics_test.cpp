@@ -1,11 +1,24 @@
+#include "graspless/model/mechanics.hpp"
+
+#include <glpk.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
 #include <vector>
 
+#include "dense_simplex.hpp"
 #include "graspless/model/body.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/model/scene.hpp"
+#include "reference_stability.hpp"
 
 namespace graspless {
 namespace {
@@ -17,7 +30,7 @@ struct ReferenceRow {
   std::vector<FingerLocation> fingers;
   std::vector<ControlMode> modes;
   Eigen::Vector3d step;
-  double z;  // kInfeasibleZ for infeasible
+  double z;        // kInfeasibleZ for infeasible
   double command;  // expected N_cmd of the force finger, or NaN
 };
 
@@ -40,8 +53,8 @@ TEST_P(ReferenceTable, ZMatchesSpec) {
   ASSERT_TRUE(result.feasible());
   EXPECT_NEAR(result.z, row.z, std::max(1e-3 * row.z, 1e-6));
   // The commands are one optimum: z recomputed with them fixed must be the same.
-  const double fixed = evaluator_.evaluate_fixed(Pose{0, 0, 0}, row.step, row.fingers,
-                                                 result.controls);
+  const double fixed =
+      evaluator_.evaluate_fixed(Pose{0, 0, 0}, row.step, row.fingers, result.controls);
   EXPECT_NEAR(fixed, result.z, 1e-6 * std::max(1.0, row.z));
 }
 
@@ -57,6 +70,581 @@ INSTANTIATE_TEST_SUITE_P(
         ReferenceRow{{{4, 0, 0}, {1, 0, -3}}, {F, P}, {1, 0, 0}, 19.615, 50},
         ReferenceRow{{{4, 0, 0}, {1, 0, -3}}, {F, P}, {0, 1, 0}, kInfeasibleZ, kNone},
         ReferenceRow{{{1, -1.5, -3}, {3, 1.5, -3}}, {P, P}, {1, 0.5, 0.02}, 1.387, kNone}));
+
+}  // namespace
+}  // namespace graspless
+
+namespace graspless {
+namespace {
+
+// Analytic checks derived by hand (not from the reference table).
+class Analytic : public ::testing::Test {
+ protected:
+  Scene scene_;
+  Body body_{scene_.object};
+  StabilityEvaluator evaluator_{scene_, body_};
+
+  double z_with_force(const std::vector<FingerLocation>& fingers, double force,
+                      const Eigen::Vector3d& step, const Body& body, const Scene& scene) {
+    StabilityEvaluator evaluator(scene, body);
+    std::vector<FingerControl> controls(fingers.size(), {ControlMode::kForce, force});
+    return evaluator.evaluate_fixed(Pose{}, step, fingers, controls);
+  }
+};
+
+TEST_F(Analytic, CentralPushWithAFrictionlessFingerNeedsExactlyMuMg) {
+  // One force-controlled pusher on -x at mid-width: with (almost) no finger friction the x
+  // balance alone fixes N = mu m g = 4.9.
+  Scene slippery;
+  slippery.friction.object_finger = 1e-4;
+  const std::vector<FingerLocation> pusher{{1, 0, -3}};
+  const Eigen::Vector3d push(1, 0, 0);
+  EXPECT_GE(z_with_force(pusher, 4.9, push, body_, slippery), 0.0);
+  EXPECT_EQ(z_with_force(pusher, 4.89, push, body_, slippery), kInfeasibleZ);
+  EXPECT_EQ(z_with_force(pusher, 4.91, push, body_, slippery), kInfeasibleZ);
+}
+
+TEST_F(Analytic, FingerFrictionWidensThePushForceRange) {
+  // Vertical friction at the finger (|f_z| <= mu_f N) changes the floor load m g - f_z, so
+  // N = mu (m g - f_z) ranges over [mu m g / (1 + mu mu_f), mu m g / (1 - mu mu_f)].
+  const double lo = 4.9 / (1 + 0.5 * 0.7);
+  const double hi = 4.9 / (1 - 0.5 * 0.7);
+  const std::vector<FingerLocation> pusher{{1, 0, -3}};
+  const Eigen::Vector3d push(1, 0, 0);
+  EXPECT_EQ(z_with_force(pusher, lo - 0.01, push, body_, scene_), kInfeasibleZ);
+  EXPECT_GE(z_with_force(pusher, lo + 0.01, push, body_, scene_), 0.0);
+  EXPECT_GE(z_with_force(pusher, hi - 0.01, push, body_, scene_), 0.0);
+  EXPECT_EQ(z_with_force(pusher, hi + 0.01, push, body_, scene_), kInfeasibleZ);
+}
+
+TEST_F(Analytic, PushingAboveHalfWidthOverMuTipsTheBox) {
+  // Frictionless pushers: tipping about the front edge when F h > m g sx / 2 with F = mu m g,
+  // h = 2.5 / 0.5 = 5, i.e. v = 0 on the 10-high face.
+  Scene slippery;
+  slippery.friction.object_finger = 1e-4;
+  StabilityEvaluator evaluator(slippery, body_);
+  const auto z_at = [&](double v) {
+    const std::vector<FingerLocation> pushers{{1, -1.5, v}, {1, 1.5, v}};
+    const std::vector<ControlMode> modes{ControlMode::kPosition, ControlMode::kPosition};
+    return evaluator.evaluate_modes(Pose{}, {1, 0, 0}, pushers, modes).z;
+  };
+  EXPECT_GE(z_at(-0.05), 0.0);
+  EXPECT_EQ(z_at(0.05), kInfeasibleZ);
+}
+
+TEST_F(Analytic, SmallestTopForceThatDragsALowBox) {
+  // A low wide box dragged by one top finger: mu_f N >= mu (m g + N), N >= mu m g / (mu_f - mu)
+  // = 0.5 * 9.8 / 0.2 = 24.5.
+  Scene low;
+  low.object.size = {10, 10, 1};
+  const Body body(low.object);
+  const std::vector<FingerLocation> top{{4, 0, 0}};
+  EXPECT_EQ(z_with_force(top, 24.4, {1, 0, 0}, body, low), kInfeasibleZ);
+  EXPECT_GE(z_with_force(top, 24.6, {1, 0, 0}, body, low), 0.0);
+}
+
+TEST_F(Analytic, ModeRules) {
+  const std::vector<FingerLocation> pinch{{0, 0, -2}, {1, 0, -2}};
+  EXPECT_EQ(evaluator_.admissible_modes(pinch).size(), 3u);  // FP, PF, FF
+  const std::vector<FingerLocation> pushers{{1, -1.5, -3}, {1, 1.5, -3}};
+  const auto pusher_modes = evaluator_.admissible_modes(pushers);
+  ASSERT_EQ(pusher_modes.size(), 1u);
+  EXPECT_EQ(pusher_modes[0], (std::vector<ControlMode>{P, P}));
+  const std::vector<FingerLocation> top_and_back{{4, 0, 0}, {1, 0, -3}};
+  const auto top_modes = evaluator_.admissible_modes(top_and_back);
+  ASSERT_EQ(top_modes.size(), 1u);
+  EXPECT_EQ(top_modes[0], (std::vector<ControlMode>{F, P}));
+  EXPECT_FALSE(evaluator_.modes_admissible(pinch, std::vector<ControlMode>{P, P}));
+  EXPECT_FALSE(evaluator_.modes_admissible(pushers, std::vector<ControlMode>{F, P}));
+}
+
+TEST_F(Analytic, AutoModesKeepTheLargestZ) {
+  const std::vector<FingerLocation> pinch{{0, 0, -2}, {1, 0, -2}};
+  const StabilityResult best = evaluator_.evaluate_auto(Pose{}, {0, 1, 0}, pinch);
+  for (const auto& modes : evaluator_.admissible_modes(pinch)) {
+    EXPECT_GE(best.z + 1e-9, evaluator_.evaluate_modes(Pose{}, {0, 1, 0}, pinch, modes).z);
+  }
+}
+
+TEST_F(Analytic, StepKeepsPreviousCommandsWhenTheyStillWork) {
+  const std::vector<FingerLocation> pinch{{0, 0, -2}, {1, 0, -2}};
+  const std::vector<FingerControl> previous{{F, 30.0}, {P, 0.0}};
+  const StabilityResult kept = evaluator_.evaluate_step(Pose{}, {0, 1, 0}, pinch, 0.5, previous);
+  EXPECT_EQ(kept.controls, previous);
+  EXPECT_GE(kept.z, 0.5);
+  // Commands too weak to drag (a pinch at 1 N cannot carry the friction): the closest commands
+  // reaching z_min are chosen instead, and they reach z_min.
+  const std::vector<FingerControl> weak{{F, 1.0}, {P, 0.0}};
+  const StabilityResult moved = evaluator_.evaluate_step(Pose{}, {0, 1, 0}, pinch, 0.5, weak);
+  ASSERT_GE(moved.z, 0.5 - 1e-9);
+  EXPECT_EQ(moved.controls[0].mode, F);
+  EXPECT_GT(moved.controls[0].normal_force, 1.0);
+  // z(N) rises through z_min = 0.5 between N = 2 (infeasible) and N = 5 (z = 0.63).
+  EXPECT_GT(moved.controls[0].normal_force, 2.0);
+  EXPECT_LT(moved.controls[0].normal_force, 5.0);
+}
+
+}  // namespace
+}  // namespace graspless
+
+// The fast path (StabilityEvaluator) against the GLPK reference formulation
+// (ReferenceStabilityEvaluator) on seeded random configurations.
+namespace graspless {
+namespace {
+
+constexpr double kAgreement = 1e-6;  // relative agreement on z
+
+bool same_z(double fast, double reference) {
+  if (fast < 0.0 || reference < 0.0) return fast == reference;  // both infeasible
+  return std::abs(fast - reference) <= kAgreement * std::max(1.0, std::abs(reference));
+}
+
+std::string describe(const Pose& pose, const Eigen::Vector3d& step,
+                     const std::vector<FingerLocation>& fingers,
+                     const std::vector<FingerControl>& controls) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "pose (" << pose.x << ", " << pose.y << ", " << pose.theta << ") step (" << step.x()
+      << ", " << step.y() << ", " << step.z() << ") fingers";
+  for (const auto& f : fingers) out << " (" << f.face << ", " << f.u << ", " << f.v << ")";
+  out << " controls";
+  for (const auto& c : controls) out << " (" << to_string(c.mode) << ", " << c.normal_force << ")";
+  return out.str();
+}
+
+// Scenes that vary what the LPs look like: the paper's box, a squat box, a pentagonal prism
+// (5 floor vertices) and other friction, cone and force-limit values.
+std::vector<Scene> cross_check_scenes() {
+  std::vector<Scene> scenes(4);
+  scenes[1].object.size = {8.0, 6.0, 3.0};
+  scenes[1].object.mass = 2.0;
+  Scene& prism = scenes[2];
+  prism.object.shape = ShapeKind::kPrism;
+  prism.object.height = 6.0;
+  for (int i = 0; i < 5; ++i) {
+    const double angle = 2 * kPi * i / 5 + 0.3;
+    prism.object.polygon.emplace_back(3.5 * std::cos(angle), 3.5 * std::sin(angle));
+  }
+  scenes[3].friction = {0.3, 1.0, 6};
+  scenes[3].fingers.max_normal_force = 30.0;
+  return scenes;
+}
+
+// Random poses, steps, finger sets and controls for one scene, reproducible from a seed.
+class RandomCases {
+ public:
+  RandomCases(const Scene& scene, const Body& body, std::uint64_t seed)
+      : scene_(scene), body_(body), rng_(seed) {
+    for (int face = 0; face < body.face_count(); ++face) {
+      if (!body.usable_box(face, scene.fingers).empty()) usable_faces_.push_back(face);
+    }
+  }
+
+  Pose pose() { return {uniform(0, 100), uniform(0, 100), uniform(-kPi, kPi)}; }
+
+  // Translations, rotations, rotations about a floor vertex (that vertex sticks) and no motion.
+  Eigen::Vector3d step(const Pose& pose) {
+    const double c = std::cos(pose.theta);
+    const double s = std::sin(pose.theta);
+    const auto to_world = [&](const Eigen::Vector2d& v) {
+      return Eigen::Vector2d(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+    };
+    const double heading = uniform(-kPi, kPi);
+    const Eigen::Vector2d translation(0.1 * std::cos(heading), 0.1 * std::sin(heading));
+    switch (pick(10)) {
+      case 0:
+        return {0.0, 0.0, uniform(-0.05, 0.05)};
+      case 1: {
+        const auto& footprint = body_.footprint();
+        const Eigen::Vector2d& p = footprint[static_cast<std::size_t>(pick(footprint.size()))];
+        const double turn = uniform(-0.03, 0.03);
+        const Eigen::Vector2d world = to_world(turn * Eigen::Vector2d(p.y(), -p.x()));
+        return {world.x(), world.y(), turn};
+      }
+      case 2:
+        return {0.0, 0.0, 0.0};
+      case 3:
+      case 4:
+      case 5:
+        return {translation.x(), translation.y(), uniform(-0.03, 0.03)};
+      default:
+        return {translation.x(), translation.y(), 0.0};
+    }
+  }
+
+  // One to three fingers on random usable faces, often a pinch across opposite faces.
+  std::vector<FingerLocation> fingers() {
+    const int count = std::array{1, 2, 2, 2, 3}[static_cast<std::size_t>(pick(5))];
+    std::vector<FingerLocation> result;
+    for (int i = 0; i < count; ++i) {
+      int face = usable_faces_[static_cast<std::size_t>(pick(usable_faces_.size()))];
+      if (i == 1 && pick(5) < 2) face = most_opposite(result[0].face);
+      result.push_back(location_on(face));
+    }
+    return result;
+  }
+
+  std::vector<ControlMode> any_modes(std::size_t count) {
+    std::vector<ControlMode> modes;
+    for (std::size_t i = 0; i < count; ++i) modes.push_back(pick(2) ? F : P);
+    return modes;
+  }
+
+  std::vector<FingerControl> controls_for(const std::vector<ControlMode>& modes) {
+    std::vector<FingerControl> controls;
+    for (ControlMode mode : modes) {
+      controls.push_back({mode, mode == F ? uniform(0, scene_.fingers.max_normal_force) : 0.0});
+    }
+    return controls;
+  }
+
+  double z_min() { return std::array{0.1, 0.5, 0.5, 2.0}[static_cast<std::size_t>(pick(4))]; }
+  int pick(std::size_t n) {
+    return std::uniform_int_distribution<int>(0, static_cast<int>(n) - 1)(rng_);
+  }
+
+ private:
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng_);
+  }
+
+  FingerLocation location_on(int face) {
+    const UvBox box = body_.usable_box(face, scene_.fingers);
+    return {face, uniform(box.lo.x(), box.hi.x()), uniform(box.lo.y(), box.hi.y())};
+  }
+
+  int most_opposite(int face) const {
+    int best = face;
+    for (int other : usable_faces_) {
+      if (body_.face(other).normal.dot(body_.face(face).normal) <
+          body_.face(best).normal.dot(body_.face(face).normal)) {
+        best = other;
+      }
+    }
+    return best;
+  }
+
+  const Scene& scene_;
+  const Body& body_;
+  std::mt19937_64 rng_;
+  std::vector<int> usable_faces_;
+};
+
+int cases_per_scene() {
+  const char* value = std::getenv("GRASPLESS_CROSS_CHECK_CASES");
+  return value != nullptr ? std::atoi(value) : 250;
+}
+
+// Tallies disagreements; reports the first few in full.
+class Disagreements {
+ public:
+  void check(bool agree, const std::string& what) {
+    ++checks_;
+    if (agree) return;
+    if (++count_ <= 10) ADD_FAILURE() << what;
+  }
+  int count() const { return count_; }
+  int checks() const { return checks_; }
+
+ private:
+  int count_ = 0;
+  int checks_ = 0;
+};
+
+double command_distance(const std::vector<FingerControl>& a, const std::vector<FingerControl>& b) {
+  double total = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].mode == F) total += std::abs(a[i].normal_force - b[i].normal_force);
+  }
+  return total;
+}
+
+class CrossCheck : public ::testing::TestWithParam<int> {};
+
+TEST_P(CrossCheck, FastPathMatchesGlpk) {
+  const Scene scene = cross_check_scenes()[static_cast<std::size_t>(GetParam())];
+  const Body body(scene.object);
+  StabilityEvaluator fast(scene, body);
+  ReferenceStabilityEvaluator reference(scene, body);
+  RandomCases random(scene, body, 1000 + static_cast<std::uint64_t>(GetParam()));
+  Disagreements disagreements;
+  const int cases = cases_per_scene();
+  for (int n = 0; n < cases; ++n) {
+    const Pose pose = random.pose();
+    const Eigen::Vector3d step = random.step(pose);
+    const auto fingers = random.fingers();
+    const auto text = [&](const char* what, const std::vector<FingerControl>& controls) {
+      return std::string(what) + " case " + std::to_string(n) + ": " +
+             describe(pose, step, fingers, controls);
+    };
+
+    std::int64_t fallbacks = fast.reference_fallbacks();
+    const auto no_fallback = [&](const char* what) {
+      disagreements.check(fast.reference_fallbacks() == fallbacks,
+                          text(what, {}) + ": answered by the reference");
+      fallbacks = fast.reference_fallbacks();
+    };
+
+    const auto fixed_controls = random.controls_for(random.any_modes(fingers.size()));
+    const double fixed_fast = fast.evaluate_fixed(pose, step, fingers, fixed_controls);
+    no_fallback("fixed");
+    const double fixed_reference = reference.evaluate_fixed(pose, step, fingers, fixed_controls);
+    disagreements.check(same_z(fixed_fast, fixed_reference),
+                        text("fixed", fixed_controls) + " fast " + std::to_string(fixed_fast) +
+                            " glpk " + std::to_string(fixed_reference));
+
+    const auto modes = random.any_modes(fingers.size());
+    const StabilityResult modes_fast = fast.evaluate_modes(pose, step, fingers, modes);
+    no_fallback("modes");
+    const StabilityResult modes_reference = reference.evaluate_modes(pose, step, fingers, modes);
+    disagreements.check(same_z(modes_fast.z, modes_reference.z),
+                        text("modes", modes_fast.controls) + " fast " +
+                            std::to_string(modes_fast.z) + " glpk " +
+                            std::to_string(modes_reference.z));
+    if (modes_fast.feasible()) {
+      const double again = reference.evaluate_fixed(pose, step, fingers, modes_fast.controls);
+      disagreements.check(same_z(again, modes_fast.z),
+                          text("modes commands reproduce z", modes_fast.controls) + " glpk " +
+                              std::to_string(again) + " fast " + std::to_string(modes_fast.z));
+    }
+
+    const StabilityResult auto_fast = fast.evaluate_auto(pose, step, fingers);
+    no_fallback("auto");
+    const StabilityResult auto_reference = reference.evaluate_auto(pose, step, fingers);
+    disagreements.check(same_z(auto_fast.z, auto_reference.z),
+                        text("auto", auto_fast.controls) + " fast " + std::to_string(auto_fast.z) +
+                            " glpk " + std::to_string(auto_reference.z));
+    std::vector<ControlMode> auto_modes;
+    for (const auto& control : auto_fast.controls) auto_modes.push_back(control.mode);
+    disagreements.check(fast.modes_admissible(fingers, auto_modes),
+                        text("auto modes", auto_fast.controls));
+    if (auto_fast.feasible()) {
+      const double again = reference.evaluate_fixed(pose, step, fingers, auto_fast.controls);
+      disagreements.check(same_z(again, auto_fast.z),
+                          text("auto commands reproduce z", auto_fast.controls) + " glpk " +
+                              std::to_string(again) + " fast " + std::to_string(auto_fast.z));
+    }
+
+    // The step check, with the previous step's controls: the optimum a little earlier on the
+    // move, or random commands for admissible modes, or none.
+    const double z_min = random.z_min();
+    std::vector<FingerControl> previous;
+    const int history = random.pick(3);
+    if (history == 0) {
+      previous = reference.evaluate_auto(pose_plus(pose, -step), step, fingers).controls;
+    } else if (history == 1) {
+      const auto all = fast.admissible_modes(fingers);
+      previous = random.controls_for(all[static_cast<std::size_t>(random.pick(all.size()))]);
+    }
+    const StabilityResult step_fast = fast.evaluate_step(pose, step, fingers, z_min, previous);
+    no_fallback("step");
+    const StabilityResult step_reference =
+        reference.evaluate_step(pose, step, fingers, z_min, previous);
+    const bool accepted = step_fast.z >= z_min;
+    disagreements.check(accepted == (step_reference.z >= z_min),
+                        text("step decision", previous) + " z_min " + std::to_string(z_min) +
+                            " fast " + std::to_string(step_fast.z) + " glpk " +
+                            std::to_string(step_reference.z));
+    if (accepted) {
+      const double again = reference.evaluate_fixed(pose, step, fingers, step_fast.controls);
+      disagreements.check(same_z(again, step_fast.z) && again >= z_min - 1e-9,
+                          text("step commands reproduce z", step_fast.controls) + " glpk " +
+                              std::to_string(again) + " fast " + std::to_string(step_fast.z));
+    }
+    if (accepted && step_reference.z >= z_min && !previous.empty() &&
+        step_fast.controls.size() == previous.size()) {
+      // The closest commands: at least as close to the previous ones as the reference's.
+      const double fast_distance = command_distance(step_fast.controls, previous);
+      const double reference_distance = command_distance(step_reference.controls, previous);
+      bool same_modes = true;
+      for (std::size_t i = 0; i < previous.size(); ++i) {
+        same_modes = same_modes && step_fast.controls[i].mode == previous[i].mode &&
+                     step_reference.controls[i].mode == previous[i].mode;
+      }
+      if (same_modes) {
+        disagreements.check(
+            fast_distance <= reference_distance + 1e-6 * scene.fingers.max_normal_force,
+            text("step closest commands", step_fast.controls) + " fast distance " +
+                std::to_string(fast_distance) + " glpk " + std::to_string(reference_distance));
+      }
+    }
+  }
+  EXPECT_EQ(disagreements.count(), 0) << "of " << disagreements.checks() << " checks";
+  EXPECT_EQ(fast.reference_fallbacks(), 0);
+  RecordProperty("checks", disagreements.checks());
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, CrossCheck, ::testing::Range(0, 4));
+
+}  // namespace
+}  // namespace graspless
+
+// One evaluator of each kind per thread (the planner's bench runs trials that way).
+namespace graspless {
+namespace {
+
+struct ThreadResults {
+  std::vector<double> fast;
+  std::vector<double> glpk;
+  std::int64_t fallbacks = 0;
+};
+
+struct StepCase {
+  Pose pose;
+  Eigen::Vector3d step;
+  std::vector<FingerLocation> fingers;
+};
+
+// Builds both evaluators in the calling thread: GLPK keeps its environment (and every block it
+// allocates for a problem object) per thread, so a problem must live and die in one thread.
+ThreadResults run_cases(const Scene& scene, const Body& body, const std::vector<StepCase>& cases) {
+  StabilityEvaluator fast(scene, body);
+  ReferenceStabilityEvaluator glpk(scene, body);
+  ThreadResults results;
+  for (const StepCase& c : cases) {
+    results.fast.push_back(fast.evaluate_auto(c.pose, c.step, c.fingers).z);
+    results.glpk.push_back(glpk.evaluate_auto(c.pose, c.step, c.fingers).z);
+  }
+  results.fallbacks = fast.reference_fallbacks();
+  return results;
+}
+
+TEST(ThreadSafety, GlpkKeepsItsEnvironmentPerThread) {
+  // Debian's libglpk40 5.0 is built with thread-local storage for its environment; a build
+  // without it would make two evaluators in two threads share (and corrupt) one environment.
+  ASSERT_NE(glp_config("TLS"), nullptr);
+}
+
+TEST(ThreadSafety, EvaluatorsInTwoThreadsMatchSerialResults) {
+  const Scene scene;
+  const Body body(scene.object);
+  RandomCases random(scene, body, 77);
+  std::vector<StepCase> cases;
+  for (int n = 0; n < 150; ++n) {
+    StepCase c;
+    c.pose = random.pose();
+    c.step = random.step(c.pose);
+    c.fingers = random.fingers();
+    cases.push_back(std::move(c));
+  }
+  const ThreadResults serial = run_cases(scene, body, cases);
+  ThreadResults first;
+  ThreadResults second;
+  std::thread a([&] { first = run_cases(scene, body, cases); });
+  std::thread b([&] { second = run_cases(scene, body, cases); });
+  a.join();
+  b.join();
+  // Same calls in the same order from fresh evaluators: bit-identical results.
+  EXPECT_EQ(first.fast, serial.fast);
+  EXPECT_EQ(second.fast, serial.fast);
+  EXPECT_EQ(first.glpk, serial.glpk);
+  EXPECT_EQ(second.glpk, serial.glpk);
+  EXPECT_EQ(serial.fallbacks, 0);
+}
+
+TEST(ThreadSafety, AnEvaluatorMayBeBuiltInOneThreadAndUsedInAnother) {
+  // The fast path holds no GLPK state (a GLPK problem deleted in another thread than the one
+  // that made it aborts the process), so an evaluator may change threads between calls.
+  const Scene scene;
+  const Body body(scene.object);
+  auto evaluator = std::make_unique<StabilityEvaluator>(scene, body);
+  const std::vector<FingerLocation> pinch{{0, 0, -2}, {1, 0, -2}};
+  double z = kInfeasibleZ;
+  std::thread worker([&] { z = evaluator->evaluate_auto(Pose{}, {0, 1, 0}, pinch).z; });
+  worker.join();
+  EXPECT_NEAR(z, 12.426, 1e-3 * 12.426);
+  evaluator.reset();
+}
+
+// The dense simplex on small LPs whose answers are known by hand.
+TEST(DenseSimplex, SolvesAProductionProblemWithDuals) {
+  // max x + y  s.t.  x + 2y + s1 = 4,  3x + y + s2 = 6: optimum (1.6, 1.2), duals (0.4, 0.2).
+  DenseSimplex lp;
+  lp.reset(2, 4);
+  lp.set_coefficient(0, 0, 1);
+  lp.set_coefficient(0, 1, 2);
+  lp.set_coefficient(0, 2, 1);
+  lp.set_coefficient(1, 0, 3);
+  lp.set_coefficient(1, 1, 1);
+  lp.set_coefficient(1, 3, 1);
+  lp.set_rhs(0, 4);
+  lp.set_rhs(1, 6);
+  lp.set_objective(0, 1);
+  lp.set_objective(1, 1);
+  ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+  EXPECT_NEAR(lp.objective_value(), 2.8, 1e-12);
+  EXPECT_NEAR(lp.value(0), 1.6, 1e-12);
+  EXPECT_NEAR(lp.value(1), 1.2, 1e-12);
+  EXPECT_NEAR(lp.row_dual(0), 0.4, 1e-12);
+  EXPECT_NEAR(lp.row_dual(1), 0.2, 1e-12);
+}
+
+TEST(DenseSimplex, ReportsInfeasibilityWithItsCertificate) {
+  // x + y = -1 with x, y >= 0: infeasibility 1, and raising the rhs by 1 removes it.
+  DenseSimplex lp;
+  lp.reset(1, 2);
+  lp.set_coefficient(0, 0, 1);
+  lp.set_coefficient(0, 1, 1);
+  lp.set_rhs(0, -1);
+  ASSERT_EQ(lp.find_feasible_basis(), DenseSimplex::Status::kInfeasible);
+  EXPECT_NEAR(lp.infeasibility(), 1.0, 1e-12);
+  EXPECT_NEAR(lp.row_dual(0), 1.0, 1e-12);  // d(-infeasibility)/d rhs
+}
+
+TEST(DenseSimplex, ReportsUnboundedness) {
+  DenseSimplex lp;  // max x  s.t.  x - y = 0
+  lp.reset(1, 2);
+  lp.set_coefficient(0, 0, 1);
+  lp.set_coefficient(0, 1, -1);
+  lp.set_objective(0, 1);
+  EXPECT_EQ(lp.maximize(), DenseSimplex::Status::kUnbounded);
+}
+
+TEST(DenseSimplex, HonoursUpperAndMissingLowerBounds) {
+  // max x - y  s.t.  x + y = 3,  0 <= x <= 2,  y in (-inf, 4]: x at its upper bound, then y.
+  DenseSimplex lp;
+  lp.reset(1, 2);
+  lp.set_coefficient(0, 0, 1);
+  lp.set_coefficient(0, 1, 1);
+  lp.set_rhs(0, 3);
+  lp.set_bounds(0, 0, 2);
+  lp.set_bounds(1, -DenseSimplex::kInfinity, 4);
+  lp.set_objective(0, 1);
+  lp.set_objective(1, -1);
+  ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+  EXPECT_NEAR(lp.value(0), 2.0, 1e-12);
+  EXPECT_NEAR(lp.value(1), 1.0, 1e-12);
+}
+
+TEST(DenseSimplex, ReplacesAColumnAndRestoresASnapshot) {
+  // max r  s.t.  x1 + r a1 = 1,  x2 + r a2 = 1,  x >= 0, r in [0, 10]: r = 1 / max(a).
+  DenseSimplex lp;
+  lp.reset(2, 3);
+  lp.set_coefficient(0, 1, 1);
+  lp.set_coefficient(1, 2, 1);
+  lp.set_rhs(0, 1);
+  lp.set_rhs(1, 1);
+  lp.set_bounds(0, 0, 10);
+  lp.set_objective(0, 1);
+  ASSERT_EQ(lp.find_feasible_basis(), DenseSimplex::Status::kOptimal);
+  DenseSimplex::Snapshot at_zero;
+  lp.save(at_zero);
+  const std::vector<double> first{2.0, 1.0};
+  ASSERT_TRUE(lp.replace_column(0, first));
+  ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+  EXPECT_NEAR(lp.value(0), 0.5, 1e-12);
+  // r is basic now: replacing its column pivots it back in; the basis stays feasible here.
+  const std::vector<double> second{4.0, 1.0};
+  ASSERT_TRUE(lp.replace_column(0, second));
+  EXPECT_TRUE(lp.primal_feasible());
+  ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+  EXPECT_NEAR(lp.value(0), 0.25, 1e-12);
+  lp.restore(at_zero);
+  const std::vector<double> third{0.5, 0.25};
+  ASSERT_TRUE(lp.replace_column(0, third));
+  ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+  EXPECT_NEAR(lp.value(0), 2.0, 1e-12);
+}
 
 }  // namespace
 }  // namespace graspless

@@ -116,7 +116,9 @@ TEST(UsageErrors, ExitTwoAndHelpExitsZero) {
 
 TEST(PlanCommand, ExitOneWhenTheBudgetEndsAndTheFileSaysWhy) {
   const std::string out = ::testing::TempDir() + "capped_plan.json";
-  const CommandResult result = run("plan " + kScenes + "plan_a.json -o " + out + " --max-iterations 1");
+  // The paper profile: the fast one may connect start and goal before its first iteration.
+  const CommandResult result =
+      run("plan " + kScenes + "plan_a.json -o " + out + " --max-iterations 1 --profile paper");
   EXPECT_EQ(result.exit_code, 1) << result.output;
   std::ifstream stream(out);
   const auto plan = nlohmann::json::parse(stream);

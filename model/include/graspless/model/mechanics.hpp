@@ -61,7 +61,9 @@ class StabilityEvaluator {
 
   // The planner's step check. With `previous` (controls of the step before), keeps those controls
   // when they still reach z_min, else prefers, among commands reaching z_min, the ones closest to
-  // them. The returned z is the stability at the returned controls.
+  // them. When the step is accepted (z >= z_min) the returned z is the stability at the returned
+  // controls. When it is rejected, z < z_min is only an upper bound on the best stability (the
+  // search stops once no controls can reach z_min) and the controls need not attain it.
   StabilityResult evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers, double z_min,
                                 std::span<const FingerControl> previous = {});
@@ -74,6 +76,9 @@ class StabilityEvaluator {
                         std::span<const ControlMode> modes) const;
 
   std::int64_t lp_solves() const;
+  // Calls the fast solver could not answer (a simplex iteration limit or a cutting-plane search
+  // that did not converge) and handed to the GLPK reference formulation; expected to stay 0.
+  std::int64_t reference_fallbacks() const;
 
  private:
   struct Impl;

@@ -1,0 +1,143 @@
+#include "contact_model.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+namespace graspless {
+namespace {
+
+std::array<Wrench, kCorners> disturbance_corners(double ell) {
+  std::array<Wrench, kCorners> corners{};
+  for (int k = 0; k < kCorners; ++k) {
+    Wrench d = Wrench::Zero();
+    d[0] = (k & 1) ? 1.0 : -1.0;
+    d[1] = (k & 2) ? 1.0 : -1.0;
+    d[2] = (k & 4) ? 1.0 : -1.0;
+    d[5] = ((k & 8) ? 1.0 : -1.0) * ell;
+    corners[static_cast<std::size_t>(k)] = d;
+  }
+  return corners;
+}
+
+Wrench unit_wrench(const Eigen::Vector3d& lever, const Eigen::Vector3d& force) {
+  Wrench w;
+  w.head<3>() = force;
+  w.tail<3>() = lever.cross(force);
+  return w;
+}
+
+}  // namespace
+
+ContactModel::ContactModel(const Scene& scene, const Body& body)
+    : body_(&body),
+      max_normal_force_(scene.fingers.max_normal_force),
+      mu_floor_(scene.friction.object_floor),
+      mu_finger_(scene.friction.object_finger),
+      weight_(scene.object.mass * scene.gravity),
+      ell_(body.footprint_radius()),
+      corners_(disturbance_corners(body.footprint_radius())) {
+  for (int l = 0; l < scene.friction.cone_edges; ++l) {
+    const double phi = 2 * kPi * l / scene.friction.cone_edges;
+    cone_cos_.push_back(std::cos(phi));
+    cone_sin_.push_back(std::sin(phi));
+  }
+}
+
+Wrench ContactModel::load() const {
+  Wrench b = Wrench::Zero();
+  b[2] = weight_;
+  return b;
+}
+
+void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& step,
+                                    std::span<const FingerLocation> fingers,
+                                    std::vector<Generator>& out) const {
+  out.clear();
+  const Eigen::Vector3d com = body_->center_of_mass();
+  const Eigen::Vector2d translation = world_to_object_direction(pose, step.head<2>());
+  const double scale = translation.norm() + std::abs(step.z()) * ell_;
+  for (const auto& vertex : body_->footprint()) {
+    const Eigen::Vector3d lever = Eigen::Vector3d(vertex.x(), vertex.y(), 0.0) - com;
+    const Eigen::Vector2d velocity =
+        translation + step.z() * Eigen::Vector2d(-vertex.y(), vertex.x());
+    const double speed = velocity.norm();
+    if (speed > 1e-9 * scale && speed > 0.0) {
+      const Eigen::Vector2d along = velocity / speed;
+      out.push_back(
+          {unit_wrench(lever, {-mu_floor_ * along.x(), -mu_floor_ * along.y(), 1.0}), -1});
+      continue;
+    }
+    // The rotation centre sits on this vertex: static friction anywhere in its cone.
+    for (std::size_t l = 0; l < cone_cos_.size(); ++l) {
+      out.push_back(
+          {unit_wrench(lever, {mu_floor_ * cone_cos_[l], mu_floor_ * cone_sin_[l], 1.0}), -1});
+    }
+  }
+  for (std::size_t i = 0; i < fingers.size(); ++i) {
+    const Face& face = body_->face(fingers[i].face);
+    const Eigen::Vector3d lever = body_->location_point(fingers[i]) - com;
+    for (std::size_t l = 0; l < cone_cos_.size(); ++l) {
+      const Eigen::Vector3d force =
+          -face.normal + mu_finger_ * (cone_cos_[l] * face.t1 + cone_sin_[l] * face.t2);
+      out.push_back({unit_wrench(lever, force), static_cast<int>(i)});
+    }
+  }
+}
+
+bool ContactModel::on_top_face(const FingerLocation& finger) const {
+  return body_->face(finger.face).normal.z() >= 0.5;
+}
+
+std::vector<std::vector<ControlMode>> ContactModel::admissible_modes(
+    std::span<const FingerLocation> fingers) const {
+  const std::size_t n = fingers.size();
+  std::vector<std::vector<ControlMode>> assignments;
+  // Fingers whose mode the rules leave open: those in a pinch that are not on a top face.
+  std::vector<std::size_t> open;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (on_top_face(fingers[i])) continue;
+    const Eigen::Vector3d& normal = body_->face(fingers[i].face).normal;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j != i && normal.dot(body_->face(fingers[j].face).normal) <= -0.5) {
+        open.push_back(i);
+        break;
+      }
+    }
+  }
+  for (std::uint32_t bits = 0; bits < (1u << open.size()); ++bits) {
+    std::vector<ControlMode> modes(n, ControlMode::kPosition);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (on_top_face(fingers[i])) modes[i] = ControlMode::kForce;
+    }
+    for (std::size_t b = 0; b < open.size(); ++b) {
+      if (bits & (1u << b)) modes[open[b]] = ControlMode::kForce;
+    }
+    if (modes_admissible(fingers, modes)) assignments.push_back(std::move(modes));
+  }
+  return assignments;
+}
+
+bool ContactModel::modes_admissible(std::span<const FingerLocation> fingers,
+                                    std::span<const ControlMode> modes) const {
+  const std::size_t n = fingers.size();
+  if (modes.size() != n) return false;
+  std::vector<bool> in_pinch(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& ni = body_->face(fingers[i].face).normal;
+    if (on_top_face(fingers[i]) && modes[i] != ControlMode::kForce) return false;
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const Eigen::Vector3d& nj = body_->face(fingers[j].face).normal;
+      if (ni.dot(nj) > -0.5) continue;
+      in_pinch[i] = in_pinch[j] = true;
+      if (modes[i] == ControlMode::kPosition && modes[j] == ControlMode::kPosition) return false;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!on_top_face(fingers[i]) && !in_pinch[i] && modes[i] != ControlMode::kPosition) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace graspless

@@ -1,0 +1,170 @@
+#include "corner_solver.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+namespace graspless {
+
+void CornerSolver::load_step(std::span<const Generator> generators, int finger_count) {
+  generator_count_ = static_cast<int>(generators.size());
+  finger_count_ = finger_count;
+  const int rows = kWrenchRows + finger_count;
+  simplex_.reset(rows, 1 + generator_count_ + finger_count);
+  for (int g = 0; g < generator_count_; ++g) {
+    const Generator& generator = generators[static_cast<std::size_t>(g)];
+    for (int row = 0; row < kWrenchRows; ++row) {
+      if (generator.wrench[row] != 0.0) simplex_.set_coefficient(row, 1 + g, generator.wrench[row]);
+    }
+    if (generator.finger >= 0) simplex_.set_coefficient(kWrenchRows + generator.finger, 1 + g, 1.0);
+  }
+  for (int i = 0; i < finger_count; ++i)
+    simplex_.set_coefficient(kWrenchRows + i, slack_column(i), -1.0);
+  const Wrench load = model_->load();
+  for (int row = 0; row < kWrenchRows; ++row) simplex_.set_rhs(row, load[row]);
+  simplex_.set_objective(r_column(), 1.0);
+  corner_column_.assign(static_cast<std::size_t>(rows), 0.0);
+  finger_rhs_.assign(static_cast<std::size_t>(finger_count), 0.0);
+}
+
+void CornerSolver::set_controls(std::span<const ControlMode> modes,
+                                std::span<const double> commands) {
+  assert(static_cast<int>(modes.size()) == finger_count_ && commands.size() == modes.size());
+  for (int i = 0; i < finger_count_; ++i) {
+    const auto f = static_cast<std::size_t>(i);
+    finger_rhs_[f] = modes[f] == ControlMode::kForce ? commands[f] : 0.0;
+    if (modes[f] == ControlMode::kForce) {
+      simplex_.set_rhs(kWrenchRows + i, commands[f]);
+      simplex_.set_bounds(slack_column(i), 0.0, 0.0);
+    } else {
+      simplex_.set_rhs(kWrenchRows + i, 0.0);
+      simplex_.set_bounds(slack_column(i), 0.0, model_->max_normal_force());
+    }
+  }
+}
+
+void CornerSolver::set_controls(std::span<const FingerControl> controls) {
+  modes_.clear();
+  commands_.clear();
+  for (const FingerControl& control : controls) {
+    modes_.push_back(control.mode);
+    commands_.push_back(control.normal_force);
+  }
+  set_controls(modes_, commands_);
+}
+
+// Two LPs in the corner LP's shape, the r column standing in for the command N of the finger's
+// row (sum_{g of finger} x_g - N = 0), r held at 0: max N, then min N from that basis.
+CornerSolver::CommandRange CornerSolver::command_range(int finger) {
+  using Status = DenseSimplex::Status;
+  const int row = kWrenchRows + finger;
+  set_command_column(row, -1.0);
+  simplex_.set_rhs(row, 0.0);
+  simplex_.set_bounds(r_column(), 0.0, model_->max_normal_force());
+  CommandRange range;
+  ++solves_;
+  const Status highest = simplex_.maximize();
+  if (highest == Status::kOptimal) {
+    range.hi = simplex_.value(r_column());
+    simplex_.set_objective(r_column(), -1.0);
+    ++solves_;
+    const Status lowest = simplex_.maximize();
+    range.lo = simplex_.value(r_column());
+    range.outcome =
+        lowest == Status::kOptimal ? CommandRange::Outcome::kRange : CommandRange::Outcome::kFailed;
+  } else if (highest == Status::kInfeasible) {
+    range.outcome = CommandRange::Outcome::kEmpty;
+  }
+  simplex_.set_objective(r_column(), 1.0);
+  simplex_.set_rhs(row, finger_rhs_[static_cast<std::size_t>(finger)]);
+  set_command_column(row, 0.0);
+  return range;
+}
+
+void CornerSolver::set_command_column(int finger_row, double value) {
+  for (int row = 0; row < kWrenchRows + finger_count_; ++row) {
+    simplex_.set_coefficient(row, r_column(), row == finger_row ? value : 0.0);
+  }
+}
+
+const CornerEvaluation& CornerSolver::evaluate(double stop_below,
+                                               std::span<const double> lower_bounds) {
+  CornerEvaluation& e = evaluation_;
+  e.corners.clear();
+  e.corner_z.clear();
+  e.slopes.clear();
+  e.complete = false;
+  e.z = kInfeasibleZ;
+  // Phase 1 with r held at 0: the undisturbed equilibrium, common to every corner.
+  simplex_.set_bounds(r_column(), 0.0, 0.0);
+  ++solves_;
+  const DenseSimplex::Status status = simplex_.find_feasible_basis();
+  if (status == DenseSimplex::Status::kInfeasible) {
+    record_infeasibility();
+    return e;
+  }
+  e.outcome = status == DenseSimplex::Status::kOptimal ? CornerEvaluation::Outcome::kSolved
+                                                       : CornerEvaluation::Outcome::kFailed;
+  if (e.outcome == CornerEvaluation::Outcome::kFailed) return e;
+  simplex_.set_bounds(r_column(), 0.0, kZCap);
+  simplex_.save(feasible_at_zero_);
+
+  e.z = kZCap;
+  int binding = first_corner_;
+  int skipped = 0;
+  bool at_phase_one_basis = true;
+  for (int t = 0; t < kCorners; ++t) {
+    // The corner that bound last time first: the likeliest to bind (or fail) again.
+    const int corner = t == 0 ? first_corner_ : (t <= first_corner_ ? t - 1 : t);
+    if (!lower_bounds.empty() && lower_bounds[static_cast<std::size_t>(corner)] > e.z) {
+      ++skipped;
+      continue;
+    }
+    double z = 0.0;
+    const bool solved = solve_corner(corner, at_phase_one_basis, z);
+    at_phase_one_basis = false;
+    if (!solved) {
+      e.outcome = CornerEvaluation::Outcome::kFailed;
+      return e;
+    }
+    if (z < e.z) {
+      e.z = z;
+      binding = corner;
+    }
+    if (e.z < stop_below) break;
+  }
+  e.complete = static_cast<int>(e.corners.size()) + skipped == kCorners;
+  first_corner_ = binding;
+  return e;
+}
+
+// Every corner starts from the phase-1 basis, which is feasible for all of them (r = 0): a
+// corner's own optimum is no better a start for the next (measured: as many pivots).
+bool CornerSolver::solve_corner(int corner, bool at_phase_one_basis, double& z) {
+  if (!at_phase_one_basis) simplex_.restore(feasible_at_zero_);
+  const Wrench& d = model_->corners()[static_cast<std::size_t>(corner)];
+  for (int row = 0; row < kWrenchRows; ++row)
+    corner_column_[static_cast<std::size_t>(row)] = d[row];
+  simplex_.replace_column(r_column(), corner_column_);  // r is nonbasic there: cannot fail
+  ++solves_;
+  if (simplex_.maximize() != DenseSimplex::Status::kOptimal) return false;
+  // r >= 0 is a bound; the basic value may round to -1e-17.
+  z = std::max(0.0, simplex_.value(r_column()));
+  CornerEvaluation& e = evaluation_;
+  e.corners.push_back(corner);
+  e.corner_z.push_back(z);
+  for (int i = 0; i < finger_count_; ++i) e.slopes.push_back(simplex_.row_dual(kWrenchRows + i));
+  return true;
+}
+
+// Phase 1 maximised -w, so its row duals y satisfy -w(N') <= -w(N) + y . (N' - N).
+void CornerSolver::record_infeasibility() {
+  CornerEvaluation& e = evaluation_;
+  e.outcome = CornerEvaluation::Outcome::kInfeasible;
+  e.infeasibility = simplex_.infeasibility();
+  e.infeasibility_slopes.clear();
+  for (int i = 0; i < finger_count_; ++i) {
+    e.infeasibility_slopes.push_back(-simplex_.row_dual(kWrenchRows + i));
+  }
+}
+
+}  // namespace graspless

@@ -1,0 +1,93 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "contact_model.hpp"
+#include "dense_simplex.hpp"
+#include "graspless/model/mechanics.hpp"
+
+namespace graspless {
+
+// What one set of corner solves found at fixed commands N.
+struct CornerEvaluation {
+  enum class Outcome {
+    kSolved,      // equilibrium without disturbance exists; corners solved (maybe not all)
+    kInfeasible,  // no equilibrium even without disturbance
+    kFailed,      // the simplex hit its iteration limit: use the reference solver
+  };
+  Outcome outcome = Outcome::kFailed;
+  double z = kInfeasibleZ;  // min over the corners solved: the stability when `complete`
+  bool complete = false;    // all corners solved, so z is exact (it may still be below the
+                            // threshold, when the last corner was the one to fall below)
+  // Per corner solved, in solve order: the corner's largest r, and its supergradient with
+  // respect to each finger's command (the dual of the finger's normal-force row).
+  std::vector<int> corners;
+  std::vector<double> corner_z;
+  std::vector<double> slopes;  // [solved position * finger count + finger]
+  // kInfeasible: the phase-1 infeasibility w(N) > 0 and its subgradient dw/dN per finger; any
+  // feasible N' has w(N) + slope . (N' - N) <= 0.
+  double infeasibility = 0.0;
+  std::vector<double> infeasibility_slopes;
+};
+
+// The 16 corner LPs of SPEC section 3 for one step at fixed modes and commands:
+//   max r  s.t.  sum_g x_g w_g + r d_k = load,  per finger i: sum_{g of i} x_g - s_i = rhs_i,
+//   0 <= r <= kZCap, x >= 0, with s_i in [0, Nmax] and rhs_i = 0 for a position finger and
+//   s_i = 0, rhs_i = N_i for a force finger.
+// The corners differ only in the r column and r = 0 is common to all, so phase 1 runs once with r
+// fixed at 0 and every corner starts from that basis with its own r column swapped in.
+class CornerSolver {
+ public:
+  explicit CornerSolver(const ContactModel& model) : model_(&model) {}
+
+  // The step's contact generators; the finger rows follow the generators' finger indices.
+  void load_step(std::span<const Generator> generators, int finger_count);
+  // Modes and commands (a position finger's command is ignored).
+  void set_controls(std::span<const ControlMode> modes, std::span<const double> commands);
+  void set_controls(std::span<const FingerControl> controls);
+
+  // The commands of force finger `finger` (the other fingers as set) for which the undisturbed
+  // equilibrium exists: an interval, the projection of a polyhedron.
+  struct CommandRange {
+    enum class Outcome { kRange, kEmpty, kFailed };
+    Outcome outcome = Outcome::kFailed;
+    double lo = 0.0;
+    double hi = 0.0;
+  };
+  CommandRange command_range(int finger);
+
+  // Solves the corners, the binding corner of the previous call first, stopping as soon as one
+  // is below `stop_below` (pass -1 for the exact z). `lower_bounds`, when given, holds a proven
+  // lower bound on each corner's z: a corner whose bound exceeds the smallest z so far cannot be
+  // the smallest and is skipped (z stays exact).
+  const CornerEvaluation& evaluate(double stop_below, std::span<const double> lower_bounds = {});
+
+  int finger_count() const { return finger_count_; }
+  std::int64_t solves() const { return solves_; }
+  std::int64_t pivots() const { return simplex_.pivots(); }
+
+ private:
+  int r_column() const { return 0; }
+  int slack_column(int finger) const { return 1 + generator_count_ + finger; }
+  bool solve_corner(int corner, bool at_phase_one_basis, double& z);
+  void record_infeasibility();
+  void set_command_column(int finger_row, double value);
+
+  const ContactModel* model_;
+  DenseSimplex simplex_;
+  DenseSimplex::Snapshot feasible_at_zero_;  // the phase-1 basis, r = 0
+  int generator_count_ = 0;
+  int finger_count_ = 0;
+  std::vector<double> corner_column_;  // scratch: the r column of one corner
+  std::vector<ControlMode> modes_;     // scratch for set_controls(FingerControl)
+  std::vector<double> commands_;
+  std::vector<double> finger_rhs_;  // the finger rows' right-hand sides as set
+  int first_corner_ = 0;            // the corner that bound last time
+  CornerEvaluation evaluation_;
+  std::int64_t solves_ = 0;
+};
+
+}  // namespace graspless

@@ -1,0 +1,66 @@
+#pragma once
+
+// The reference formulation of SPEC section 3 on GLPK: one LP per disturbance corner with the
+// commands fixed, and one coupled LP over all 16 corners when force commands are free. It is
+// the cross-check of the fast path in mechanics.cpp (tests, benchmarks) and its fallback.
+// Same contract as the matching StabilityEvaluator methods. Not thread-safe; GLPK objects must
+// be created, used and destroyed in one thread (see glpk_lp.hpp).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "contact_model.hpp"
+#include "glpk_lp.hpp"
+#include "graspless/model/mechanics.hpp"
+
+namespace graspless {
+
+class ReferenceStabilityEvaluator {
+ public:
+  ReferenceStabilityEvaluator(const Scene& scene, const Body& body);
+
+  StabilityResult evaluate_modes(const Pose& pose, const Eigen::Vector3d& step,
+                                 std::span<const FingerLocation> fingers,
+                                 std::span<const ControlMode> modes);
+  double evaluate_fixed(const Pose& pose, const Eigen::Vector3d& step,
+                        std::span<const FingerLocation> fingers,
+                        std::span<const FingerControl> controls);
+  StabilityResult evaluate_auto(const Pose& pose, const Eigen::Vector3d& step,
+                                std::span<const FingerLocation> fingers);
+  StabilityResult evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
+                                std::span<const FingerLocation> fingers, double z_min,
+                                std::span<const FingerControl> previous = {});
+
+  const ContactModel& model() const { return model_; }
+  std::int64_t lp_solves() const { return corner_lp_.solves() + coupled_lp_.solves(); }
+
+ private:
+  // Columns of the coupled LP: [r, N_cmd per force finger, (p, q) per force finger when a
+  // target is given, 16 blocks of generators].
+  struct CoupledLayout {
+    std::vector<int> command_column;  // per finger, -1 for position-controlled
+    int distance_columns_begin = 0;
+    int blocks_begin = 0;
+  };
+
+  void load_corner_lp(std::span<const FingerControl> controls);
+  void set_corner(const Wrench& d);
+  double solve_corners(double stop_below);
+  CoupledLayout load_coupled_lp(std::span<const ControlMode> modes, std::span<const double> target,
+                                double r_min);
+  void add_coupled_entries(std::span<const ControlMode> modes, const CoupledLayout& layout,
+                           std::span<const double> target,
+                           std::vector<LinearProgram::Entry>& entries) const;
+  void set_coupled_bounds(std::span<const ControlMode> modes, const CoupledLayout& layout,
+                          std::span<const double> target, double r_min);
+  std::vector<FingerControl> read_commands(std::span<const ControlMode> modes,
+                                           const CoupledLayout& layout) const;
+
+  ContactModel model_;
+  LinearProgram corner_lp_;
+  LinearProgram coupled_lp_;
+  std::vector<Generator> generators_;  // scratch, rebuilt per query
+};
+
+}  // namespace graspless

@@ -1,0 +1,18 @@
+# Snapshots, video and the HTML report of a plan and, when given, its replay and validation
+# (SPEC 8). Builds on the renderer; the report itself is plain HTML with inline SVG plots.
+add_library(report
+  src/bundle.cpp
+  src/frame_painter.cpp
+  src/html_report.cpp
+  src/html_writer.cpp
+  src/moments.cpp
+  src/plot_data.cpp
+  src/svg_plot.cpp
+  src/timeline.cpp
+  src/video.cpp
+)
+add_library(graspless::report ALIAS report)
+target_include_directories(report PUBLIC include PRIVATE src)
+target_link_libraries(report
+  PUBLIC render_scene sim validate model
+  PRIVATE graspless_build_flags)

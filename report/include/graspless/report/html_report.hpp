@@ -1,0 +1,39 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "graspless/report/moments.hpp"
+#include "graspless/report/timeline.hpp"
+#include "graspless/validate/validate.hpp"
+
+namespace graspless::report {
+
+// The two pictures of one snapshot moment, as links relative to the report.
+struct SnapshotLinks {
+  Moment moment;
+  std::string perspective;
+  std::string top;
+};
+
+struct ReportContent {
+  std::string title = "graspless report";
+  // Shown at the top, e.g. {"plan", "runs/plan.json"}.
+  std::vector<std::pair<std::string, std::string>> inputs;
+  const validate::Validation* validation = nullptr;
+  std::vector<SnapshotLinks> snapshots;
+  std::optional<std::string> video;  // link relative to the report
+  std::string video_note;            // why there is no video, when there is none
+  int video_frames_per_second = 30;
+  double video_playback_speed = 1.0;
+  std::vector<std::string> warnings;
+};
+
+// The report as one self-contained HTML page: no scripts, no network; plots are inline SVG and
+// pictures are links into the report's folder. Sections (each an element id): summary,
+// validation, snapshots, video, plots, plan, scene, planner-statistics, replay.
+std::string report_html(const MotionTimeline& timeline, const ReportContent& content);
+
+}  // namespace graspless::report

@@ -1,0 +1,18 @@
+# Replay of a plan in Bullet (SPEC 6): the world, the finger controllers, the schedule and the trace.
+add_library(sim
+  src/bullet_world.cpp
+  src/finger_friction.cpp
+  src/force_controller.cpp
+  src/json_fields.cpp
+  src/prism_geometry.cpp
+  src/replay.cpp
+  src/schedule.cpp
+  src/trace.cpp
+)
+add_library(graspless::sim ALIAS sim)
+target_include_directories(sim PUBLIC include PRIVATE src)
+# Bullet stays private to this module. PkgConfig::BULLET is an imported target, so its headers come
+# in as SYSTEM includes (our warning flags stay clean) together with -DBT_USE_DOUBLE_PRECISION.
+target_link_libraries(sim
+  PUBLIC model
+  PRIVATE graspless_build_flags PkgConfig::BULLET)

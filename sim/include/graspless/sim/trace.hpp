@@ -1,0 +1,92 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "graspless/model/mechanics.hpp"
+#include "graspless/model/pose.hpp"
+#include "graspless/sim/schedule.hpp"
+
+namespace graspless::sim {
+
+// A full 3-D pose: position of the object frame's origin and ZYX Euler angles (yaw about z, then
+// pitch about y, then roll about x).
+struct Pose6 {
+  double x = 0.0, y = 0.0, z = 0.0;
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;
+
+  static Pose6 planar(const Pose& pose) { return {pose.x, pose.y, 0.0, 0.0, 0.0, pose.theta}; }
+  // Angle between the object's z axis and the world's.
+  double tilt() const;
+};
+
+// One finger slot at one sample. Forces are averages over the ticks since the previous sample;
+// the rest is the state at the sample time.
+struct FingerSample {
+  FingerPhase phase = FingerPhase::kAbsent;
+  std::optional<ControlMode> mode;  // of the finger the slot is working for
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  bool in_contact = false;
+  double contact_fraction = 0.0;  // share of the ticks in contact
+  double normal_force = 0.0;
+  double tangential_force = 0.0;
+  std::optional<double> commanded_force;  // force-controlled fingers only
+  // Drift of the contact point on the face, in face coordinates (du, dv), since the finger first
+  // touched in this segment.
+  Eigen::Vector2d slip = Eigen::Vector2d::Zero();
+};
+
+struct TraceSample {
+  double time = 0.0;
+  int segment = 0;
+  Pose6 planned;
+  Pose6 simulated;
+  std::vector<FingerSample> fingers;
+};
+
+struct BlowUp {
+  double time = 0.0;
+  int segment = 0;
+  std::string reason;
+};
+
+struct ReplayStats {
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  std::int64_t ticks = 0;
+  // Simulated seconds per wall-clock second.
+  double speed() const { return wall_time_s > 0.0 ? sim_time_s / wall_time_s : 0.0; }
+};
+
+// The recorded replay of one plan (SPEC 6).
+struct Trace {
+  double time_step = 1e-3;
+  double sample_rate = 100.0;
+  int solver_iterations = 100;
+  double contact_tolerance = 0.01;
+  ScheduleOptions schedule;  // timing, so the validator can rebuild the planned motion
+  int finger_count = 0;
+  std::vector<Segment> segments;
+  std::vector<TraceSample> samples;
+  std::optional<BlowUp> blow_up;
+  // False when the replay stopped early (a blow-up or the wall-clock limit).
+  bool completed = false;
+  std::string stop_reason;  // why it stopped early
+  ReplayStats stats;
+};
+
+nlohmann::json trace_to_json(const Trace& trace);
+// Throws InputError naming `source`, the key and what would be accepted.
+Trace parse_trace(const nlohmann::json& json, std::string_view source);
+Trace load_trace(const std::filesystem::path& path);
+// Written atomically.
+void save_trace(const Trace& trace, const std::filesystem::path& path);
+
+}  // namespace graspless::sim

@@ -1,0 +1,477 @@
+#include "graspless/sim/bullet_world.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "finger_friction.hpp"
+#include "prism_geometry.hpp"
+
+namespace graspless::sim {
+namespace {
+
+static_assert(sizeof(btScalar) == sizeof(double),
+              "sim must be built against Bullet's double-precision libraries (bullet-float64)");
+
+// Collision groups: fingers touch the object only, never the floor, obstacles or each other.
+constexpr int kEnvironmentGroup = 1 << 6;
+constexpr int kObjectGroup = 1 << 7;
+constexpr int kFingerGroup = 1 << 8;
+constexpr int kEnvironmentMask = kObjectGroup;
+constexpr int kObjectMask = kEnvironmentGroup | kFingerGroup;
+constexpr int kFingerMask = kObjectGroup;
+
+// User indices mark the role of each collision object in contact manifolds.
+constexpr int kEnvironmentIndex = -2;
+constexpr int kObjectIndex = -1;  // fingers use their own index 0, 1, ...
+
+btVector3 to_bt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d to_eigen(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+btTransform to_bt(const Eigen::Isometry3d& t) {
+  const Eigen::Matrix3d r = t.rotation();
+  btMatrix3x3 basis(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1),
+                    r(2, 2));
+  return btTransform(basis, to_bt(Eigen::Vector3d(t.translation())));
+}
+
+Eigen::Isometry3d to_eigen(const btTransform& t) {
+  Eigen::Matrix3d r;
+  const btMatrix3x3& b = t.getBasis();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) r(i, j) = b[i][j];
+  }
+  Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
+  result.linear() = r;
+  result.translation() = to_eigen(t.getOrigin());
+  return result;
+}
+
+// Frictionless-about-rolling, inelastic, never sleeping: the settings SPEC 6 asks of every body.
+void configure_surface(btRigidBody& body, double friction) {
+  body.setFriction(friction);
+  body.setRollingFriction(0.0);
+  body.setSpinningFriction(0.0);
+  body.setRestitution(0.0);
+  body.setActivationState(DISABLE_DEACTIVATION);
+}
+
+}  // namespace
+
+struct BulletWorld::Impl {
+  struct Finger {
+    std::unique_ptr<btRigidBody> body;
+    FingerBodyMode mode = FingerBodyMode::kGhost;
+    FingerFriction friction;
+    Eigen::Vector3d friction_on_object = Eigen::Vector3d::Zero();  // applied in the last step
+  };
+
+  // A finger's contact with the object as the last step left it.
+  struct FingerTouch {
+    int points = 0;
+    double min_distance = 1e300;
+    double normal_force = 0.0;
+    Eigen::Vector3d normal_on_object = Eigen::Vector3d::Zero();  // the normal force's part
+    Eigen::Vector3d outward_normal = Eigen::Vector3d::Zero();    // of the object's face
+  };
+
+  WorldSettings settings;
+  double finger_radius = 0.0;
+  double object_floor_friction = 0.0;
+  double object_finger_friction = 0.0;
+  FingerFrictionGains finger_friction_gains;
+  Eigen::Vector3d gravity;
+  Eigen::Isometry3d body_in_object;  // Bullet body frame (centre of mass) in the object frame
+  std::int64_t ticks = 0;
+  PreTickHook pre_tick;
+  BulletWorld* owner = nullptr;  // for the hook; refreshed on move
+
+  // Declaration order is destruction order reversed: the world goes first, then what it used.
+  std::unique_ptr<btDefaultCollisionConfiguration> configuration;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btBroadphaseInterface> broadphase;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::unique_ptr<btSphereShape> finger_shape;
+  std::vector<std::unique_ptr<btRigidBody>> static_bodies;
+  std::unique_ptr<btRigidBody> object;
+  std::vector<Finger> fingers;
+  std::unique_ptr<btDiscreteDynamicsWorld> world;
+
+  Impl(const Scene& scene, const Body& body, const Pose& pose, const WorldSettings& world_settings);
+  ~Impl();
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  void add_ground(const Scene& scene);
+  void add_obstacle(const Obstacle& obstacle);
+  void add_object(const Scene& scene, const Body& body, const Pose& pose);
+  btRigidBody& add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Isometry3d& pose);
+  void place_finger_body(Finger& finger, FingerBodyMode mode);
+  Finger& finger_at(int index);
+  const Finger& finger_at(int index) const;
+  ObjectState object_state() const;
+  FingerTouch touch(int finger) const;
+  void apply_finger_friction();
+
+  static void pre_tick_trampoline(btDynamicsWorld* world, btScalar dt) {
+    auto* impl = static_cast<Impl*>(world->getWorldUserInfo());
+    if (impl->pre_tick) impl->pre_tick(*impl->owner, dt);
+    impl->apply_finger_friction();
+  }
+};
+
+BulletWorld::Impl::Impl(const Scene& scene, const Body& body, const Pose& pose,
+                        const WorldSettings& world_settings)
+    : settings(world_settings),
+      finger_radius(scene.fingers.radius),
+      object_floor_friction(scene.friction.object_floor),
+      object_finger_friction(scene.friction.object_finger),
+      gravity(0.0, 0.0, -scene.gravity) {
+  if (!(settings.time_step > 0.0) || settings.solver_iterations < 1 ||
+      !(settings.finger_mass > 0.0) || !(settings.finger_friction_bandwidth > 0.0) ||
+      !(settings.finger_friction_damping_ratio >= 0.0)) {
+    throw std::invalid_argument(
+        "BulletWorld: time step, finger mass and finger friction bandwidth must be positive");
+  }
+  finger_friction_gains =
+      sim::finger_friction_gains(settings.finger_mass, body.mass(),
+                                 settings.finger_friction_bandwidth,
+                                 settings.finger_friction_damping_ratio);
+  configuration = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher = std::make_unique<btCollisionDispatcher>(configuration.get());
+  broadphase = std::make_unique<btDbvtBroadphase>();
+  solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+  world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
+                                                    solver.get(), configuration.get());
+  world->setGravity(to_bt(gravity));
+  btContactSolverInfo& info = world->getSolverInfo();
+  info.m_numIterations = settings.solver_iterations;
+  info.m_restitution = 0.0;
+  // The user-info pointer carries the hook's context, so no global callback state is involved.
+  world->setInternalTickCallback(&Impl::pre_tick_trampoline, this, true);
+
+  finger_shape = std::make_unique<btSphereShape>(finger_radius);
+  add_ground(scene);
+  for (const Obstacle& obstacle : scene.obstacles) add_obstacle(obstacle);
+  add_object(scene, body, pose);
+}
+
+BulletWorld::Impl::~Impl() {
+  // Bodies must leave the world before it, and the world must go before its parts.
+  for (Finger& finger : fingers) world->removeRigidBody(finger.body.get());
+  world->removeRigidBody(object.get());
+  for (auto& body : static_bodies) world->removeRigidBody(body.get());
+  world.reset();
+}
+
+btRigidBody& BulletWorld::Impl::add_static_box(const Eigen::Vector3d& half_extents,
+                                               const Eigen::Isometry3d& pose) {
+  auto shape = std::make_unique<btBoxShape>(to_bt(half_extents));
+  btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get(), btVector3(0, 0, 0));
+  info.m_startWorldTransform = to_bt(pose);
+  auto body = std::make_unique<btRigidBody>(info);
+  // Pair friction is the product of the two coefficients and the object's is 1.
+  configure_surface(*body, object_floor_friction);
+  body->setUserIndex(kEnvironmentIndex);
+  world->addRigidBody(body.get(), kEnvironmentGroup, kEnvironmentMask);
+  shapes.push_back(std::move(shape));
+  static_bodies.push_back(std::move(body));
+  return *static_bodies.back();
+}
+
+void BulletWorld::Impl::add_ground(const Scene& scene) {
+  // A box rather than a plane: box-box contact gives all four corner points at once.
+  const double pad = std::max(scene.field.x(), scene.field.y()) + 10.0;
+  const double half_thickness = 5.0;
+  const Eigen::Vector3d half(scene.field.x() / 2 + pad, scene.field.y() / 2 + pad, half_thickness);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(scene.field.x() / 2, scene.field.y() / 2, -half_thickness);
+  add_static_box(half, pose);
+}
+
+void BulletWorld::Impl::add_obstacle(const Obstacle& obstacle) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::AngleAxisd(obstacle.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  pose.translation() =
+      Eigen::Vector3d(obstacle.center.x(), obstacle.center.y(), obstacle.size.z() / 2);
+  add_static_box(obstacle.size / 2, pose);
+}
+
+void BulletWorld::Impl::add_object(const Scene& scene, const Body& body, const Pose& pose) {
+  const PrismGeometry geometry = prism_geometry(scene.object, body);
+  body_in_object = geometry.body_in_object;
+  std::unique_ptr<btCollisionShape> shape;
+  if (scene.object.shape == ShapeKind::kBox) {
+    // btBoxShape keeps its margin inside the half extents: faces are exact, edges slightly round.
+    shape = std::make_unique<btBoxShape>(to_bt(Eigen::Vector3d(scene.object.size / 2)));
+  } else {
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const Eigen::Vector3d& p : geometry.hull_points_in_body) hull->addPoint(to_bt(p), false);
+    hull->recalcLocalAabb();
+    // The hull was shrunk by the margin that Bullet adds back around it, so faces are exact.
+    hull->setMargin(geometry.hull_margin);
+    shape = std::move(hull);
+  }
+  btRigidBody::btRigidBodyConstructionInfo info(body.mass(), nullptr, shape.get(),
+                                                to_bt(geometry.principal_inertia));
+  info.m_startWorldTransform = to_bt(Eigen::Isometry3d(pose_transform(pose) * body_in_object));
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  object = std::make_unique<btRigidBody>(info);
+  configure_surface(*object, 1.0);
+  object->setUserIndex(kObjectIndex);
+  world->addRigidBody(object.get(), kObjectGroup, kObjectMask);
+  shapes.push_back(std::move(shape));
+}
+
+BulletWorld::Impl::Finger& BulletWorld::Impl::finger_at(int index) {
+  if (index < 0 || index >= static_cast<int>(fingers.size())) {
+    throw std::out_of_range("BulletWorld: no finger with this index");
+  }
+  return fingers[static_cast<std::size_t>(index)];
+}
+
+const BulletWorld::Impl::Finger& BulletWorld::Impl::finger_at(int index) const {
+  if (index < 0 || index >= static_cast<int>(fingers.size())) {
+    throw std::out_of_range("BulletWorld: no finger with this index");
+  }
+  return fingers[static_cast<std::size_t>(index)];
+}
+
+// Bullet fixes a body's kind and collision filter when it enters the world, so switching takes it
+// out and puts it back in. The velocity restarts at zero and the kinematic history at the current
+// transform, so the switch itself imparts no motion.
+void BulletWorld::Impl::place_finger_body(Finger& finger, FingerBodyMode mode) {
+  btRigidBody& body = *finger.body;
+  if (body.getBroadphaseHandle() != nullptr) world->removeRigidBody(&body);
+  // setMassProps sets or clears CF_STATIC_OBJECT, so the kinematic flag is adjusted after it.
+  if (mode == FingerBodyMode::kDynamic) {
+    const double mass = settings.finger_mass;
+    btVector3 inertia(0, 0, 0);
+    finger_shape->calculateLocalInertia(mass, inertia);
+    body.setMassProps(mass, inertia);
+    body.setCollisionFlags(body.getCollisionFlags() & ~btCollisionObject::CF_KINEMATIC_OBJECT);
+  } else {
+    body.setMassProps(0.0, btVector3(0, 0, 0));
+    body.setCollisionFlags(body.getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  }
+  body.updateInertiaTensor();
+  body.setLinearVelocity(btVector3(0, 0, 0));
+  body.setAngularVelocity(btVector3(0, 0, 0));
+  body.setInterpolationWorldTransform(body.getWorldTransform());
+  body.setInterpolationLinearVelocity(btVector3(0, 0, 0));
+  body.setInterpolationAngularVelocity(btVector3(0, 0, 0));
+  body.clearForces();
+  const int mask = mode == FingerBodyMode::kGhost ? 0 : kFingerMask;
+  world->addRigidBody(&body, kFingerGroup, mask);
+  body.setActivationState(DISABLE_DEACTIVATION);
+  finger.mode = mode;
+}
+
+BulletWorld::BulletWorld(const Scene& scene, const Body& body, const Pose& object_pose,
+                         const WorldSettings& settings)
+    : impl_(std::make_unique<Impl>(scene, body, object_pose, settings)) {
+  impl_->owner = this;
+}
+
+BulletWorld::~BulletWorld() = default;
+
+BulletWorld::BulletWorld(BulletWorld&& other) noexcept : impl_(std::move(other.impl_)) {
+  if (impl_) impl_->owner = this;
+}
+
+BulletWorld& BulletWorld::operator=(BulletWorld&& other) noexcept {
+  impl_ = std::move(other.impl_);
+  if (impl_) impl_->owner = this;
+  return *this;
+}
+
+int BulletWorld::add_finger(const Eigen::Vector3d& center, FingerBodyMode mode) {
+  btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, impl_->finger_shape.get(),
+                                                btVector3(0, 0, 0));
+  info.m_startWorldTransform = btTransform(btQuaternion::getIdentity(), to_bt(center));
+  Impl::Finger finger{std::make_unique<btRigidBody>(info), FingerBodyMode::kGhost,
+                      FingerFriction(impl_->finger_friction_gains, impl_->object_finger_friction)};
+  // A fingertip does not roll: it is a point contact that sticks or slides.
+  finger.body->setAngularFactor(0.0);
+  // Bullet adds no friction of its own here (the pair's product is 0): FingerFriction is it.
+  configure_surface(*finger.body, 0.0);
+  const int index = static_cast<int>(impl_->fingers.size());
+  finger.body->setUserIndex(index);
+  impl_->fingers.push_back(std::move(finger));
+  impl_->place_finger_body(impl_->fingers.back(), mode);
+  return index;
+}
+
+int BulletWorld::finger_count() const { return static_cast<int>(impl_->fingers.size()); }
+
+FingerBodyMode BulletWorld::finger_mode(int finger) const { return impl_->finger_at(finger).mode; }
+
+void BulletWorld::set_finger_mode(int finger, FingerBodyMode mode) {
+  Impl::Finger& f = impl_->finger_at(finger);
+  if (f.mode != mode) impl_->place_finger_body(f, mode);
+}
+
+void BulletWorld::set_finger_center(int finger, const Eigen::Vector3d& center) {
+  Impl::Finger& f = impl_->finger_at(finger);
+  btTransform transform = f.body->getWorldTransform();
+  transform.setOrigin(to_bt(center));
+  f.body->setWorldTransform(transform);
+  if (f.mode == FingerBodyMode::kDynamic) {
+    f.body->setInterpolationWorldTransform(transform);
+    f.body->setLinearVelocity(btVector3(0, 0, 0));
+  }
+}
+
+void BulletWorld::apply_finger_force(int finger, const Eigen::Vector3d& force) {
+  Impl::Finger& f = impl_->finger_at(finger);
+  assert(f.mode == FingerBodyMode::kDynamic);
+  f.body->applyCentralForce(to_bt(force));
+}
+
+void BulletWorld::set_pre_tick_hook(PreTickHook hook) { impl_->pre_tick = std::move(hook); }
+
+void BulletWorld::step() {
+  const double dt = impl_->settings.time_step;
+  const int substeps = impl_->world->stepSimulation(dt, 1, dt);
+  // With timeStep == fixedTimeStep Bullet's internal clock returns to exactly zero each call.
+  assert(substeps == 1);
+  (void)substeps;
+  ++impl_->ticks;
+}
+
+double BulletWorld::time_step() const { return impl_->settings.time_step; }
+double BulletWorld::time() const {
+  return static_cast<double>(impl_->ticks) * impl_->settings.time_step;
+}
+std::int64_t BulletWorld::ticks() const { return impl_->ticks; }
+double BulletWorld::finger_mass() const { return impl_->settings.finger_mass; }
+double BulletWorld::finger_radius() const { return impl_->finger_radius; }
+Eigen::Vector3d BulletWorld::gravity() const { return impl_->gravity; }
+
+ObjectState BulletWorld::Impl::object_state() const {
+  ObjectState state;
+  // The world transform is the one the solver just produced; the motion state would lag a step.
+  const Eigen::Isometry3d body_to_world = to_eigen(object->getWorldTransform());
+  state.object_to_world = body_to_world * body_in_object.inverse();
+  state.center_of_mass = body_to_world.translation();
+  state.linear_velocity = to_eigen(object->getLinearVelocity());
+  state.angular_velocity = to_eigen(object->getAngularVelocity());
+  return state;
+}
+
+ObjectState BulletWorld::object_state() const { return impl_->object_state(); }
+
+FingerState BulletWorld::finger_state(int finger) const {
+  const btRigidBody& body = *impl_->finger_at(finger).body;
+  return {to_eigen(body.getWorldTransform().getOrigin()), to_eigen(body.getLinearVelocity())};
+}
+
+namespace {
+
+// Force that one manifold's points exerted on the object during the last step. Bullet applies the
+// normal and friction impulses to body 0 along +normal and +friction direction, to body 1 opposite.
+void accumulate_manifold(const btPersistentManifold& manifold, bool object_is_body0, double dt,
+                         EnvironmentContact& contact) {
+  const double sign = object_is_body0 ? 1.0 : -1.0;
+  for (int i = 0; i < manifold.getNumContacts(); ++i) {
+    const btManifoldPoint& point = manifold.getContactPoint(i);
+    const Eigen::Vector3d normal = to_eigen(point.m_normalWorldOnB);
+    const Eigen::Vector3d friction =
+        (point.m_appliedImpulseLateral1 * to_eigen(point.m_lateralFrictionDir1) +
+         point.m_appliedImpulseLateral2 * to_eigen(point.m_lateralFrictionDir2)) /
+        dt;
+    contact.points += 1;
+    contact.normal_force += point.getAppliedImpulse() / dt;
+    contact.force_on_object += sign * (point.getAppliedImpulse() / dt * normal + friction);
+  }
+}
+
+}  // namespace
+
+BulletWorld::Impl::FingerTouch BulletWorld::Impl::touch(int finger) const {
+  FingerTouch touch;
+  const double dt = settings.time_step;
+  for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold& manifold = *dispatcher->getManifoldByIndexInternal(m);
+    const int index0 = manifold.getBody0()->getUserIndex();
+    const int index1 = manifold.getBody1()->getUserIndex();
+    const bool object_is_body0 = index0 == kObjectIndex && index1 == finger;
+    const bool object_is_body1 = index1 == kObjectIndex && index0 == finger;
+    if (!object_is_body0 && !object_is_body1) continue;
+    // Bullet's normal on body 1 points towards body 0.
+    const double outward = object_is_body1 ? 1.0 : -1.0;
+    for (int i = 0; i < manifold.getNumContacts(); ++i) {
+      const btManifoldPoint& point = manifold.getContactPoint(i);
+      const Eigen::Vector3d normal = to_eigen(point.m_normalWorldOnB);
+      touch.points += 1;
+      touch.min_distance = std::min(touch.min_distance, double(point.getDistance()));
+      touch.normal_force += point.getAppliedImpulse() / dt;
+      touch.normal_on_object -= outward * point.getAppliedImpulse() / dt * normal;
+      touch.outward_normal += outward * normal;
+    }
+  }
+  if (touch.points > 0) touch.outward_normal.normalize();
+  return touch;
+}
+
+// Friction of every touching fingertip for the coming step, from the contacts of the last one.
+void BulletWorld::Impl::apply_finger_friction() {
+  const ObjectState state = object_state();
+  for (std::size_t i = 0; i < fingers.size(); ++i) {
+    Finger& finger = fingers[i];
+    finger.friction_on_object.setZero();
+    const FingerTouch contact =
+        finger.mode == FingerBodyMode::kGhost ? FingerTouch{} : touch(static_cast<int>(i));
+    if (contact.points == 0) {
+      finger.friction.release();
+      continue;
+    }
+    FingertipContact tip;
+    tip.normal = contact.outward_normal;
+    tip.finger_center = to_eigen(finger.body->getWorldTransform().getOrigin());
+    tip.finger_velocity = to_eigen(finger.body->getLinearVelocity());
+    tip.radius = finger_radius;
+    tip.normal_force = contact.normal_force;
+    const Eigen::Vector3d force = finger.friction.force(tip, state);
+    const Eigen::Vector3d at = tip.finger_center - finger_radius * tip.normal;
+    object->applyForce(to_bt(force), to_bt(Eigen::Vector3d(at - state.center_of_mass)));
+    if (finger.mode == FingerBodyMode::kDynamic) finger.body->applyCentralForce(to_bt(-force));
+    finger.friction_on_object = force;
+  }
+}
+
+FingerContact BulletWorld::finger_contact(int finger) const {
+  const Impl::Finger& f = impl_->finger_at(finger);
+  FingerContact contact;
+  if (f.mode == FingerBodyMode::kGhost) return contact;
+  const Impl::FingerTouch touch = impl_->touch(finger);
+  contact.points = touch.points;
+  contact.min_distance = touch.min_distance;
+  contact.normal_force = touch.normal_force;
+  contact.force_on_object = touch.normal_on_object + f.friction_on_object;
+  contact.tangential_force = f.friction_on_object.norm();
+  return contact;
+}
+
+EnvironmentContact BulletWorld::environment_contact() const {
+  EnvironmentContact contact;
+  btCollisionDispatcher& dispatcher = *impl_->dispatcher;
+  for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+    const btPersistentManifold& manifold = *dispatcher.getManifoldByIndexInternal(m);
+    const int index0 = manifold.getBody0()->getUserIndex();
+    const int index1 = manifold.getBody1()->getUserIndex();
+    const bool object_is_body0 = index0 == kObjectIndex && index1 == kEnvironmentIndex;
+    const bool object_is_body1 = index1 == kObjectIndex && index0 == kEnvironmentIndex;
+    if (!object_is_body0 && !object_is_body1) continue;
+    accumulate_manifold(manifold, object_is_body0, impl_->settings.time_step, contact);
+  }
+  return contact;
+}
+
+}  // namespace graspless::sim

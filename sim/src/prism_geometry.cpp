@@ -1,0 +1,107 @@
+#include "prism_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace graspless::sim {
+namespace {
+
+// Largest margin that still leaves the shrunk hull a healthy solid.
+double hull_margin_for(const std::vector<Eigen::Vector2d>& polygon, double height) {
+  double shortest_edge = height;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    shortest_edge =
+        std::min(shortest_edge, (polygon[(i + 1) % polygon.size()] - polygon[i]).norm());
+  }
+  return std::min(0.04, 0.05 * shortest_edge);
+}
+
+}  // namespace
+
+double polygon_area(const std::vector<Eigen::Vector2d>& polygon) {
+  double twice_area = 0.0;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+    twice_area += a.x() * b.y() - b.x() * a.y();
+  }
+  return twice_area / 2;
+}
+
+Eigen::Vector3d polygon_second_moments(const std::vector<Eigen::Vector2d>& polygon) {
+  double xx = 0.0;
+  double yy = 0.0;
+  double xy = 0.0;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+    const double cross = a.x() * b.y() - b.x() * a.y();
+    xx += cross * (a.x() * a.x() + a.x() * b.x() + b.x() * b.x());
+    yy += cross * (a.y() * a.y() + a.y() * b.y() + b.y() * b.y());
+    xy += cross * (a.x() * b.y() + 2 * a.x() * a.y() + 2 * b.x() * b.y() + b.x() * a.y());
+  }
+  return {xx / 12, yy / 12, xy / 24};
+}
+
+std::vector<Eigen::Vector2d> shrink_polygon(const std::vector<Eigen::Vector2d>& polygon,
+                                            double offset) {
+  const std::size_t n = polygon.size();
+  auto outward_normal = [&](std::size_t edge) {
+    const Eigen::Vector2d d = polygon[(edge + 1) % n] - polygon[edge];
+    return Eigen::Vector2d(d.y(), -d.x()).normalized();
+  };
+  std::vector<Eigen::Vector2d> shrunk;
+  shrunk.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d before = outward_normal((i + n - 1) % n);
+    const Eigen::Vector2d after = outward_normal(i);
+    // The shift w with w.before = w.after = -offset moves both adjacent edges inwards.
+    const double denominator = 1.0 + before.dot(after);
+    if (denominator < 1e-6) throw std::invalid_argument("shrink_polygon: degenerate vertex");
+    shrunk.push_back(polygon[i] - offset * (before + after) / denominator);
+  }
+  return shrunk;
+}
+
+PrismGeometry prism_geometry(const ObjectSpec& spec, const Body& body) {
+  const double mass = body.mass();
+  const double height = body.height();
+  PrismGeometry geometry;
+  if (spec.shape == ShapeKind::kBox) {
+    const Eigen::Vector3d& s = spec.size;
+    geometry.body_in_object.translation() = Eigen::Vector3d(0, 0, height / 2);
+    geometry.principal_inertia =
+        mass / 12 *
+        Eigen::Vector3d(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
+                        s.x() * s.x() + s.y() * s.y());
+    return geometry;
+  }
+  const std::vector<Eigen::Vector2d>& polygon = body.footprint();
+  const double area = polygon_area(polygon);
+  const Eigen::Vector3d moments = polygon_second_moments(polygon);
+  // Principal axes of the footprint: rotate the body frame by phi about z so the product vanishes.
+  const double phi = 0.5 * std::atan2(2 * moments.z(), moments.x() - moments.y());
+  const double c = std::cos(phi);
+  const double s = std::sin(phi);
+  const double along = c * c * moments.x() + 2 * c * s * moments.z() + s * s * moments.y();
+  const double across = s * s * moments.x() - 2 * c * s * moments.z() + c * c * moments.y();
+  const double per_area = mass / area;
+  geometry.principal_inertia =
+      Eigen::Vector3d(per_area * across + mass * height * height / 12,
+                      per_area * along + mass * height * height / 12, per_area * (along + across));
+  geometry.body_in_object =
+      Eigen::Translation3d(0, 0, height / 2) * Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ());
+  const Eigen::Isometry3d object_to_body = geometry.body_in_object.inverse();
+
+  geometry.hull_margin = hull_margin_for(polygon, height);
+  const double m = geometry.hull_margin;
+  for (const Eigen::Vector2d& p : shrink_polygon(polygon, m)) {
+    for (double z : {m, height - m}) {
+      geometry.hull_points_in_body.push_back(object_to_body * Eigen::Vector3d(p.x(), p.y(), z));
+    }
+  }
+  return geometry;
+}
+
+}  // namespace graspless::sim

@@ -1,0 +1,314 @@
+#include "graspless/sim/replay.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "force_controller.hpp"
+#include "graspless/model/body.hpp"
+#include "graspless/sim/bullet_world.hpp"
+
+namespace graspless::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+FingerBodyMode body_mode_for(const FingerTarget& target) {
+  switch (target.phase) {
+    case FingerPhase::kAbsent:
+    case FingerPhase::kTravel:
+      return FingerBodyMode::kGhost;
+    case FingerPhase::kLift:
+      return FingerBodyMode::kKinematic;
+    case FingerPhase::kApproach:
+    case FingerPhase::kEngaged:
+      return target.force_controlled() ? FingerBodyMode::kDynamic : FingerBodyMode::kKinematic;
+  }
+  return FingerBodyMode::kGhost;
+}
+
+Pose6 pose6_of(const Eigen::Isometry3d& object_to_world) {
+  const Eigen::Matrix3d r = object_to_world.linear();
+  const Eigen::Vector3d p = object_to_world.translation();
+  Pose6 pose;
+  pose.x = p.x();
+  pose.y = p.y();
+  pose.z = p.z();
+  pose.yaw = std::atan2(r(1, 0), r(0, 0));
+  pose.pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  pose.roll = std::atan2(r(2, 1), r(2, 2));
+  return pose;
+}
+
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+// Per finger slot: the body's current mode, what the schedule asks of it, and what has been
+// measured since the last trace sample.
+struct Slot {
+  FingerTarget target;
+  // A finger that switches from force to position control starts its kinematic path where it
+  // actually is and blends onto the planned path, so the switch gives the object no kick.
+  Eigen::Vector3d handover_offset = Eigen::Vector3d::Zero();
+  double handover_start = 0.0;
+  // Slip reference: where on the face the finger first touched in the current segment (and at
+  // the current location: a regrasp changes it within its segment).
+  int reference_segment = -1;
+  FingerLocation reference_location;
+  std::optional<Eigen::Vector2d> reference_uv;
+  // Accumulated since the last sample.
+  double normal_sum = 0.0;
+  double tangential_sum = 0.0;
+  int contact_ticks = 0;
+  int ticks = 0;
+  bool in_contact = false;
+};
+
+class Replayer {
+ public:
+  Replayer(const Plan& plan, const ReplayOptions& options, const ProgressCallback& progress);
+  Trace run();
+
+ private:
+  void prepare_tick(double t_next);
+  void apply_forces();
+  void measure_contacts();
+  std::optional<std::string> blow_up_reason() const;
+  TraceSample take_sample(double t);
+  FingerSample sample_finger(int slot, int segment, const ObjectState& object);
+  void report_progress(double t, Clock::time_point started);
+
+  const Plan& plan_;
+  ReplayOptions options_;
+  const ProgressCallback& progress_;
+  Body body_;
+  Schedule schedule_;
+  BulletWorld world_;
+  ForceController controller_;
+  std::vector<Slot> slots_;
+};
+
+Replayer::Replayer(const Plan& plan, const ReplayOptions& options, const ProgressCallback& progress)
+    : plan_(plan),
+      options_(options),
+      progress_(progress),
+      body_(plan.scene.object),
+      schedule_(plan, options.schedule),
+      world_(plan.scene, body_, plan.path.front().pose,
+             WorldSettings{options.time_step, options.solver_iterations, options.finger_mass}),
+      controller_(body_, plan.scene.fingers.radius, options.finger_mass, world_.gravity(),
+                  options.gains, plan.scene.fingers.max_normal_force),
+      slots_(static_cast<std::size_t>(schedule_.slot_count())) {
+  if (!(options_.sample_rate > 0.0)) throw InputError("replay options: sample_rate must be > 0");
+  for (int s = 0; s < schedule_.slot_count(); ++s) {
+    Slot& slot = slots_[static_cast<std::size_t>(s)];
+    slot.target = schedule_.finger_target(s, 0.0);
+    world_.add_finger(slot.target.center, body_mode_for(slot.target));
+  }
+  world_.set_pre_tick_hook([this](BulletWorld&, double) { apply_forces(); });
+}
+
+void Replayer::prepare_tick(double t_next) {
+  for (int s = 0; s < schedule_.slot_count(); ++s) {
+    Slot& slot = slots_[static_cast<std::size_t>(s)];
+    slot.target = schedule_.finger_target(s, t_next);
+    const FingerBodyMode mode = body_mode_for(slot.target);
+    const FingerBodyMode previous = world_.finger_mode(s);
+    if (mode != previous) {
+      if (previous == FingerBodyMode::kDynamic) {
+        slot.handover_offset = world_.finger_state(s).center - slot.target.center;
+        slot.handover_start = t_next;
+      }
+      world_.set_finger_mode(s, mode);
+    }
+    if (mode == FingerBodyMode::kDynamic) continue;
+    const double blend_time = std::max(options_.schedule.lift_time, 0.05);
+    const double remaining = 1.0 - smoothstep((t_next - slot.handover_start) / blend_time);
+    world_.set_finger_center(s, slot.target.center + remaining * slot.handover_offset);
+  }
+}
+
+void Replayer::apply_forces() {
+  const ObjectState object = world_.object_state();
+  for (int s = 0; s < schedule_.slot_count(); ++s) {
+    if (world_.finger_mode(s) != FingerBodyMode::kDynamic) continue;
+    const Slot& slot = slots_[static_cast<std::size_t>(s)];
+    world_.apply_finger_force(s, controller_.force(slot.target, world_.finger_state(s), object));
+  }
+}
+
+void Replayer::measure_contacts() {
+  for (int s = 0; s < schedule_.slot_count(); ++s) {
+    Slot& slot = slots_[static_cast<std::size_t>(s)];
+    const FingerContact contact = world_.finger_contact(s);
+    slot.in_contact = contact.points > 0 && contact.min_distance <= options_.contact_tolerance;
+    slot.normal_sum += contact.normal_force;
+    slot.tangential_sum += contact.tangential_force;
+    slot.contact_ticks += slot.in_contact ? 1 : 0;
+    slot.ticks += 1;
+  }
+}
+
+std::optional<std::string> Replayer::blow_up_reason() const {
+  const ObjectState object = world_.object_state();
+  const Eigen::Vector3d origin = object.object_to_world.translation();
+  if (!finite(origin) || !object.object_to_world.linear().allFinite() ||
+      !finite(object.linear_velocity) || !finite(object.angular_velocity)) {
+    return "non-finite object state";
+  }
+  const BlowUpLimits& limits = options_.limits;
+  if (object.linear_velocity.norm() > limits.max_object_speed) {
+    return "runaway object speed " + std::to_string(object.linear_velocity.norm());
+  }
+  if (object.angular_velocity.norm() > limits.max_object_angular_speed) {
+    return "runaway object angular speed " + std::to_string(object.angular_velocity.norm());
+  }
+  const double margin = limits.field_margin * body_.footprint_radius();
+  const Eigen::Vector2d& field = plan_.scene.field;
+  if (origin.x() < -margin || origin.y() < -margin || origin.x() > field.x() + margin ||
+      origin.y() > field.y() + margin) {
+    return "object left the field";
+  }
+  const double height = body_.height();
+  if (object.center_of_mass.z() < -height / 2 || object.center_of_mass.z() > 3 * height) {
+    return "object left the floor (centre of mass at height " +
+           std::to_string(object.center_of_mass.z()) + ")";
+  }
+  const double radius = plan_.scene.fingers.radius;
+  const Eigen::Isometry3d world_to_object = object.object_to_world.inverse();
+  for (int s = 0; s < schedule_.slot_count(); ++s) {
+    const Eigen::Vector3d center = world_.finger_state(s).center;
+    if (!finite(center)) return "non-finite state of finger " + std::to_string(s);
+    if (world_.finger_mode(s) == FingerBodyMode::kGhost) continue;
+    // Distance of the centre outside the convex object (exact on faces, a lower bound near edges,
+    // where the chosen limit of half a radius stays clear of touching spheres).
+    const Eigen::Vector3d p = world_to_object * center;
+    double outside = -1e300;
+    for (const Face& face : body_.faces()) {
+      outside = std::max(outside, (p - face.center).dot(face.normal));
+    }
+    if (outside < radius * (1.0 - limits.max_finger_penetration)) {
+      return "finger " + std::to_string(s) + " deep inside the object (" +
+             std::to_string(radius - outside) + " of radius " + std::to_string(radius) + ")";
+    }
+  }
+  return std::nullopt;
+}
+
+FingerSample Replayer::sample_finger(int s, int segment, const ObjectState& object) {
+  Slot& slot = slots_[static_cast<std::size_t>(s)];
+  FingerSample sample;
+  sample.phase = slot.target.phase;
+  sample.center = world_.finger_state(s).center;
+  sample.in_contact = slot.in_contact;
+  if (slot.ticks > 0) {
+    sample.contact_fraction = static_cast<double>(slot.contact_ticks) / slot.ticks;
+    sample.normal_force = slot.normal_sum / slot.ticks;
+    sample.tangential_force = slot.tangential_sum / slot.ticks;
+  }
+  slot.normal_sum = slot.tangential_sum = 0.0;
+  slot.contact_ticks = slot.ticks = 0;
+  if (!slot.target.finger) return sample;
+
+  const PlannedFinger& finger = *slot.target.finger;
+  sample.mode = finger.control.mode;
+  if (finger.control.mode == ControlMode::kForce) sample.commanded_force = slot.target.normal_force;
+  if (slot.reference_segment != segment || !(slot.reference_location == finger.location)) {
+    slot.reference_segment = segment;
+    slot.reference_location = finger.location;
+    slot.reference_uv.reset();
+  }
+  if (slot.target.phase != FingerPhase::kEngaged || !slot.in_contact) return sample;
+  const Face& face = body_.face(finger.location.face);
+  const Eigen::Vector3d p = object.object_to_world.inverse() * sample.center - face.center;
+  const Eigen::Vector2d uv(p.dot(face.t1), p.dot(face.t2));
+  if (!slot.reference_uv) slot.reference_uv = uv;
+  sample.slip = uv - *slot.reference_uv;
+  return sample;
+}
+
+TraceSample Replayer::take_sample(double t) {
+  TraceSample sample;
+  sample.time = t;
+  sample.segment = schedule_.segment_at(t);
+  sample.planned = Pose6::planar(schedule_.planned_pose(t));
+  const ObjectState object = world_.object_state();
+  sample.simulated = pose6_of(object.object_to_world);
+  for (int s = 0; s < schedule_.slot_count(); ++s) {
+    sample.fingers.push_back(sample_finger(s, sample.segment, object));
+  }
+  return sample;
+}
+
+void Replayer::report_progress(double t, Clock::time_point started) {
+  if (!progress_) return;
+  ReplayProgress report;
+  report.sim_time = t;
+  report.duration = schedule_.duration();
+  report.segment = schedule_.segment_at(t);
+  report.segment_count = static_cast<int>(schedule_.segments().size());
+  report.wall_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+  progress_(report);
+}
+
+Trace Replayer::run() {
+  const auto started = Clock::now();
+  const double dt = options_.time_step;
+  const auto total_ticks = static_cast<std::int64_t>(std::ceil(schedule_.duration() / dt - 1e-9));
+  const auto ticks_per_sample = std::max<std::int64_t>(
+      1, static_cast<std::int64_t>(std::llround(1.0 / (options_.sample_rate * dt))));
+  const auto ticks_per_report = std::max<std::int64_t>(
+      1, static_cast<std::int64_t>(std::llround(options_.progress_interval_s / dt)));
+
+  Trace trace;
+  trace.time_step = dt;
+  trace.sample_rate = 1.0 / (static_cast<double>(ticks_per_sample) * dt);
+  trace.solver_iterations = options_.solver_iterations;
+  trace.contact_tolerance = options_.contact_tolerance;
+  trace.schedule = options_.schedule;
+  trace.finger_count = schedule_.slot_count();
+  trace.segments = schedule_.segments();
+  trace.samples.push_back(take_sample(0.0));
+
+  std::int64_t tick = 0;
+  while (tick < total_ticks) {
+    const double t_next = static_cast<double>(tick + 1) * dt;
+    prepare_tick(t_next);
+    world_.step();
+    ++tick;
+    measure_contacts();
+    if (const auto reason = blow_up_reason()) {
+      trace.blow_up = BlowUp{t_next, schedule_.segment_at(t_next), *reason};
+      trace.stop_reason = "blow_up";
+      break;
+    }
+    if (tick % ticks_per_sample == 0 || tick == total_ticks) {
+      trace.samples.push_back(take_sample(t_next));
+    }
+    if (tick % ticks_per_report == 0) report_progress(t_next, started);
+    if (options_.max_wall_time_s > 0.0 &&
+        std::chrono::duration<double>(Clock::now() - started).count() > options_.max_wall_time_s) {
+      trace.stop_reason = "wall_time_limit";
+      break;
+    }
+  }
+  trace.completed = tick == total_ticks && !trace.blow_up;
+  if (trace.completed) trace.stop_reason.clear();
+  trace.stats.ticks = tick;
+  trace.stats.sim_time_s = static_cast<double>(tick) * dt;
+  trace.stats.wall_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+  report_progress(trace.stats.sim_time_s, started);
+  return trace;
+}
+
+}  // namespace
+
+Trace replay_plan(const Plan& plan, const ReplayOptions& options,
+                  const ProgressCallback& progress) {
+  if (plan.path.empty()) throw InputError("plan: \"path\" is empty; nothing to replay");
+  Replayer replayer(plan, options, progress);
+  return replayer.run();
+}
+
+}  // namespace graspless::sim

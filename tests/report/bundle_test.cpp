@@ -1,0 +1,193 @@
+#include "graspless/report/bundle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "graspless/render/png_io.hpp"
+#include "graspless/render/video_encoder.hpp"
+#include "graspless/report/timeline.hpp"
+#include "graspless/validate/validate.hpp"
+#include "report_fixtures.hpp"
+#include "test_directory.hpp"
+
+namespace graspless::report {
+namespace {
+
+using render::testing::TestDirectory;
+using testing::push_regrasp_push_plan;
+using testing::synthetic_trace;
+
+constexpr int kWidth = 320;
+constexpr int kHeight = 180;
+
+BundleOptions small_bundle() {
+  BundleOptions options;
+  options.width = kWidth;
+  options.height = kHeight;
+  return options;
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// Every file the report points at (images, video, links) exists inside the bundle's folder.
+void expect_links_resolve(const std::string& html, const std::filesystem::path& directory) {
+  static const std::regex kLink(R"re((?:src|href)="([^"#][^"]*)")re");
+  int links = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), kLink);
+       it != std::sregex_iterator(); ++it) {
+    const std::string target = (*it)[1].str();
+    EXPECT_FALSE(contains(target, "://")) << target;
+    EXPECT_NE(target.front(), '/') << target;
+    EXPECT_TRUE(std::filesystem::exists(directory / target)) << target;
+    ++links;
+  }
+  EXPECT_GT(links, 0);
+}
+
+void expect_no_temporaries(const TestDirectory& directory) {
+  for (const std::string& name : directory.entries()) {
+    EXPECT_NE(name.front(), '.') << "left behind: " << name;
+  }
+}
+
+TEST(Bundle, WritesSnapshotsVideoAndReportOfAReplay) {
+  TestDirectory directory;
+  const Plan plan = push_regrasp_push_plan();
+  const sim::Trace trace = synthetic_trace(plan);
+  const validate::Validation validation = validate::validate_trace(plan, trace);
+  const BundleResult result =
+      write_report_bundle(plan, &trace, &validation, directory.path(), small_bundle());
+  EXPECT_TRUE(result.warnings.empty()) << result.warnings.front();
+  EXPECT_FALSE(result.cancelled);
+
+  // Start, the regrasp and the goal, each in two views of the requested size.
+  ASSERT_EQ(result.snapshots.size(), 6U);
+  for (const auto& path : result.snapshots) {
+    const render::Image image = render::read_png(path);
+    EXPECT_EQ(image.width(), kWidth) << path;
+    EXPECT_EQ(image.height(), kHeight) << path;
+  }
+  EXPECT_NE(render::read_png(result.snapshots[0]), render::read_png(result.snapshots[1]))
+      << "perspective and top view are the same image";
+  EXPECT_NE(render::read_png(result.snapshots[1]), render::read_png(result.snapshots[5]))
+      << "start and goal look the same";
+
+  ASSERT_TRUE(result.video.has_value());
+  const render::VideoInfo video = render::probe_video(*result.video);
+  EXPECT_EQ(video.width, kWidth);
+  EXPECT_EQ(video.height, kHeight);
+  EXPECT_EQ(video.frame_count, video_frame_count(trace.samples.back().time, 30));
+  EXPECT_EQ(video.frame_count, result.video_frames);
+
+  ASSERT_TRUE(result.report.has_value());
+  const std::string html = read_text(*result.report);
+  for (const char* id : {"summary", "validation", "snapshots", "video", "plots", "plan", "scene",
+                         "planner-statistics", "replay"}) {
+    EXPECT_TRUE(contains(html, std::string("<section id=\"") + id + "\">")) << id;
+  }
+  EXPECT_TRUE(contains(html, "<video controls"));
+  EXPECT_FALSE(contains(html, "<script"));
+  expect_links_resolve(html, directory.path());
+  EXPECT_EQ(result.written().size(), 6U + 2U);
+  expect_no_temporaries(directory);
+}
+
+TEST(Bundle, WithoutFfmpegTheVideoFailsClearlyAndTheRestIsWritten) {
+  TestDirectory directory;
+  const Plan plan = push_regrasp_push_plan();
+  BundleOptions options = small_bundle();
+  options.ffmpeg_executable = "ffmpeg-that-does-not-exist";
+  const BundleResult result =
+      write_report_bundle(plan, nullptr, nullptr, directory.path(), options);
+  EXPECT_FALSE(result.video.has_value());
+  ASSERT_EQ(result.warnings.size(), 1U);
+  EXPECT_TRUE(contains(result.warnings[0], "ffmpeg-that-does-not-exist")) << result.warnings[0];
+  EXPECT_TRUE(contains(result.warnings[0], "not found")) << result.warnings[0];
+  EXPECT_TRUE(contains(result.warnings[0], "snapshots and the report were still written"))
+      << result.warnings[0];
+
+  EXPECT_EQ(result.snapshots.size(), 6U);
+  for (const auto& path : result.snapshots) EXPECT_TRUE(std::filesystem::exists(path)) << path;
+  ASSERT_TRUE(result.report.has_value());
+  const std::string html = read_text(*result.report);
+  EXPECT_TRUE(contains(html, "No video: "));
+  EXPECT_TRUE(contains(html, "class=\"warnings\""));
+  expect_links_resolve(html, directory.path());
+  for (const std::string& name : directory.entries()) {
+    EXPECT_FALSE(contains(name, ".mp4")) << name;
+  }
+}
+
+TEST(Bundle, PlannedMotionVideoLastsThePlannedDurationOverThePlaybackSpeed) {
+  TestDirectory directory;
+  const Plan plan = push_regrasp_push_plan();
+  BundleOptions options = small_bundle();
+  options.width = 160;
+  options.height = 90;
+  options.snapshots = false;
+  options.video_path = "planned.mp4";
+  options.playback_speed = 2.0;
+  const BundleResult result =
+      write_report_bundle(plan, nullptr, nullptr, directory.path(), options);
+  ASSERT_TRUE(result.video.has_value());
+  EXPECT_EQ(result.video->filename(), "planned.mp4");
+  const render::VideoInfo video = render::probe_video(*result.video);
+  EXPECT_EQ(video.frame_count,
+            video_frame_count(MotionTimeline(plan, nullptr).duration() / 2.0, 30));
+  EXPECT_EQ(video.width, 160);
+  EXPECT_TRUE(result.snapshots.empty());
+  expect_no_temporaries(directory);
+}
+
+TEST(Bundle, OddVideoSizeIsAWarningNamingTheSize) {
+  TestDirectory directory;
+  const Plan plan = push_regrasp_push_plan();
+  BundleOptions options = small_bundle();
+  options.width = 161;
+  options.height = 90;
+  const BundleResult result =
+      write_report_bundle(plan, nullptr, nullptr, directory.path(), options);
+  EXPECT_FALSE(result.video.has_value());
+  ASSERT_EQ(result.warnings.size(), 1U);
+  EXPECT_TRUE(contains(result.warnings[0], "161x90")) << result.warnings[0];
+  EXPECT_EQ(render::read_png(result.snapshots.front()).width(), 161);
+  EXPECT_TRUE(result.report.has_value());
+}
+
+TEST(Bundle, CancelledBeforeTheStartWritesNothing) {
+  TestDirectory directory;
+  const Plan plan = push_regrasp_push_plan();
+  const std::atomic<bool> cancel{true};
+  BundleOptions options = small_bundle();
+  options.cancel = &cancel;
+  const BundleResult result =
+      write_report_bundle(plan, nullptr, nullptr, directory.path(), options);
+  EXPECT_TRUE(result.cancelled);
+  EXPECT_TRUE(result.written().empty());
+  EXPECT_TRUE(directory.entries().empty());
+}
+
+TEST(Bundle, EmptyPlanIsBadInput) {
+  TestDirectory directory;
+  Plan plan = push_regrasp_push_plan();
+  plan.path.clear();
+  EXPECT_THROW(write_report_bundle(plan, nullptr, nullptr, directory.path(), small_bundle()),
+               InputError);
+}
+
+}  // namespace
+}  // namespace graspless::report

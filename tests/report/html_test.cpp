@@ -1,0 +1,117 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "graspless/report/html_report.hpp"
+#include "graspless/validate/validate.hpp"
+#include "html_writer.hpp"
+#include "report_fixtures.hpp"
+#include "svg_plot.hpp"
+
+namespace graspless::report {
+namespace {
+
+using testing::push_regrasp_push_plan;
+using testing::synthetic_trace;
+
+int count_of(const std::string& text, const std::string& part) {
+  int count = 0;
+  for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) {
+    ++count;
+  }
+  return count;
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+const char* const kSections[] = {"summary", "validation", "snapshots",          "video", "plots",
+                                 "plan",    "scene",      "planner-statistics", "replay"};
+
+TEST(Html, EscapesMarkup) {
+  EXPECT_EQ(escape_html("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
+  EXPECT_EQ(format_number(std::numeric_limits<double>::quiet_NaN()), "-");
+  EXPECT_EQ(format_number(0.751), "0.751");
+}
+
+TEST(SvgPlot, NiceTicksCoverTheRange) {
+  EXPECT_EQ(nice_ticks(0.0, 10.0, 5), (std::vector<double>{0, 2, 4, 6, 8, 10}));
+  EXPECT_EQ(nice_ticks(-0.3, 0.3, 3), (std::vector<double>{-0.2, 0.0, 0.2}));
+  EXPECT_TRUE(nice_ticks(1.0, 1.0, 5).empty());
+}
+
+TEST(SvgPlot, NaNBreaksTheLineAndLongSeriesAreThinned) {
+  PlotSeries series{.label = "s", .color = "#000", .dashed = false, .x = {}, .y = {}};
+  const int count = 100000;
+  for (int i = 0; i < count; ++i) {
+    series.x.push_back(i * 1e-3);
+    series.y.push_back(i == count / 2 ? std::numeric_limits<double>::quiet_NaN()
+                                      : std::sin(i * 1e-2));
+  }
+  Plot plot;
+  plot.title = "a <title>";
+  plot.series.push_back(series);
+  const std::string svg = svg_plot(plot, 900, 260);
+  EXPECT_EQ(count_of(svg, " M"), 2);  // two pieces
+  // At most four points per pixel column of the ~800 pixel wide chart.
+  EXPECT_LT(count_of(svg, " L"), 4 * 900);
+  EXPECT_TRUE(contains(svg, "a &lt;title&gt;"));
+  EXPECT_TRUE(contains(svg_plot(Plot{}), "no data"));
+}
+
+TEST(HtmlReport, PlannedMotionHasEverySectionAndNoScripts) {
+  const Plan plan = push_regrasp_push_plan();
+  const MotionTimeline timeline(plan, nullptr);
+  const std::string html = report_html(timeline, ReportContent{});
+  for (const char* id : kSections) {
+    EXPECT_TRUE(contains(html, std::string("<section id=\"") + id + "\">")) << id;
+  }
+  EXPECT_TRUE(contains(html, "not validated"));
+  EXPECT_FALSE(contains(html, "<script"));
+  EXPECT_FALSE(contains(html, "src=\"http"));
+  // Pose plots (x, y, heading) and one command plot per finger.
+  EXPECT_EQ(count_of(html, "<svg class=\"plot\""), 3 + 2);
+}
+
+TEST(HtmlReport, ReplayShowsVerdictChecksAndErrorPlots) {
+  const Plan plan = push_regrasp_push_plan();
+  const sim::Trace trace = synthetic_trace(plan, 0.8);
+  const validate::Validation validation = validate::validate_trace(plan, trace);
+  const MotionTimeline timeline(plan, &trace);
+  ReportContent content;
+  content.validation = &validation;
+  const std::string html = report_html(timeline, content);
+  EXPECT_TRUE(contains(html, validation.passed ? "validation passed" : "validation failed"));
+  EXPECT_TRUE(contains(html, "final_position_error"));
+  EXPECT_TRUE(contains(html, "max_heading_error_deg"));
+  // Pose (3), errors (2), forces against commands (2).
+  EXPECT_EQ(count_of(html, "<svg class=\"plot\""), 3 + 2 + 2);
+  EXPECT_TRUE(contains(html, "pass threshold"));
+  EXPECT_TRUE(contains(html, "simulated normal force"));
+}
+
+TEST(HtmlReport, FailedChecksAreListedWithWhereTheyFailed) {
+  const Plan plan = push_regrasp_push_plan();
+  const MotionTimeline timeline(plan, nullptr);
+  validate::Validation validation;
+  validation.passed = false;
+  validation.metrics["max_tilt_deg"] = 4.2;
+  validation.checks.push_back({.name = "max_tilt_deg",
+                               .value = 4.2,
+                               .threshold = 1.0,
+                               .passed = false,
+                               .segment = 1,
+                               .time = 3.21});
+  ReportContent content;
+  content.validation = &validation;
+  const std::string html = report_html(timeline, content);
+  EXPECT_TRUE(contains(html, "badge fail\">validation failed"));
+  EXPECT_TRUE(contains(html, "<strong>max_tilt_deg</strong> = 4.2 &gt; 1 (segment 1, t = 3.21 s)"));
+  EXPECT_TRUE(contains(html, "<tr class=\"fail\">"));
+}
+
+}  // namespace
+}  // namespace graspless::report

@@ -1,0 +1,292 @@
+#include "graspless/validate/validate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "graspless/sim/replay.hpp"
+#include "graspless/sim/schedule.hpp"
+#include "test_plans.hpp"
+
+namespace graspless::validate {
+namespace {
+
+using sim::FingerPhase;
+using sim::FingerSample;
+using sim::Schedule;
+using sim::SegmentKind;
+using sim::Trace;
+using sim::TraceSample;
+
+const std::vector<FingerLocation> kPinch = {{0, 0.0, -2.0}, {1, 0.0, -2.0}};
+
+Plan pinch_plan() {
+  return test::straight_plan(test::reference_box_scene(), {30.0, 30.0, 0.0}, {0.0, 2.0, 0.0},
+                             kPinch);
+}
+
+// The trace of a perfect replay: the object exactly on the plan, fingers in contact with their
+// commanded forces. `edit` may spoil each sample.
+Trace perfect_trace(const Plan& plan, const std::function<void(TraceSample&)>& edit = {}) {
+  const sim::ScheduleOptions options;
+  const Schedule schedule(plan, options);
+  Trace trace;
+  trace.schedule = options;
+  trace.finger_count = schedule.slot_count();
+  trace.segments = schedule.segments();
+  trace.completed = true;
+  const double period = 1.0 / trace.sample_rate;
+  const int count = static_cast<int>(std::floor(schedule.duration() / period)) + 1;
+  for (int i = 0; i < count; ++i) {
+    TraceSample s;
+    s.time = i * period;
+    s.segment = schedule.segment_at(s.time);
+    s.planned = sim::Pose6::planar(schedule.planned_pose(s.time));
+    s.simulated = s.planned;
+    for (int slot = 0; slot < schedule.slot_count(); ++slot) {
+      const sim::FingerTarget target = schedule.finger_target(slot, s.time);
+      FingerSample f;
+      f.phase = target.phase;
+      f.center = target.center;
+      if (target.finger) f.mode = target.finger->control.mode;
+      const bool engaged = target.phase == FingerPhase::kEngaged;
+      f.in_contact = engaged;
+      f.contact_fraction = engaged ? 1.0 : 0.0;
+      if (target.force_controlled()) {
+        f.commanded_force = target.normal_force;
+        f.normal_force = target.normal_force;
+      } else if (engaged) {
+        f.normal_force = 37.0;
+      }
+      f.tangential_force = 0.1 * f.normal_force;
+      s.fingers.push_back(f);
+    }
+    if (edit) edit(s);
+    trace.samples.push_back(s);
+  }
+  trace.stats = {schedule.duration(), 0.1, static_cast<std::int64_t>(schedule.duration() * 1000)};
+  return trace;
+}
+
+const Check* find_check(const Validation& v, const std::string& name) {
+  for (const Check& c : v.checks) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> failed_names(const Validation& v) {
+  std::vector<std::string> names;
+  for (const Check& c : v.failed_checks()) names.push_back(c.name);
+  return names;
+}
+
+bool has(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+const sim::Segment& move_segment(const Trace& trace) {
+  for (const auto& s : trace.segments) {
+    if (s.kind == SegmentKind::kMove) return s;
+  }
+  throw std::logic_error("no move segment");
+}
+
+TEST(Validate, PerfectTracePassesWithEveryMetric) {
+  const Plan plan = pinch_plan();
+  const Validation v = validate_trace(plan, perfect_trace(plan));
+  EXPECT_TRUE(v.passed) << describe_failures(v);
+  for (const char* name :
+       {"final_position_error", "final_heading_error_deg", "max_position_error",
+        "max_heading_error_deg", "max_tilt_deg", "max_slip", "max_lift", "max_contact_loss_s",
+        "max_force_tracking_rms", "max_friction_use", "max_position_finger_force", "blow_up"}) {
+    EXPECT_TRUE(v.metrics.count(name)) << name;
+  }
+  EXPECT_NEAR(v.metrics.at("final_position_error"), 0.0, 1e-9);
+  EXPECT_NEAR(v.metrics.at("max_friction_use"), 0.1 / 0.7, 1e-9);
+  ASSERT_TRUE(find_check(v, "contact_loss_s_finger_0"));
+  ASSERT_TRUE(find_check(v, "force_tracking_rms_finger_0"));
+  EXPECT_FALSE(find_check(v, "force_tracking_rms_finger_1"));  // a position finger
+}
+
+TEST(Validate, ShiftedObjectFailsPositionChecks) {
+  const Plan plan = pinch_plan();
+  const Validation v =
+      validate_trace(plan, perfect_trace(plan, [](TraceSample& s) { s.simulated.x += 2.0; }));
+  EXPECT_FALSE(v.passed);
+  const auto failed = failed_names(v);
+  EXPECT_TRUE(has(failed, "max_position_error"));
+  EXPECT_TRUE(has(failed, "final_position_error"));
+  EXPECT_FALSE(has(failed, "max_heading_error_deg"));
+  EXPECT_NEAR(v.metrics.at("max_position_error"), 2.0, 1e-9);
+}
+
+TEST(Validate, TiltLiftAndHeadingAreReportedWhereTheyHappen) {
+  const Plan plan = pinch_plan();
+  const Trace good = perfect_trace(plan);
+  const double when = move_segment(good).start_time + 1.0;
+  const Validation v = validate_trace(plan, perfect_trace(plan, [&](TraceSample& s) {
+                                        if (std::abs(s.time - when) < 1e-9) {
+                                          s.simulated.pitch = 2.0 * kPi / 180;
+                                          s.simulated.z = 0.3;
+                                          s.simulated.yaw += 4.0 * kPi / 180;
+                                        }
+                                      }));
+  const Check* tilt = find_check(v, "max_tilt_deg");
+  ASSERT_TRUE(tilt);
+  EXPECT_FALSE(tilt->passed);
+  EXPECT_NEAR(tilt->value, 2.0, 1e-9);
+  EXPECT_NEAR(tilt->time, when, 1e-9);
+  EXPECT_EQ(tilt->segment, move_segment(good).index);
+  const auto failed = failed_names(v);
+  EXPECT_TRUE(has(failed, "max_lift"));
+  EXPECT_TRUE(has(failed, "max_heading_error_deg"));
+  EXPECT_FALSE(has(failed, "final_heading_error_deg"));
+}
+
+TEST(Validate, ContactLossIsCountedPerFingerAndMove) {
+  const Plan plan = pinch_plan();
+  const Trace good = perfect_trace(plan);
+  const auto& move = move_segment(good);
+  const double from = move.start_time + 0.5;
+  const Validation v = validate_trace(plan, perfect_trace(plan, [&](TraceSample& s) {
+                                        if (s.time > from && s.time <= from + 0.1 + 1e-9)
+                                          s.fingers[1].contact_fraction = 0.0;
+                                      }));
+  const Check* loss = find_check(v, "contact_loss_s_finger_1");
+  ASSERT_TRUE(loss);
+  EXPECT_FALSE(loss->passed);
+  EXPECT_NEAR(loss->value, 0.1, 1e-6);
+  EXPECT_EQ(loss->segment, move.index);
+  EXPECT_NEAR(loss->time, from + 0.01, 1e-6);
+  EXPECT_TRUE(find_check(v, "contact_loss_s_finger_0")->passed);
+}
+
+TEST(Validate, ForceTrackingIsRelativeToTheCommand) {
+  const Plan plan = pinch_plan();
+  const Validation close = validate_trace(plan, perfect_trace(plan, [](TraceSample& s) {
+                                            if (s.fingers[0].commanded_force)
+                                              s.fingers[0].normal_force *= 1.05;
+                                          }));
+  EXPECT_TRUE(find_check(close, "force_tracking_rms_finger_0")->passed);
+  const Validation off = validate_trace(plan, perfect_trace(plan, [](TraceSample& s) {
+                                          if (s.fingers[0].commanded_force)
+                                            s.fingers[0].normal_force *= 0.8;
+                                        }));
+  const Check* tracking = find_check(off, "force_tracking_rms_finger_0");
+  EXPECT_FALSE(tracking->passed);
+  EXPECT_NEAR(tracking->value, 0.2, 1e-6);
+}
+
+TEST(Validate, PositionFingerForceAboveTheLimitFails) {
+  const Plan plan = pinch_plan();
+  const Validation v = validate_trace(plan, perfect_trace(plan, [](TraceSample& s) {
+                                        if (s.fingers[1].normal_force > 0)
+                                          s.fingers[1].normal_force = 55.0;
+                                      }));
+  const Check* limit = find_check(v, "max_position_finger_force");
+  ASSERT_TRUE(limit);
+  EXPECT_FALSE(limit->passed);
+  EXPECT_DOUBLE_EQ(limit->threshold, 50.0);
+}
+
+TEST(Validate, BlowUpAndEarlyStopFail) {
+  const Plan plan = pinch_plan();
+  Trace trace = perfect_trace(plan);
+  const double stop = move_segment(trace).start_time + 0.3;
+  while (trace.samples.back().time > stop) trace.samples.pop_back();
+  trace.completed = false;
+  trace.stop_reason = "blow_up";
+  trace.blow_up = sim::BlowUp{stop, move_segment(trace).index, "runaway object speed 30"};
+  const Validation v = validate_trace(plan, trace);
+  EXPECT_FALSE(v.passed);
+  const Check* blow_up = find_check(v, "blow_up");
+  ASSERT_TRUE(blow_up);
+  EXPECT_FALSE(blow_up->passed);
+  EXPECT_DOUBLE_EQ(blow_up->time, stop);
+  EXPECT_EQ(blow_up->segment, move_segment(trace).index);
+  EXPECT_TRUE(has(failed_names(v), "replay_incomplete"));
+  EXPECT_TRUE(has(failed_names(v), "final_position_error"));
+}
+
+TEST(Validate, TraceOfAnotherPlanIsAnInputError) {
+  const Plan plan = pinch_plan();
+  const Plan longer =
+      test::straight_plan(test::reference_box_scene(), {30.0, 30.0, 0.0}, {0.0, 3.0, 0.0}, kPinch);
+  EXPECT_THROW(validate_trace(longer, perfect_trace(plan)), InputError);
+  Trace empty = perfect_trace(plan);
+  empty.samples.clear();
+  EXPECT_THROW(validate_trace(plan, empty), InputError);
+}
+
+TEST(Validate, CustomThresholdsApply) {
+  const Plan plan = pinch_plan();
+  const Trace trace = perfect_trace(plan, [](TraceSample& s) { s.simulated.x += 0.3; });
+  EXPECT_TRUE(validate_trace(plan, trace).passed);
+  Thresholds strict;
+  strict.max_position_error = 0.2;
+  const Validation v = validate_trace(plan, trace, strict);
+  EXPECT_EQ(failed_names(v), std::vector<std::string>{"max_position_error"});
+}
+
+TEST(ValidationFile, HasExactlyTheKeysOfSpec7AndRoundTrips) {
+  const Plan plan = pinch_plan();
+  const Validation v =
+      validate_trace(plan, perfect_trace(plan, [](TraceSample& s) { s.simulated.y += 0.7; }));
+  const nlohmann::json j = validation_to_json(v);
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : j.items()) keys.push_back(key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"checks", "metrics", "passed"}));
+  for (const auto& check : j["checks"]) {
+    std::vector<std::string> check_keys;
+    for (const auto& [key, value] : check.items()) check_keys.push_back(key);
+    EXPECT_EQ(check_keys, (std::vector<std::string>{"name", "passed", "segment", "threshold",
+                                                    "time", "value"}));
+  }
+  EXPECT_TRUE(j["metrics"]["max_slip"].is_number());
+
+  const auto path = std::filesystem::temp_directory_path() / "graspless_validation_test.json";
+  save_validation(v, path);
+  const Validation loaded = load_validation(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(loaded.passed, v.passed);
+  EXPECT_EQ(loaded.metrics, v.metrics);
+  ASSERT_EQ(loaded.checks.size(), v.checks.size());
+  EXPECT_EQ(loaded.checks[3].name, v.checks[3].name);
+  EXPECT_EQ(loaded.checks[3].time, v.checks[3].time);
+
+  nlohmann::json broken = j;
+  broken["checks"][1]["passed"] = "yes";
+  try {
+    parse_validation(broken, "validation.json");
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("validation.json"), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("checks[1].passed"), std::string::npos);
+  }
+}
+
+// The deliberately wrong plan of the cheap kind: a real replay checked against the same path
+// shifted by 2 units.
+TEST(Validate, ReplayAgainstAShiftedPathFails) {
+  const Plan plan = test::straight_plan(test::reference_box_scene(), {30.0, 30.0, 0.0},
+                                        {2.0, 0.0, 0.0}, {{1, -1.5, -3.0}, {1, 1.5, -3.0}});
+  const Trace trace = sim::replay_plan(plan);
+  const Validation good = validate_trace(plan, trace);
+  EXPECT_TRUE(good.passed) << describe_failures(good);
+  Plan shifted = plan;
+  for (Waypoint& w : shifted.path) w.pose.y += 2.0;
+  const Validation v = validate_trace(shifted, trace);
+  EXPECT_FALSE(v.passed);
+  const auto failed = failed_names(v);
+  EXPECT_TRUE(has(failed, "max_position_error"));
+  EXPECT_TRUE(has(failed, "final_position_error"));
+  EXPECT_NEAR(v.metrics.at("final_position_error"), 2.0, 0.01);
+}
+
+}  // namespace
+}  // namespace graspless::validate

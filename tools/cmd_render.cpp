@@ -1,0 +1,127 @@
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <string>
+
+#include "cli_support.hpp"
+#include "graspless/model/plan.hpp"
+#include "graspless/model/scene.hpp"
+#include "graspless/report/bundle.hpp"
+#include "graspless/sim/trace.hpp"
+#include "graspless/validate/validate.hpp"
+
+namespace graspless::cli {
+namespace {
+
+struct RenderArguments {
+  std::string plan;
+  std::optional<std::string> trace;
+  std::optional<std::string> validation;
+  std::string out;
+  std::optional<std::string> video;
+  std::string size = "1280x720";
+  double speed = 1.0;
+};
+
+struct ImageSize {
+  int width = 0;
+  int height = 0;
+};
+
+// "WxH" with both sides in [2, 8192]; even when a video is made (yuv420p halves the chroma).
+ImageSize parse_size(const std::string& text, bool for_video) {
+  static const std::regex kPattern(R"(^\s*(\d{1,5})\s*[xX]\s*(\d{1,5})\s*$)");
+  std::smatch match;
+  if (!std::regex_match(text, match, kPattern)) {
+    throw InputError("option --size: '" + text + "' is not WIDTHxHEIGHT, e.g. 1280x720");
+  }
+  const ImageSize size{std::stoi(match[1].str()), std::stoi(match[2].str())};
+  const auto in_range = [](int side) { return side >= 2 && side <= 8192; };
+  if (!in_range(size.width) || !in_range(size.height)) {
+    throw InputError("option --size: " + text + " is out of range; each side must be in [2, 8192]");
+  }
+  if (for_video && (size.width % 2 != 0 || size.height % 2 != 0)) {
+    throw InputError("option --size: " + text +
+                     " has an odd side; an H.264 video (yuv420p) needs even sizes, e.g. 1280x720");
+  }
+  return size;
+}
+
+// Progress of the bundle on the terminal's progress line.
+std::function<void(const report::BundleProgress&)> progress_reporter(ProgressLine& line) {
+  return [&line](const report::BundleProgress& progress) {
+    char text[128];
+    std::snprintf(text, sizeof text, "rendering %s: %d/%d", progress.stage.c_str(), progress.done,
+                  progress.total);
+    line.update(text);
+  };
+}
+
+int run_render(const RenderArguments& args) {
+  const ImageSize size = parse_size(args.size, args.video.has_value());
+  const Plan plan = load_plan(args.plan);
+  std::optional<sim::Trace> trace;
+  if (args.trace) trace = sim::load_trace(*args.trace);
+  std::optional<validate::Validation> validation;
+  if (args.validation) validation = validate::load_validation(*args.validation);
+  prepare_output_path(std::filesystem::path(args.out) / "report.html", "--out");
+  if (args.video) prepare_output_path(*args.video, "--video");
+
+  report::BundleOptions options;
+  options.width = size.width;
+  options.height = size.height;
+  options.video = args.video.has_value();
+  options.playback_speed = args.speed;
+  if (args.video) options.video_path = std::filesystem::absolute(*args.video);
+  options.title = "graspless report: " + std::filesystem::path(args.plan).filename().string();
+  options.inputs.emplace_back("plan file", args.plan);
+  if (args.trace) options.inputs.emplace_back("trace file", *args.trace);
+  if (args.validation) options.inputs.emplace_back("validation file", *args.validation);
+
+  const InterruptGuard guard;
+  ProgressLine progress;
+  options.on_progress = progress_reporter(progress);
+  options.cancel = &guard.flag();
+  const report::BundleResult result = report::write_report_bundle(
+      plan, trace ? &*trace : nullptr, validation ? &*validation : nullptr, args.out, options);
+  progress.clear();
+
+  for (const auto& file : result.written()) std::printf("wrote %s\n", file.c_str());
+  if (result.cancelled) {
+    print_error("interrupted; the files listed above are complete, nothing partial was left");
+    return guard.exit_code();
+  }
+  for (const std::string& warning : result.warnings) print_error("warning: " + warning);
+  // A requested video that could not be made is a failure of this command, although everything
+  // else was written.
+  return args.video && !result.video ? kInternalError : kSuccess;
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, Action& action) {
+  auto* command = app.add_subcommand(
+      "render",
+      "Render a plan (and its replay, when a trace is given) off-screen: PNG snapshots at the "
+      "start, at each regrasp and at the goal in a perspective and a top view, an HTML report "
+      "(report.html) in the output folder and, with --video, an H.264 MP4 of the replay (of the "
+      "planned motion without a trace). Exit 0 when everything asked for was written, 3 when the "
+      "video could not be made (the snapshots and the report are still written).");
+  auto args = std::make_shared<RenderArguments>();
+  command->add_option("plan", args->plan, "Plan file (JSON)")->required();
+  command->add_option("--trace", args->trace, "Replay trace (JSON) to show instead of the plan");
+  command->add_option("--validation", args->validation,
+                      "Validation (validation.json) to include in the report");
+  command->add_option("--out", args->out, "Output folder for the snapshots and report.html")
+      ->required();
+  command->add_option("--video", args->video, "Also write an MP4 video to this file");
+  command->add_option("--size", args->size, "Image and video size WIDTHxHEIGHT")
+      ->capture_default_str();
+  command->add_option("--speed", args->speed, "Video playback speed (seconds of motion per second)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->callback([args, &action] { action = [args] { return run_render(*args); }; });
+}
+
+}  // namespace graspless::cli

@@ -1,0 +1,9 @@
+# Comparison of a replay trace with its plan (SPEC 7).
+add_library(validate
+  src/validate.cpp
+)
+add_library(graspless::validate ALIAS validate)
+target_include_directories(validate PUBLIC include)
+target_link_libraries(validate
+  PUBLIC sim model
+  PRIVATE graspless_build_flags)

@@ -1,0 +1,342 @@
+#include "graspless/validate/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "graspless/model/atomic_file.hpp"
+#include "graspless/model/scene.hpp"
+#include "graspless/sim/json_fields.hpp"
+#include "graspless/sim/schedule.hpp"
+
+namespace graspless::validate {
+
+using nlohmann::json;
+using sim::FingerSample;
+using sim::Segment;
+using sim::SegmentKind;
+using sim::Trace;
+using sim::TraceSample;
+
+namespace {
+
+constexpr double kDegrees = 180.0 / kPi;
+
+// The largest value seen and where it was seen.
+struct Worst {
+  double value = 0.0;
+  int segment = 0;
+  double time = 0.0;
+
+  void offer(double candidate, int at_segment, double at_time) {
+    if (candidate > value) {
+      value = candidate;
+      segment = at_segment;
+      time = at_time;
+    }
+  }
+};
+
+class Validator {
+ public:
+  Validator(const Plan& plan, const Trace& trace, const Thresholds& thresholds)
+      : plan_(plan), trace_(trace), thresholds_(thresholds), schedule_(plan, trace.schedule) {}
+
+  Validation run();
+
+ private:
+  void require_matching_trace() const;
+  void check_pose_tracking();
+  void check_final_pose();
+  void check_fingers();
+  void check_move_segments();
+  void check_replay_health();
+  void add_check(const std::string& name, const Worst& worst, double threshold);
+  double sample_period() const { return 1.0 / trace_.sample_rate; }
+
+  const Plan& plan_;
+  const Trace& trace_;
+  const Thresholds& thresholds_;
+  sim::Schedule schedule_;
+  Validation result_;
+};
+
+void Validator::require_matching_trace() const {
+  const std::string what = "trace does not belong to the plan: ";
+  if (trace_.samples.empty()) throw InputError("trace: \"samples\" is empty; nothing to validate");
+  if (trace_.finger_count != schedule_.slot_count()) {
+    throw InputError(what + "\"finger_count\" is " + std::to_string(trace_.finger_count) +
+                     ", the plan has " + std::to_string(schedule_.slot_count()) + " finger slots");
+  }
+  const std::vector<Segment>& planned = schedule_.segments();
+  if (trace_.segments.size() != planned.size()) {
+    throw InputError(what + "\"segments\" has " + std::to_string(trace_.segments.size()) +
+                     " entries, the plan gives " + std::to_string(planned.size()));
+  }
+  for (std::size_t i = 0; i < planned.size(); ++i) {
+    const Segment& a = trace_.segments[i];
+    const Segment& b = planned[i];
+    const double tolerance = 1e-6 * std::max(1.0, b.end_time);
+    if (a.kind != b.kind || a.first_waypoint != b.first_waypoint ||
+        a.last_waypoint != b.last_waypoint || std::abs(a.start_time - b.start_time) > tolerance ||
+        std::abs(a.end_time - b.end_time) > tolerance) {
+      throw InputError(what + "\"segments[" + std::to_string(i) + "]\" is a " + to_string(a.kind) +
+                       " over waypoints " + std::to_string(a.first_waypoint) + "-" +
+                       std::to_string(a.last_waypoint) + ", the plan gives a " + to_string(b.kind) +
+                       " over " + std::to_string(b.first_waypoint) + "-" +
+                       std::to_string(b.last_waypoint));
+    }
+  }
+}
+
+void Validator::add_check(const std::string& name, const Worst& worst, double threshold) {
+  Check check;
+  check.name = name;
+  check.value = worst.value;
+  check.threshold = threshold;
+  check.passed = std::isfinite(worst.value) && worst.value <= threshold;
+  check.segment = worst.segment;
+  check.time = worst.time;
+  result_.checks.push_back(check);
+}
+
+void Validator::check_pose_tracking() {
+  Worst position, heading, tilt, roll, pitch, lift;
+  for (const TraceSample& s : trace_.samples) {
+    const Pose planned = schedule_.planned_pose(s.time);
+    const double dx = s.simulated.x - planned.x;
+    const double dy = s.simulated.y - planned.y;
+    position.offer(std::hypot(dx, dy), s.segment, s.time);
+    heading.offer(std::abs(wrap_angle(s.simulated.yaw - planned.theta)) * kDegrees, s.segment,
+                  s.time);
+    tilt.offer(s.simulated.tilt() * kDegrees, s.segment, s.time);
+    roll.offer(std::abs(s.simulated.roll) * kDegrees, s.segment, s.time);
+    pitch.offer(std::abs(s.simulated.pitch) * kDegrees, s.segment, s.time);
+    lift.offer(s.simulated.z, s.segment, s.time);
+  }
+  result_.metrics["max_position_error"] = position.value;
+  result_.metrics["max_heading_error_deg"] = heading.value;
+  result_.metrics["max_tilt_deg"] = tilt.value;
+  result_.metrics["max_roll_deg"] = roll.value;
+  result_.metrics["max_pitch_deg"] = pitch.value;
+  result_.metrics["max_lift"] = lift.value;
+  add_check("max_position_error", position, thresholds_.max_position_error);
+  add_check("max_heading_error_deg", heading, thresholds_.max_heading_error_deg);
+  add_check("max_tilt_deg", tilt, thresholds_.max_tilt_deg);
+  add_check("max_lift", lift, thresholds_.max_lift);
+}
+
+void Validator::check_final_pose() {
+  const TraceSample& last = trace_.samples.back();
+  const Pose& goal = plan_.path.back().pose;
+  Worst position, heading;
+  position.offer(std::hypot(last.simulated.x - goal.x, last.simulated.y - goal.y), last.segment,
+                 last.time);
+  heading.offer(std::abs(wrap_angle(last.simulated.yaw - goal.theta)) * kDegrees, last.segment,
+                last.time);
+  // offer() keeps only values above zero; a perfect final pose still names its place.
+  position.segment = heading.segment = last.segment;
+  position.time = heading.time = last.time;
+  result_.metrics["final_position_error"] = position.value;
+  result_.metrics["final_heading_error_deg"] = heading.value;
+  add_check("final_position_error", position, thresholds_.final_position_error);
+  add_check("final_heading_error_deg", heading, thresholds_.final_heading_error_deg);
+}
+
+void Validator::check_fingers() {
+  const double max_force = plan_.scene.fingers.max_normal_force;
+  const double mu = plan_.scene.friction.object_finger;
+  const double small_force = kSmallForceShare * max_force;
+  Worst slip, friction_use, position_force, force_finger_force;
+  for (const TraceSample& s : trace_.samples) {
+    for (const FingerSample& f : s.fingers) {
+      slip.offer(f.slip.norm(), s.segment, s.time);
+      if (f.normal_force > small_force && mu > 0.0) {
+        friction_use.offer(f.tangential_force / (mu * f.normal_force), s.segment, s.time);
+      }
+      if (f.mode == ControlMode::kPosition) {
+        position_force.offer(f.normal_force, s.segment, s.time);
+      } else if (f.mode == ControlMode::kForce) {
+        force_finger_force.offer(f.normal_force, s.segment, s.time);
+      }
+    }
+  }
+  result_.metrics["max_slip"] = slip.value;
+  result_.metrics["max_friction_use"] = friction_use.value;
+  result_.metrics["max_position_finger_force"] = position_force.value;
+  result_.metrics["max_force_finger_force"] = force_finger_force.value;
+  add_check("max_slip", slip, thresholds_.max_slip);
+  add_check("max_position_finger_force", position_force,
+            thresholds_.position_force_factor * max_force);
+}
+
+void Validator::check_move_segments() {
+  const double floor = kSmallForceShare * plan_.scene.fingers.max_normal_force;
+  Worst worst_loss, worst_tracking;
+  for (const Segment& segment : schedule_.segments()) {
+    if (segment.kind != SegmentKind::kMove) continue;
+    for (int slot = 0; slot < schedule_.slot_count(); ++slot) {
+      const auto finger = schedule_.move_finger(segment.index, slot);
+      if (!finger) continue;
+      const bool force_controlled = finger->control.mode == ControlMode::kForce;
+      Worst loss, tracking;
+      loss.segment = tracking.segment = segment.index;
+      loss.time = tracking.time = segment.start_time;
+      bool loss_started = false;
+      double squared_error = 0.0;
+      double squared_command = 0.0;
+      int samples = 0;
+      double worst_error = -1.0;
+      for (const TraceSample& s : trace_.samples) {
+        if (s.segment != segment.index || s.time <= segment.start_time) continue;
+        const FingerSample& f = s.fingers[static_cast<std::size_t>(slot)];
+        loss.value += (1.0 - f.contact_fraction) * sample_period();
+        if (f.contact_fraction < 1.0 && !loss_started) {
+          loss_started = true;
+          loss.time = s.time;
+        }
+        if (!force_controlled) continue;
+        const double command = schedule_.finger_target(slot, s.time).normal_force;
+        const double error = f.normal_force - command;
+        squared_error += error * error;
+        squared_command += command * command;
+        ++samples;
+        if (std::abs(error) > worst_error) {
+          worst_error = std::abs(error);
+          tracking.time = s.time;
+        }
+      }
+      const std::string suffix = "_finger_" + std::to_string(slot);
+      add_check("contact_loss_s" + suffix, loss, thresholds_.max_contact_loss_s);
+      worst_loss.offer(loss.value, loss.segment, loss.time);
+      if (force_controlled && samples > 0) {
+        const double rms_command = std::sqrt(squared_command / samples);
+        tracking.value = std::sqrt(squared_error / samples) / std::max(rms_command, floor);
+        add_check("force_tracking_rms" + suffix, tracking, thresholds_.max_force_tracking_rms);
+        worst_tracking.offer(tracking.value, tracking.segment, tracking.time);
+      }
+    }
+  }
+  result_.metrics["max_contact_loss_s"] = worst_loss.value;
+  result_.metrics["max_force_tracking_rms"] = worst_tracking.value;
+}
+
+void Validator::check_replay_health() {
+  Worst blow_up;
+  if (trace_.blow_up) {
+    blow_up.value = 1.0;
+    blow_up.segment = trace_.blow_up->segment;
+    blow_up.time = trace_.blow_up->time;
+  }
+  Worst incomplete;
+  if (!trace_.completed) {
+    incomplete.value = 1.0;
+    incomplete.segment = trace_.samples.back().segment;
+    incomplete.time = trace_.stats.sim_time_s;
+  }
+  result_.metrics["blow_up"] = blow_up.value;
+  result_.metrics["replay_incomplete"] = incomplete.value;
+  result_.metrics["sim_time_s"] = trace_.stats.sim_time_s;
+  result_.metrics["replay_speed"] = trace_.stats.speed();
+  add_check("blow_up", blow_up, 0.0);
+  add_check("replay_incomplete", incomplete, 0.0);
+}
+
+Validation Validator::run() {
+  require_matching_trace();
+  check_replay_health();
+  check_final_pose();
+  check_pose_tracking();
+  check_fingers();
+  check_move_segments();
+  result_.passed = std::all_of(result_.checks.begin(), result_.checks.end(),
+                               [](const Check& c) { return c.passed; });
+  return result_;
+}
+
+// JSON has no NaN or infinity; such values are written as null and read back as NaN.
+json number_or_null(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+
+double number_from(const json& value, const std::string& source, const std::string& key) {
+  if (value.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (!value.is_number()) {
+    throw InputError(source + ": key \"" + key + "\": expected a number (or null)");
+  }
+  return value.get<double>();
+}
+
+}  // namespace
+
+std::vector<Check> Validation::failed_checks() const {
+  std::vector<Check> failed;
+  for (const Check& c : checks) {
+    if (!c.passed) failed.push_back(c);
+  }
+  return failed;
+}
+
+Validation validate_trace(const Plan& plan, const Trace& trace, const Thresholds& thresholds) {
+  Validator validator(plan, trace, thresholds);
+  return validator.run();
+}
+
+json validation_to_json(const Validation& validation) {
+  json metrics = json::object();
+  for (const auto& [name, value] : validation.metrics) metrics[name] = number_or_null(value);
+  json checks = json::array();
+  for (const Check& c : validation.checks) {
+    checks.push_back({{"name", c.name},
+                      {"value", number_or_null(c.value)},
+                      {"threshold", number_or_null(c.threshold)},
+                      {"passed", c.passed},
+                      {"segment", c.segment},
+                      {"time", c.time}});
+  }
+  return {{"passed", validation.passed}, {"metrics", metrics}, {"checks", checks}};
+}
+
+Validation parse_validation(const json& document, std::string_view source_view) {
+  const std::string source(source_view);
+  const sim::JsonFields top(document, source);
+  Validation validation;
+  validation.passed = top.boolean("passed");
+  const json& metrics = top.raw("metrics");
+  if (!metrics.is_object()) top.fail("metrics", "an object of name: number");
+  for (const auto& [name, value] : metrics.items()) {
+    validation.metrics[name] = number_from(value, source, "metrics." + name);
+  }
+  for (const sim::JsonFields& c : top.objects("checks")) {
+    Check check;
+    check.name = c.string("name");
+    check.value = number_from(c.raw("value"), source, c.key_path("value"));
+    check.threshold = number_from(c.raw("threshold"), source, c.key_path("threshold"));
+    check.passed = c.boolean("passed");
+    check.segment = c.integer("segment");
+    check.time = c.number("time");
+    validation.checks.push_back(check);
+  }
+  return validation;
+}
+
+Validation load_validation(const std::filesystem::path& path) {
+  return parse_validation(read_json_file(path), path.string());
+}
+
+void save_validation(const Validation& validation, const std::filesystem::path& path) {
+  write_file_atomically(path, validation_to_json(validation).dump(2) + "\n");
+}
+
+std::string describe_failures(const Validation& validation) {
+  std::string text;
+  for (const Check& c : validation.failed_checks()) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%s = %.6g > %.6g (segment %d, t = %.2f s)\n", c.name.c_str(),
+                  c.value, c.threshold, c.segment, c.time);
+    text += line;
+  }
+  return text;
+}
+
+}  // namespace graspless::validate
