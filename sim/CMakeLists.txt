@@ -3,7 +3,6 @@ add_library(sim
   src/bullet_world.cpp
   src/finger_friction.cpp
   src/force_controller.cpp
-  src/json_fields.cpp
   src/prism_geometry.cpp
   src/replay.cpp
   src/schedule.cpp

@@ -6,6 +6,7 @@
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/planner/gmrrt.hpp"
+#include "graspless/report/bundle.hpp"
 #include "graspless/sim/replay.hpp"
 #include "graspless/validate/validate.hpp"
 
@@ -52,6 +53,30 @@ int report_validation(const validate::Validation& validation) {
       metric("max_heading_error_deg"), metric("max_tilt_deg"), metric("max_slip"));
   if (!validation.passed) std::printf("%s", validate::describe_failures(validation).c_str());
   return validation.passed ? kSuccess : kNegative;
+}
+
+// The report folder: snapshots, replay.mp4 and report.html. A missing ffmpeg is a warning.
+void write_report(const Plan& plan, const sim::Trace& trace,
+                  const validate::Validation& validation, const std::filesystem::path& out,
+                  const std::string& scene_path, const InterruptGuard& guard) {
+  ProgressLine progress;
+  report::BundleOptions options;
+  options.video_path = "replay.mp4";
+  options.title = "graspless: " + std::filesystem::path(scene_path).filename().string();
+  options.inputs = {{"scene", scene_path}, {"plan", "plan.json"}, {"trace", "trace.json"},
+                    {"validation", "validation.json"}};
+  options.cancel = &guard.flag();
+  options.on_progress = [&progress](const report::BundleProgress& p) {
+    progress.update("report: " + p.stage + " " + std::to_string(p.done) + "/" +
+                    std::to_string(p.total));
+  };
+  const report::BundleResult result =
+      report::write_report_bundle(plan, &trace, &validation, out, options);
+  progress.clear();
+  for (const std::string& warning : result.warnings) print_error("warning: " + warning);
+  std::printf("wrote %zu snapshots%s%s\n", result.snapshots.size(),
+              result.video ? (", " + result.video->string()).c_str() : "",
+              result.report ? (", " + result.report->string()).c_str() : "");
 }
 
 void add_replay_command(CLI::App& app, Action& action) {
@@ -118,8 +143,8 @@ void add_validate_command(CLI::App& app, Action& action) {
 void add_verify_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
       "verify",
-      "Plan, replay and validate in one go, writing plan.json, trace.json and validation.json into "
-      "the output folder. Exit 0 only when a plan was found and its replay passed validation, 1 "
+      "Plan, replay and validate in one go, writing plan.json, trace.json, validation.json, PNG "
+      "snapshots, replay.mp4 and report.html into the output folder. Exit 0 only when a plan was found and its replay passed validation, 1 "
       "otherwise (with the reason).");
   struct Arguments {
     std::string scene;
@@ -170,6 +195,8 @@ void add_verify_command(CLI::App& app, Action& action) {
         validate::save_validation(validation, out / "validation.json");
         const int code = report_validation(validation);
         std::printf("wrote %s/{plan,trace,validation}.json\n", out.c_str());
+        write_report(plan, trace, validation, out, args->scene, guard);
+        if (guard.interrupted()) return guard.exit_code();
         return code;
       } catch (const ReplayInterrupted&) {
         print_error("interrupted while replaying; plan.json kept, no trace written");

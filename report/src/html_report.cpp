@@ -38,9 +38,11 @@ tr.fail td { background: #fde8e6; }
 .grid2 { display: grid; grid-template-columns: repeat(auto-fit, minmax(420px, 1fr)); gap: 16px; }
 figure { margin: 0; background: #fff; border: 1px solid #dfe3ea; border-radius: 4px; padding: 8px; }
 figure img, video { width: 100%; height: auto; display: block; }
+video { max-width: 1280px; }
+.plots { display: grid; grid-template-columns: repeat(auto-fit, minmax(600px, 1fr)); gap: 10px; }
 figcaption { font-size: 13px; color: #4a5263; margin-top: 4px; }
-svg.plot { width: 100%; height: auto; max-width: 900px; background: #fff; display: block;
-           border: 1px solid #dfe3ea; border-radius: 4px; margin-bottom: 10px; }
+svg.plot { width: 100%; height: auto; background: #fff; display: block;
+           border: 1px solid #dfe3ea; border-radius: 4px; }
 svg.plot text { font: 12px system-ui, sans-serif; fill: #333; }
 svg.plot text.title { font-weight: 600; font-size: 13px; }
 svg.plot .grid { stroke: #e6e9ef; stroke-width: 1; }
@@ -272,16 +274,24 @@ std::string video_section(const MotionTimeline& timeline, const ReportContent& c
                      "<video controls preload=\"metadata\" src=\"" + link + "\"></video>\n");
 }
 
+// One group of plots, two to a row on wide screens.
+std::string plot_group(const std::vector<Plot>& plots) {
+  if (plots.empty()) return "";
+  std::string html = "<div class=\"plots\">\n";
+  for (const Plot& plot : plots) html += svg_plot(plot);
+  return html + "</div>\n";
+}
+
 std::string plots_section(const MotionTimeline& timeline, const validate::Validation* validation) {
   const ReportPlots plots = make_plots(timeline, validation);
   std::string body = "<h3>Pose: planned" +
                      std::string(timeline.replayed() ? " against simulated" : "") + "</h3>\n";
-  for (const Plot& plot : plots.pose) body += svg_plot(plot);
+  body += plot_group(plots.pose);
   body += "<h3>Position and heading error</h3>\n";
   if (plots.errors.empty()) {
     body += "<p class=\"note\">No replay trace: errors need a replay (graspless verify).</p>\n";
   }
-  for (const Plot& plot : plots.errors) body += svg_plot(plot);
+  body += plot_group(plots.errors);
   body += "<h3>Finger normal forces" +
           std::string(timeline.replayed() ? " against commands" : " (commands)") + "</h3>\n";
   if (!timeline.replayed()) {
@@ -289,7 +299,7 @@ std::string plots_section(const MotionTimeline& timeline, const validate::Valida
         "<p class=\"note\">Planned commands of force-controlled fingers; position-controlled "
         "fingers take whatever force is needed, which only a replay shows.</p>\n";
   }
-  for (const Plot& plot : plots.forces) body += svg_plot(plot);
+  body += plot_group(plots.forces);
   return section("plots", "Plots", body);
 }
 

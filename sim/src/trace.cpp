@@ -1,6 +1,8 @@
 #include "graspless/sim/trace.hpp"
 
 #include <algorithm>
+#include <climits>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -8,7 +10,7 @@
 
 #include "graspless/model/atomic_file.hpp"
 #include "graspless/model/scene.hpp"
-#include "graspless/sim/json_fields.hpp"
+#include "graspless/model/json_reader.hpp"
 
 namespace graspless::sim {
 
@@ -36,9 +38,21 @@ json compact_array(std::initializer_list<double> values) {
 
 json pose_to_json(const Pose6& p) { return compact_array({p.x, p.y, p.z, p.roll, p.pitch, p.yaw}); }
 
-Pose6 pose_from(const JsonFields& fields, std::string_view key) {
-  const std::vector<double> v = fields.numbers(key, 6);
+Pose6 pose_from(const JsonNode& node) {
+  const std::vector<double> v = node.numbers(6);
   return {v[0], v[1], v[2], v[3], v[4], v[5]};
+}
+
+int int_from(const JsonNode& node) { return static_cast<int>(node.integer(INT_MIN, INT_MAX)); }
+
+std::optional<double> number_or_null(const JsonNode& node) {
+  if (node.raw().is_null()) return std::nullopt;
+  return node.number();
+}
+
+std::optional<std::string> string_or_null(const JsonNode& node) {
+  if (node.raw().is_null()) return std::nullopt;
+  return node.string();
 }
 
 json schedule_to_json(const ScheduleOptions& o) {
@@ -57,21 +71,22 @@ json schedule_to_json(const ScheduleOptions& o) {
           {"final_hold_time", o.final_hold_time}};
 }
 
-ScheduleOptions schedule_from(const JsonFields& f) {
+ScheduleOptions schedule_from(const JsonNode& node) {
+  auto number = [&](std::string_view key) { return node.child(key).number(); };
   ScheduleOptions o;
-  o.speed = f.number("speed");
-  o.ramp_time = f.number("ramp_time");
-  o.corner_angle_deg = f.number("corner_angle_deg");
-  o.approach_gap = f.number("approach_gap");
-  o.lift_distance = f.number("lift_distance");
-  o.unload_time = f.number("unload_time");
-  o.lift_time = f.number("lift_time");
-  o.travel_speed = f.number("travel_speed");
-  o.min_travel_time = f.number("min_travel_time");
-  o.approach_time = f.number("approach_time");
-  o.press_time = f.number("press_time");
-  o.hold_time = f.number("hold_time");
-  o.final_hold_time = f.number("final_hold_time");
+  o.speed = number("speed");
+  o.ramp_time = number("ramp_time");
+  o.corner_angle_deg = number("corner_angle_deg");
+  o.approach_gap = number("approach_gap");
+  o.lift_distance = number("lift_distance");
+  o.unload_time = number("unload_time");
+  o.lift_time = number("lift_time");
+  o.travel_speed = number("travel_speed");
+  o.min_travel_time = number("min_travel_time");
+  o.approach_time = number("approach_time");
+  o.press_time = number("press_time");
+  o.hold_time = number("hold_time");
+  o.final_hold_time = number("final_hold_time");
   return o;
 }
 
@@ -84,17 +99,15 @@ json segment_to_json(const Segment& s) {
           {"last_waypoint", s.last_waypoint}};
 }
 
-Segment segment_from(const JsonFields& f) {
+Segment segment_from(const JsonNode& node) {
   Segment s;
-  s.index = f.integer("index");
-  const std::string kind = f.string("kind");
-  const auto parsed = segment_kind_from_string(kind);
-  if (!parsed) f.fail("kind", "one of \"settle\", \"move\", \"regrasp\", \"hold\"");
-  s.kind = *parsed;
-  s.start_time = f.number("start_time");
-  s.end_time = f.number("end_time");
-  s.first_waypoint = f.integer("first_waypoint");
-  s.last_waypoint = f.integer("last_waypoint");
+  s.index = int_from(node.child("index"));
+  s.kind = *segment_kind_from_string(
+      node.child("kind").one_of({"settle", "move", "regrasp", "hold"}));
+  s.start_time = node.child("start_time").number();
+  s.end_time = node.child("end_time").number();
+  s.first_waypoint = int_from(node.child("first_waypoint"));
+  s.last_waypoint = int_from(node.child("last_waypoint"));
   return s;
 }
 
@@ -120,31 +133,25 @@ json finger_to_json(const FingerSample& f) {
   return j;
 }
 
-FingerSample finger_from(const JsonFields& f) {
+std::optional<ControlMode> mode_from(const JsonNode& node) {
+  if (node.raw().is_null()) return std::nullopt;
+  const std::string mode = node.one_of({"position", "force"});
+  return mode == to_string(ControlMode::kForce) ? ControlMode::kForce : ControlMode::kPosition;
+}
+
+FingerSample finger_from(const JsonNode& node) {
   FingerSample s;
-  const auto phase = phase_from_string(f.string("phase"));
-  if (!phase) f.fail("phase", "one of \"absent\", \"lift\", \"travel\", \"approach\", \"engaged\"");
-  s.phase = *phase;
-  if (const auto mode = f.string_or_null("mode")) {
-    if (*mode == to_string(ControlMode::kPosition)) {
-      s.mode = ControlMode::kPosition;
-    } else if (*mode == to_string(ControlMode::kForce)) {
-      s.mode = ControlMode::kForce;
-    } else {
-      f.fail("mode", "\"position\", \"force\" or null");
-    }
-  }
-  const std::vector<double> c = f.numbers("center", 3);
+  s.phase = *phase_from_string(
+      node.child("phase").one_of({"absent", "lift", "travel", "approach", "engaged"}));
+  s.mode = mode_from(node.child("mode"));
+  const std::vector<double> c = node.child("center").numbers(3);
   s.center = {c[0], c[1], c[2]};
-  s.in_contact = f.boolean("in_contact");
-  s.contact_fraction = f.number("contact_fraction");
-  if (s.contact_fraction < 0.0 || s.contact_fraction > 1.0) {
-    f.fail("contact_fraction", "a number in [0, 1]");
-  }
-  s.normal_force = f.number("normal_force");
-  s.tangential_force = f.number("tangential_force");
-  s.commanded_force = f.number_or_null("commanded_force");
-  const std::vector<double> slip = f.numbers("slip", 2);
+  s.in_contact = node.child("in_contact").boolean();
+  s.contact_fraction = node.child("contact_fraction").in_range(0.0, 1.0);
+  s.normal_force = node.child("normal_force").number();
+  s.tangential_force = node.child("tangential_force").number();
+  s.commanded_force = number_or_null(node.child("commanded_force"));
+  const std::vector<double> slip = node.child("slip").numbers(2);
   s.slip = {slip[0], slip[1]};
   return s;
 }
@@ -159,19 +166,66 @@ json sample_to_json(const TraceSample& s) {
           {"fingers", std::move(fingers)}};
 }
 
-TraceSample sample_from(const JsonFields& f, int finger_count) {
+TraceSample sample_from(const JsonNode& node, int finger_count) {
   TraceSample s;
-  s.time = f.number("time");
-  s.segment = f.integer("segment");
-  s.planned = pose_from(f, "planned");
-  s.simulated = pose_from(f, "simulated");
-  const std::vector<JsonFields> fingers = f.objects("fingers");
-  if (static_cast<int>(fingers.size()) != finger_count) {
-    f.fail("fingers",
-           "one entry per finger slot (finger_count = " + std::to_string(finger_count) + ")");
+  s.time = node.child("time").number();
+  s.segment = int_from(node.child("segment"));
+  s.planned = pose_from(node.child("planned"));
+  s.simulated = pose_from(node.child("simulated"));
+  const JsonNode fingers = node.child("fingers");
+  if (fingers.array_size() != static_cast<std::size_t>(finger_count)) {
+    fingers.fail("one entry per finger slot (finger_count = " + std::to_string(finger_count) +
+                 ")");
   }
-  for (const JsonFields& finger : fingers) s.fingers.push_back(finger_from(finger));
+  for (std::size_t i = 0; i < fingers.array_size(); ++i) {
+    s.fingers.push_back(finger_from(fingers.element(i)));
+  }
   return s;
+}
+
+BlowUp blow_up_from(const JsonNode& node) {
+  return {node.child("time").number(), int_from(node.child("segment")),
+          node.child("reason").string()};
+}
+
+ReplayStats stats_from(const JsonNode& node) {
+  ReplayStats stats;
+  stats.sim_time_s = node.child("sim_time_s").number();
+  stats.wall_time_s = node.child("wall_time_s").number();
+  stats.ticks = node.child("ticks").integer(0, INT64_MAX);
+  return stats;
+}
+
+std::vector<Segment> segments_from(const JsonNode& node) {
+  std::vector<Segment> segments;
+  for (std::size_t i = 0; i < node.array_size(); ++i) {
+    const JsonNode element = node.element(i);
+    segments.push_back(segment_from(element));
+    if (segments.back().index != static_cast<int>(i)) {
+      element.child("index").fail(std::to_string(i));
+    }
+  }
+  return segments;
+}
+
+// Samples in time order, each in a known segment.
+std::vector<TraceSample> samples_from(const JsonNode& node, const Trace& trace) {
+  const auto segment_count = static_cast<int>(trace.segments.size());
+  std::vector<TraceSample> samples;
+  samples.reserve(node.array_size());
+  for (std::size_t i = 0; i < node.array_size(); ++i) {
+    const JsonNode element = node.element(i);
+    TraceSample sample = sample_from(element, trace.finger_count);
+    if (sample.segment < 0 || sample.segment >= segment_count) {
+      element.child("segment").fail("an index into \"segments\" (0 to " +
+                                    std::to_string(segment_count - 1) + ")");
+    }
+    if (!samples.empty() && !(sample.time > samples.back().time)) {
+      element.child("time").fail("a time later than the previous sample's");
+    }
+    samples.push_back(std::move(sample));
+  }
+  return samples;
 }
 
 }  // namespace
@@ -214,50 +268,24 @@ json trace_to_json(const Trace& trace) {
 }
 
 Trace parse_trace(const json& document, std::string_view source) {
-  const JsonFields top(document, std::string(source));
-  if (top.string("format") != kFormat) top.fail("format", "\"graspless-trace\"");
-  if (top.integer("version") != kVersion) top.fail("version", "1");
+  const JsonNode top(document, std::string(source), "");
+  if (top.child("format").string() != kFormat) top.child("format").fail("\"graspless-trace\"");
+  top.child("version").integer(kVersion, kVersion);
   Trace trace;
-  trace.time_step = top.number("time_step");
-  if (!(trace.time_step > 0.0)) top.fail("time_step", "a positive number");
-  trace.sample_rate = top.number("sample_rate");
-  if (!(trace.sample_rate > 0.0)) top.fail("sample_rate", "a positive number");
-  trace.solver_iterations = top.integer("solver_iterations");
-  trace.contact_tolerance = top.number("contact_tolerance");
-  trace.schedule = schedule_from(top.object("schedule"));
-  trace.finger_count = top.integer("finger_count");
-  if (trace.finger_count < 0) top.fail("finger_count", "a non-negative integer");
-  trace.completed = top.boolean("completed");
-  trace.stop_reason = top.string_or_null("stop_reason").value_or("");
-  if (!top.raw("blow_up").is_null()) {
-    const JsonFields b = top.object("blow_up");
-    trace.blow_up = BlowUp{b.number("time"), b.integer("segment"), b.string("reason")};
+  trace.time_step = top.child("time_step").positive();
+  trace.sample_rate = top.child("sample_rate").positive();
+  trace.solver_iterations = int_from(top.child("solver_iterations"));
+  trace.contact_tolerance = top.child("contact_tolerance").number();
+  trace.schedule = schedule_from(top.child("schedule"));
+  trace.finger_count = static_cast<int>(top.child("finger_count").integer(0, INT_MAX));
+  trace.completed = top.child("completed").boolean();
+  trace.stop_reason = string_or_null(top.child("stop_reason")).value_or("");
+  if (const JsonNode blow_up = top.child("blow_up"); !blow_up.raw().is_null()) {
+    trace.blow_up = blow_up_from(blow_up);
   }
-  const JsonFields stats = top.object("stats");
-  trace.stats.sim_time_s = stats.number("sim_time_s");
-  trace.stats.wall_time_s = stats.number("wall_time_s");
-  trace.stats.ticks = static_cast<std::int64_t>(stats.number("ticks"));
-
-  for (const JsonFields& s : top.objects("segments")) trace.segments.push_back(segment_from(s));
-  for (std::size_t i = 0; i < trace.segments.size(); ++i) {
-    if (trace.segments[i].index != static_cast<int>(i)) {
-      top.fail("segments[" + std::to_string(i) + "].index", std::to_string(i));
-    }
-  }
-  const auto segment_count = static_cast<int>(trace.segments.size());
-  const std::vector<JsonFields> samples = top.objects("samples");
-  trace.samples.reserve(samples.size());
-  for (const JsonFields& s : samples) {
-    TraceSample sample = sample_from(s, trace.finger_count);
-    if (sample.segment < 0 || sample.segment >= segment_count) {
-      s.fail("segment",
-             "an index into \"segments\" (0 to " + std::to_string(segment_count - 1) + ")");
-    }
-    if (!trace.samples.empty() && !(sample.time > trace.samples.back().time)) {
-      s.fail("time", "a time later than the previous sample's");
-    }
-    trace.samples.push_back(std::move(sample));
-  }
+  trace.stats = stats_from(top.child("stats"));
+  trace.segments = segments_from(top.child("segments"));
+  trace.samples = samples_from(top.child("samples"), trace);
   return trace;
 }
 

@@ -99,7 +99,7 @@ TEST(Trace, BadFilesNameFileKeyAndExpectation) {
 
   nlohmann::json bad_force = good;
   bad_force["samples"][1]["fingers"][0]["normal_force"] = "strong";
-  expect_input_error(bad_force, "samples[1].fingers[0].normal_force", "finite number");
+  expect_input_error(bad_force, "samples[1].fingers[0].normal_force", "a number");
 
   nlohmann::json bad_mode = good;
   bad_mode["samples"][0]["fingers"][1]["mode"] = "grip";
@@ -111,7 +111,7 @@ TEST(Trace, BadFilesNameFileKeyAndExpectation) {
 
   nlohmann::json short_pose = good;
   short_pose["samples"][0]["simulated"] = {1, 2, 3};
-  expect_input_error(short_pose, "samples[0].simulated", "6 finite numbers");
+  expect_input_error(short_pose, "samples[0].simulated", "an array of 6");
 
   nlohmann::json backwards = good;
   backwards["samples"][2]["time"] = 0.0;

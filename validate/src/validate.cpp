@@ -1,14 +1,15 @@
 #include "graspless/validate/validate.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 
 #include "graspless/model/atomic_file.hpp"
+#include "graspless/model/json_reader.hpp"
 #include "graspless/model/scene.hpp"
-#include "graspless/sim/json_fields.hpp"
 #include "graspless/sim/schedule.hpp"
 
 namespace graspless::validate {
@@ -259,12 +260,20 @@ Validation Validator::run() {
 // JSON has no NaN or infinity; such values are written as null and read back as NaN.
 json number_or_null(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
-double number_from(const json& value, const std::string& source, const std::string& key) {
-  if (value.is_null()) return std::numeric_limits<double>::quiet_NaN();
-  if (!value.is_number()) {
-    throw InputError(source + ": key \"" + key + "\": expected a number (or null)");
-  }
-  return value.get<double>();
+double number_or_nan(const JsonNode& node) {
+  if (node.raw().is_null()) return std::numeric_limits<double>::quiet_NaN();
+  return node.number();
+}
+
+Check check_from(const JsonNode& node) {
+  Check check;
+  check.name = node.child("name").string();
+  check.value = number_or_nan(node.child("value"));
+  check.threshold = number_or_nan(node.child("threshold"));
+  check.passed = node.child("passed").boolean();
+  check.segment = static_cast<int>(node.child("segment").integer(INT_MIN, INT_MAX));
+  check.time = node.child("time").number();
+  return check;
 }
 
 }  // namespace
@@ -297,25 +306,18 @@ json validation_to_json(const Validation& validation) {
   return {{"passed", validation.passed}, {"metrics", metrics}, {"checks", checks}};
 }
 
-Validation parse_validation(const json& document, std::string_view source_view) {
-  const std::string source(source_view);
-  const sim::JsonFields top(document, source);
+Validation parse_validation(const json& document, std::string_view source) {
+  const JsonNode top(document, std::string(source), "");
   Validation validation;
-  validation.passed = top.boolean("passed");
-  const json& metrics = top.raw("metrics");
-  if (!metrics.is_object()) top.fail("metrics", "an object of name: number");
-  for (const auto& [name, value] : metrics.items()) {
-    validation.metrics[name] = number_from(value, source, "metrics." + name);
+  validation.passed = top.child("passed").boolean();
+  const JsonNode metrics = top.child("metrics");
+  if (!metrics.raw().is_object()) metrics.fail("an object of name: number");
+  for (const auto& [name, value] : metrics.raw().items()) {
+    validation.metrics[name] = number_or_nan(metrics.child(name));
   }
-  for (const sim::JsonFields& c : top.objects("checks")) {
-    Check check;
-    check.name = c.string("name");
-    check.value = number_from(c.raw("value"), source, c.key_path("value"));
-    check.threshold = number_from(c.raw("threshold"), source, c.key_path("threshold"));
-    check.passed = c.boolean("passed");
-    check.segment = c.integer("segment");
-    check.time = c.number("time");
-    validation.checks.push_back(check);
+  const JsonNode checks = top.child("checks");
+  for (std::size_t i = 0; i < checks.array_size(); ++i) {
+    validation.checks.push_back(check_from(checks.element(i)));
   }
   return validation;
 }
