@@ -8,6 +8,7 @@ function(graspless_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
     graspless_build_flags)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common)
   target_compile_definitions(${name} PRIVATE
     GRASPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRASPLESS_BINARY="$<TARGET_FILE:graspless>")

@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include "command_runner.hpp"
 #include <sys/wait.h>
 
 #include <array>
@@ -16,21 +18,10 @@ namespace {
 
 using render::testing::TestDirectory;
 
-struct CommandResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
+using graspless::testing::CommandResult;
 
-// Runs the graspless binary with `environment` (e.g. "PATH=/x") in front of it.
 CommandResult run(const std::string& arguments, const std::string& environment = "") {
-  const std::string command = environment + " " + GRASPLESS_BINARY + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string output;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return graspless::testing::run_graspless(arguments, environment);
 }
 
 bool contains(const std::string& text, const std::string& part) {

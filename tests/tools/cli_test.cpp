@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include "command_runner.hpp"
 #include <sys/wait.h>
 
 #include <array>
@@ -13,21 +15,9 @@ namespace {
 const std::string kBinary = GRASPLESS_BINARY;
 const std::string kScenes = std::string(GRASPLESS_SOURCE_DIR) + "/assets/scenes/";
 
-struct CommandResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
+using graspless::testing::CommandResult;
 
-CommandResult run(const std::string& arguments) {
-  const std::string command = kBinary + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string output;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+CommandResult run(const std::string& arguments) { return graspless::testing::run_graspless(arguments); }
 
 std::string write_temp(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;
