@@ -1,13 +1,12 @@
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <functional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 namespace graspless::cli {
 

@@ -1,6 +1,5 @@
 #include <cstdio>
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
@@ -45,11 +44,13 @@ void add_bench_command(CLI::App& app, Action& action) {
   command->add_option("--seed", args->seed, "Base seed")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  command->add_option("--profile", args->profile,
-                      "Planner profile: fast (the default) or paper (the published algorithm)")
+  command
+      ->add_option("--profile", args->profile,
+                   "Planner profile: fast (the default) or paper (the published algorithm)")
       ->check(CLI::IsMember({"fast", "paper"}));
-  command->add_option("--time-limit", args->time_limit,
-                      "Wall-clock budget per trial in seconds (default: the scene's)")
+  command
+      ->add_option("--time-limit", args->time_limit,
+                   "Wall-clock budget per trial in seconds (default: the scene's)")
       ->check(CLI::PositiveNumber);
   command->add_option("--json", args->json, "Write every trial and the summary to this file");
   command->callback([args, &action] {

@@ -54,21 +54,25 @@ Plan plan_with_progress(const Scene& scene, PlannerOptions options, const Interr
 
 void add_plan_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
-      "plan", "Plan a graspless manipulation for a scene with GMRRT and write the plan (JSON). "
-              "Exit 0 when the goal was reached, 1 when not (the file then says why).");
+      "plan",
+      "Plan a graspless manipulation for a scene with GMRRT and write the plan (JSON). "
+      "Exit 0 when the goal was reached, 1 when not (the file then says why).");
   auto args = std::make_shared<PlanArguments>();
   command->add_option("scene", args->scene, "Scene file (JSON)")->required();
   command->add_option("-o,--output", args->output, "Plan file to write")->required();
   command->add_option("--seed", args->seed, "Random seed (default: the scene's planner.seed)")
       ->check(CLI::NonNegativeNumber);
-  command->add_option("--time-limit", args->time_limit,
-                      "Wall-clock budget in seconds (default: the scene's planner.time_limit_s)")
+  command
+      ->add_option("--time-limit", args->time_limit,
+                   "Wall-clock budget in seconds (default: the scene's planner.time_limit_s)")
       ->check(CLI::PositiveNumber);
-  command->add_option("--max-iterations", args->max_iterations,
-                      "Iteration cap (default: the scene's planner.max_iterations)")
+  command
+      ->add_option("--max-iterations", args->max_iterations,
+                   "Iteration cap (default: the scene's planner.max_iterations)")
       ->check(CLI::PositiveNumber);
-  command->add_option("--profile", args->profile,
-                      "Planner profile: fast (the default) or paper (the published algorithm)")
+  command
+      ->add_option("--profile", args->profile,
+                   "Planner profile: fast (the default) or paper (the published algorithm)")
       ->check(CLI::IsMember({"fast", "paper"}));
   command->callback([args, &action] {
     action = [args] {

@@ -1,9 +1,8 @@
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 #include "graspless/model/body.hpp"
@@ -19,10 +18,9 @@ struct FingerArgument {
 };
 
 FingerArgument parse_finger(const std::string& text, const Body& body, const FingerSpec& spec) {
-  const std::string usage = "option --finger '" + text +
-                            "': expected FACE,U,V[,MODE] with FACE an integer 0.." +
-                            std::to_string(body.face_count() - 2) +
-                            ", U and V numbers and MODE position or force";
+  const std::string usage =
+      "option --finger '" + text + "': expected FACE,U,V[,MODE] with FACE an integer 0.." +
+      std::to_string(body.face_count() - 2) + ", U and V numbers and MODE position or force";
   std::vector<std::string> parts;
   std::stringstream stream(text);
   for (std::string part; std::getline(stream, part, ',');) parts.push_back(part);

@@ -56,14 +56,16 @@ int report_validation(const validate::Validation& validation) {
 }
 
 // The report folder: snapshots, replay.mp4 and report.html. A missing ffmpeg is a warning.
-void write_report(const Plan& plan, const sim::Trace& trace,
-                  const validate::Validation& validation, const std::filesystem::path& out,
-                  const std::string& scene_path, const InterruptGuard& guard) {
+void write_report(const Plan& plan, const sim::Trace& trace, const validate::Validation& validation,
+                  const std::filesystem::path& out, const std::string& scene_path,
+                  const InterruptGuard& guard) {
   ProgressLine progress;
   report::BundleOptions options;
   options.video_path = "replay.mp4";
   options.title = "graspless: " + std::filesystem::path(scene_path).filename().string();
-  options.inputs = {{"scene", scene_path}, {"plan", "plan.json"}, {"trace", "trace.json"},
+  options.inputs = {{"scene", scene_path},
+                    {"plan", "plan.json"},
+                    {"trace", "trace.json"},
                     {"validation", "validation.json"}};
   options.cancel = &guard.flag();
   options.on_progress = [&progress](const report::BundleProgress& p) {
@@ -81,7 +83,8 @@ void write_report(const Plan& plan, const sim::Trace& trace,
 
 void add_replay_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
-      "replay", "Replay a plan in Bullet (real contacts and Coulomb friction) and write the trace.");
+      "replay",
+      "Replay a plan in Bullet (real contacts and Coulomb friction) and write the trace.");
   struct Arguments {
     std::string plan;
     std::string output;
@@ -93,8 +96,10 @@ void add_replay_command(CLI::App& app, Action& action) {
     action = [args] {
       const Plan plan = load_plan(args->plan);
       if (!plan.reached || plan.path.empty()) {
-        throw InputError(args->plan + ": key 'status': expected a plan that reached its goal, "
-                                      "got \"failed\" (" + plan.reason + ")");
+        throw InputError(args->plan +
+                         ": key 'status': expected a plan that reached its goal, "
+                         "got \"failed\" (" +
+                         plan.reason + ")");
       }
       prepare_output_path(args->output, "--output");
       const InterruptGuard guard;
@@ -144,7 +149,8 @@ void add_verify_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
       "verify",
       "Plan, replay and validate in one go, writing plan.json, trace.json, validation.json, PNG "
-      "snapshots, replay.mp4 and report.html into the output folder. Exit 0 only when a plan was found and its replay passed validation, 1 "
+      "snapshots, replay.mp4 and report.html into the output folder. Exit 0 only when a plan was "
+      "found and its replay passed validation, 1 "
       "otherwise (with the reason).");
   struct Arguments {
     std::string scene;

@@ -1,7 +1,6 @@
+#include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
 
 #include "cli_support.hpp"
 #include "graspless/model/scene.hpp"

@@ -90,8 +90,8 @@ Body::Body(const ObjectSpec& spec) : height_(spec.object_height()), mass_(spec.m
       const Eigen::Vector2d edge = b - a;
       const Eigen::Vector3d normal = Eigen::Vector3d(edge.y(), -edge.x(), 0.0).normalized();
       const Eigen::Vector2d middle = (a + b) / 2;
-      faces_.push_back(side_face({middle.x(), middle.y(), height_ / 2}, normal, edge.norm(),
-                                 height_));
+      faces_.push_back(
+          side_face({middle.x(), middle.y(), height_ / 2}, normal, edge.norm(), height_));
     }
   }
   top_face_ = static_cast<int>(faces_.size());

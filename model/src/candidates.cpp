@@ -61,7 +61,8 @@ void CandidateSet::fill_to_target() {
     }
   }
   all_.clear();
-  for (const auto& candidates : per_face_) all_.insert(all_.end(), candidates.begin(), candidates.end());
+  for (const auto& candidates : per_face_)
+    all_.insert(all_.end(), candidates.begin(), candidates.end());
 }
 
 double CandidateSet::mean_per_face() const {

@@ -1,15 +1,15 @@
 #include "graspless/model/collision.hpp"
 
-#include <cmath>
-#include <limits>
-#include <memory>
-#include <vector>
-
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
 
 namespace graspless {
 namespace {
@@ -89,11 +89,11 @@ CollisionChecker::CollisionChecker(const Scene& scene, const Body& body)
   impl_->finger_shape = std::make_shared<fcl::Sphered>(scene.fingers.radius);
   impl_->body = &body;
   for (const auto& obstacle : scene.obstacles) {
-    impl_->obstacles.push_back(
-        {std::make_shared<fcl::Boxd>(obstacle.size),
-         planar_transform(obstacle.center.x(), obstacle.center.y(), obstacle.size.z() / 2,
-                          obstacle.yaw),
-         obstacle.center, std::hypot(obstacle.size.x(), obstacle.size.y()) / 2});
+    impl_->obstacles.push_back({std::make_shared<fcl::Boxd>(obstacle.size),
+                                planar_transform(obstacle.center.x(), obstacle.center.y(),
+                                                 obstacle.size.z() / 2, obstacle.yaw),
+                                obstacle.center,
+                                std::hypot(obstacle.size.x(), obstacle.size.y()) / 2});
   }
 }
 

@@ -1,7 +1,6 @@
 #include "graspless/model/plan.hpp"
 
 #include <cmath>
-
 #include <nlohmann/json.hpp>
 
 #include "graspless/model/atomic_file.hpp"

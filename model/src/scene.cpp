@@ -13,8 +13,6 @@ namespace {
 
 using nlohmann::json;
 
-
-
 Eigen::Vector2d read_vector2(const JsonNode& node) {
   const auto values = node.numbers(2);
   return {values[0], values[1]};
@@ -98,7 +96,8 @@ ObjectSpec read_object(const JsonNode& node) {
   const JsonNode polygon = node.child("polygon");
   const std::size_t count = polygon.array_size();
   if (count < 3) polygon.fail("an array of at least 3 [x, y] vertices");
-  for (std::size_t i = 0; i < count; ++i) object.polygon.push_back(read_vector2(polygon.element(i)));
+  for (std::size_t i = 0; i < count; ++i)
+    object.polygon.push_back(read_vector2(polygon.element(i)));
   validate_polygon(polygon, object.polygon);
   object.height = node.child("height").positive();
   return object;
@@ -137,8 +136,7 @@ Obstacle read_obstacle(const JsonNode& node) {
 PlannerParams read_planner(const JsonNode& node) {
   PlannerParams planner;
   node.require_object({"z_min", "weights", "step", "p_regrasp", "goal_bias", "R_f", "M_f",
-                       "initial_candidates", "max_iterations", "time_limit_s", "seed",
-                       "profile"});
+                       "initial_candidates", "max_iterations", "time_limit_s", "seed", "profile"});
   if (auto v = node.optional_child("z_min")) planner.z_min = v->non_negative();
   if (auto v = node.optional_child("weights")) {
     v->require_array_size(3);
@@ -180,8 +178,8 @@ Pose read_free_pose(const JsonNode& root, std::string_view key, const Pose& fall
   }
   if (node) node->fail(problem);
   std::ostringstream message;
-  message << root.source() << ": key '" << key << "' (not given, so the paper's [" << pose.x
-          << ", " << pose.y << ", " << pose.theta << "]): expected " << problem;
+  message << root.source() << ": key '" << key << "' (not given, so the paper's [" << pose.x << ", "
+          << pose.y << ", " << pose.theta << "]): expected " << problem;
   throw InputError(message.str());
 }
 

@@ -4,11 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <thread>
-
-
-#include <nlohmann/json.hpp>
 
 #include "graspless/planner/gmrrt.hpp"
 #include "graspless/planner/plan_checker.hpp"
@@ -17,7 +15,6 @@
 
 namespace graspless {
 namespace {
-
 
 TrialResult run_trial(const Scene& scene, const BenchOptions& options, int index) {
   PlannerOptions planner;
@@ -121,7 +118,8 @@ BenchSummary summarize(const std::vector<TrialResult>& trials) {
     summary.median_plan_to_check_ratio = percentile(ratios, 0.5);
   }
   if (!cpu.empty()) {
-    summary.mean_cpu_s = std::accumulate(cpu.begin(), cpu.end(), 0.0) / static_cast<double>(cpu.size());
+    summary.mean_cpu_s =
+        std::accumulate(cpu.begin(), cpu.end(), 0.0) / static_cast<double>(cpu.size());
     summary.median_cpu_s = percentile(cpu, 0.5);
     summary.p90_cpu_s = percentile(cpu, 0.9);
     summary.p95_cpu_s = percentile(cpu, 0.95);
@@ -152,15 +150,15 @@ std::string format_bench_table(const Scene& scene, const std::string& label,
   std::string out;
   char line[512];
   std::snprintf(line, sizeof line, "%-22s %9s %9s %9s %9s %9s %9s %9s %9s %8s %10s %8s\n",
-                "problem", "success", "mean CPU", "median", "p90", "p95", "min", "max",
-                "regrasps", "cand/face", "samples", "nodes");
+                "problem", "success", "mean CPU", "median", "p90", "p95", "min", "max", "regrasps",
+                "cand/face", "samples", "nodes");
   out += line;
   const double rate = s.trials == 0 ? 0.0 : 100.0 * s.reached / s.trials;
-  std::snprintf(line, sizeof line,
-                "%-22s %8.1f%% %8.4fs %8.4fs %8.4fs %8.4fs %8.4fs %8.4fs %9.2f %9.2f %10.1f %8.1f\n",
-                label.c_str(), rate, s.mean_cpu_s, s.median_cpu_s, s.p90_cpu_s, s.p95_cpu_s,
-                s.min_cpu_s, s.max_cpu_s, s.mean_regrasps, s.mean_candidates_per_face,
-                s.mean_samples, s.mean_tree_nodes);
+  std::snprintf(
+      line, sizeof line,
+      "%-22s %8.1f%% %8.4fs %8.4fs %8.4fs %8.4fs %8.4fs %8.4fs %9.2f %9.2f %10.1f %8.1f\n",
+      label.c_str(), rate, s.mean_cpu_s, s.median_cpu_s, s.p90_cpu_s, s.p95_cpu_s, s.min_cpu_s,
+      s.max_cpu_s, s.mean_regrasps, s.mean_candidates_per_face, s.mean_samples, s.mean_tree_nodes);
   out += line;
   if (const auto paper = paper_row_for(scene)) {
     std::snprintf(line, sizeof line,

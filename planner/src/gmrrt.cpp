@@ -1,6 +1,5 @@
 #include "graspless/planner/gmrrt.hpp"
 
-
 #include <algorithm>
 #include <cassert>
 #include <chrono>
@@ -25,8 +24,7 @@ constexpr double kProgressPeriodS = 0.25;
 // The fast profile's knobs (SPEC section 4 allows profiles beyond the paper's).
 constexpr double kFastPinchProbability = 0.8;  // RANDOM_FINGER draws an opposed pair
 constexpr double kFastGoalBias = 0.2;
-constexpr int kFastRegraspCandidates = 6;      // finger sets compared by their first step
-
+constexpr int kFastRegraspCandidates = 6;  // finger sets compared by their first step
 
 struct Node {
   Pose pose;
@@ -83,8 +81,8 @@ class Gmrrt {
           opposite = j;
         }
       }
-      opposite_face_.push_back(body_.face(i).is_bottom || body_.face(i).normal.z() >= 0.5 ? -1
-                                                                                         : opposite);
+      opposite_face_.push_back(
+          body_.face(i).is_bottom || body_.face(i).normal.z() >= 0.5 ? -1 : opposite);
     }
   }
 
@@ -92,8 +90,8 @@ class Gmrrt {
 
  private:
   Pose random_state();
-  std::optional<std::vector<FingerLocation>> random_fingers(
-      const Pose& pose, std::span<const FingerLocation> avoid);
+  std::optional<std::vector<FingerLocation>> random_fingers(const Pose& pose,
+                                                            std::span<const FingerLocation> avoid);
   std::vector<FingerLocation> draw_uniform_fingers();
   std::vector<FingerLocation> draw_pinch_fingers();
   std::optional<std::vector<FingerLocation>> best_regrasp_fingers(int near, const Pose& target);
@@ -205,9 +203,8 @@ std::optional<std::vector<FingerLocation>> Gmrrt::best_regrasp_fingers(int near,
     auto fingers = random_fingers(from.pose, from.fingers);
     if (!fingers) continue;
     const Eigen::Vector3d direction = pose_difference(from.pose, target);
-    const double z = direction.norm() == 0.0
-                         ? 0.0
-                         : stability_.evaluate_auto(from.pose, direction, *fingers).z;
+    const double z =
+        direction.norm() == 0.0 ? 0.0 : stability_.evaluate_auto(from.pose, direction, *fingers).z;
     if (z > best_z) {
       best_z = z;
       best = std::move(fingers);
@@ -220,7 +217,8 @@ int Gmrrt::nearest_neighbor(const Pose& target) {
   double best = std::numeric_limits<double>::infinity();
   std::vector<int> ties;
   for (int i = 0; i < static_cast<int>(tree_.size()); ++i) {
-    const double d = pose_distance(params_.weights, tree_[static_cast<std::size_t>(i)].pose, target);
+    const double d =
+        pose_distance(params_.weights, tree_[static_cast<std::size_t>(i)].pose, target);
     if (d < best - 1e-12) {
       best = d;
       ties.assign(1, i);
@@ -313,7 +311,8 @@ Plan Gmrrt::run() {
   while (true) {
     if (goal_node_ >= 0) return finish(true, "");
     if (iterations_ >= params_.max_iterations) return finish(false, "max_iterations");
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (elapsed >= params_.time_limit_s) return finish(false, "time_limit");
     if (options_.cancel != nullptr && options_.cancel->load()) return finish(false, "interrupted");
     ++iterations_;
@@ -352,13 +351,13 @@ std::vector<Waypoint> Gmrrt::read_path(int goal_node) const {
     const Node& node = tree_[static_cast<std::size_t>(index)];
     if (node.action != WaypointAction::kMove) {
       // At rest the fingers hold the controls of the move that follows (filled in below).
-      path.push_back({node.action, node.pose, with_controls(node.fingers, default_controls(node.fingers)),
-                      std::nullopt});
+      path.push_back({node.action, node.pose,
+                      with_controls(node.fingers, default_controls(node.fingers)), std::nullopt});
       continue;
     }
     for (const MoveStep& step : node.steps) {
-      path.push_back({WaypointAction::kMove, step.pose, with_controls(node.fingers, step.controls),
-                      step.z});
+      path.push_back(
+          {WaypointAction::kMove, step.pose, with_controls(node.fingers, step.controls), step.z});
     }
   }
   for (std::size_t i = path.size(); i-- > 1;) {

@@ -7,8 +7,8 @@ namespace graspless {
 
 std::uint64_t Random::below(std::uint64_t n) {
   assert(n > 0);
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
-                              std::numeric_limits<std::uint64_t>::max() % n;
+  const std::uint64_t limit =
+      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
   std::uint64_t value = engine_();
   while (value >= limit) value = engine_();
   return value % n;

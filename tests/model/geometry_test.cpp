@@ -69,12 +69,12 @@ TEST(Usability, MarginsFloorAndBottom) {
   const Body body(ObjectSpec{});
   const FingerSpec fingers;  // radius 1, margin 0.5
   EXPECT_TRUE(body.location_on_usable_area({1, 0, -3}, fingers));
-  EXPECT_TRUE(body.location_on_usable_area({1, 2.0, 4.5}, fingers));   // exactly at the margin
-  EXPECT_FALSE(body.location_on_usable_area({1, 2.1, 0}, fingers));    // within 0.5 of an edge
-  EXPECT_FALSE(body.location_on_usable_area({1, 0, -4.2}, fingers));   // sphere into the floor
-  EXPECT_TRUE(body.location_on_usable_area({1, 0, -4.0}, fingers));    // sphere touches the floor
-  EXPECT_FALSE(body.location_on_usable_area({5, 0, 0}, fingers));      // bottom face
-  EXPECT_FALSE(body.location_on_usable_area({6, 0, 0}, fingers));      // no such face
+  EXPECT_TRUE(body.location_on_usable_area({1, 2.0, 4.5}, fingers));  // exactly at the margin
+  EXPECT_FALSE(body.location_on_usable_area({1, 2.1, 0}, fingers));   // within 0.5 of an edge
+  EXPECT_FALSE(body.location_on_usable_area({1, 0, -4.2}, fingers));  // sphere into the floor
+  EXPECT_TRUE(body.location_on_usable_area({1, 0, -4.0}, fingers));   // sphere touches the floor
+  EXPECT_FALSE(body.location_on_usable_area({5, 0, 0}, fingers));     // bottom face
+  EXPECT_FALSE(body.location_on_usable_area({6, 0, 0}, fingers));     // no such face
   const UvBox side = body.usable_box(1, fingers);
   EXPECT_DOUBLE_EQ(side.lo.y(), -4.0);
   EXPECT_DOUBLE_EQ(side.hi.y(), 4.5);
@@ -123,9 +123,7 @@ TEST(Pose, WrapAndDifference) {
 
 class CollisionTest : public ::testing::Test {
  protected:
-  CollisionTest() {
-    scene_.obstacles.push_back({{50, 35}, {40, 5, 10}, 0.0});
-  }
+  CollisionTest() { scene_.obstacles.push_back({{50, 35}, {40, 5, 10}, 0.0}); }
   Scene scene_;
   Body body_{scene_.object};
 };

@@ -1,8 +1,8 @@
+#include "graspless/model/scene.hpp"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
-
-#include "graspless/model/scene.hpp"
 
 namespace graspless {
 namespace {
@@ -12,7 +12,8 @@ using nlohmann::json;
 const std::string kAssets = std::string(GRASPLESS_SOURCE_DIR) + "/assets/scenes/";
 
 TEST(Scenes, ShippedScenesLoad) {
-  for (const char* name : {"plan_a.json", "plan_b.json", "plan_a_lying.json", "plan_b_lying.json"}) {
+  for (const char* name :
+       {"plan_a.json", "plan_b.json", "plan_a_lying.json", "plan_b_lying.json"}) {
     EXPECT_NO_THROW(load_scene(kAssets + name)) << name;
   }
   const Scene b = load_scene(kAssets + "plan_b.json");
@@ -71,11 +72,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{R"({"object": {"shape": "prism", "polygon": [[0,0],[1,0]], "height": 1}})",
                  "object.polygon"},
         BadScene{R"({"object": {"shape": "prism", "polygon": [[-1,-1],[-1,1],[1,1],[1,-1]],
-                 "height": 5}})", "object.polygon"},
+                 "height": 5}})",
+                 "object.polygon"},
         BadScene{R"({"object": {"shape": "prism", "polygon": [[-3,-3],[3,-3],[0,0],[3,3],[-3,3]],
-                 "height": 5}})", "object.polygon"},
+                 "height": 5}})",
+                 "object.polygon"},
         BadScene{R"({"object": {"shape": "prism", "polygon": [[0,0],[4,0],[4,4],[0,4]],
-                 "height": 5}})", "object.polygon"},
+                 "height": 5}})",
+                 "object.polygon"},
         BadScene{R"({"fingers": {"radius": -1}})", "fingers.radius"},
         BadScene{R"({"fingers": {"count": 0}})", "fingers.count"},
         BadScene{R"({"fingers": {"count": 2.5}})", "fingers.count"},
@@ -85,8 +89,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{R"({"gravity": "down"})", "gravity"},
         BadScene{R"({"field": {"size": [100, 0]}})", "field.size[1]"},
         BadScene{R"({"start": [200, 10, 0]})", "start"},
-        BadScene{R"({"start": [1, 10, 0]})", "start"},
-        BadScene{R"({"goal": [10, 10]})", "goal"},
+        BadScene{R"({"start": [1, 10, 0]})", "start"}, BadScene{R"({"goal": [10, 10]})", "goal"},
         BadScene{R"({"obstacles": [{"center": [50, 50], "size": [10, 10, 10]}]})", "goal"},
         BadScene{R"({"obstacles": [{"center": [50, 50], "size": [10, 0, 10]}]})",
                  "obstacles[0].size[1]"},

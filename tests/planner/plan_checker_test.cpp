@@ -1,8 +1,9 @@
+#include "graspless/planner/plan_checker.hpp"
+
 #include <gtest/gtest.h>
 
 #include "graspless/model/plan.hpp"
 #include "graspless/planner/move_checker.hpp"
-#include "graspless/planner/plan_checker.hpp"
 
 namespace graspless {
 namespace {

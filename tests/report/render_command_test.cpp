@@ -1,6 +1,4 @@
 #include <gtest/gtest.h>
-
-#include "command_runner.hpp"
 #include <sys/wait.h>
 
 #include <array>
@@ -8,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "command_runner.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/render/video_encoder.hpp"
 #include "report_fixtures.hpp"

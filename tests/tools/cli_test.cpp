@@ -1,14 +1,13 @@
 #include <gtest/gtest.h>
-
-#include "command_runner.hpp"
 #include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "command_runner.hpp"
 
 namespace {
 
@@ -17,7 +16,9 @@ const std::string kScenes = std::string(GRASPLESS_SOURCE_DIR) + "/assets/scenes/
 
 using graspless::testing::CommandResult;
 
-CommandResult run(const std::string& arguments) { return graspless::testing::run_graspless(arguments); }
+CommandResult run(const std::string& arguments) {
+  return graspless::testing::run_graspless(arguments);
+}
 
 std::string write_temp(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;
@@ -43,8 +44,8 @@ TEST(StabilityCommand, ReproducesTheReferenceTable) {
       {"--finger 1,-1.5,-3,position --finger 3,1.5,-3,position", "1 0.5 0.02", 1.387},
   };
   for (const Row& row : rows) {
-    const CommandResult result = run("stability " + kScenes + "plan_a.json --pose 0 0 0 --step " + row.step +
-                           " " + row.fingers + " --json");
+    const CommandResult result = run("stability " + kScenes + "plan_a.json --pose 0 0 0 --step " +
+                                     row.step + " " + row.fingers + " --json");
     ASSERT_EQ(result.exit_code, 0) << result.output;
     const auto json = nlohmann::json::parse(result.output);
     if (row.z < 0) {
@@ -58,9 +59,10 @@ TEST(StabilityCommand, ReproducesTheReferenceTable) {
 }
 
 TEST(StabilityCommand, RulesChooseMissingModes) {
-  const CommandResult result = run("stability " + kScenes +
-                         "plan_a.json --pose 0 0 0 --step 1 0 0 --finger 4,0,0 --finger 1,0,-3 "
-                         "--json");
+  const CommandResult result =
+      run("stability " + kScenes +
+          "plan_a.json --pose 0 0 0 --step 1 0 0 --finger 4,0,0 --finger 1,0,-3 "
+          "--json");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto json = nlohmann::json::parse(result.output);
   EXPECT_EQ(json["fingers"][0]["mode"], "force");
@@ -71,8 +73,8 @@ TEST(StabilityCommand, RulesChooseMissingModes) {
 
 TEST(StabilityCommand, BadFingerArgumentsAreUsageErrors) {
   for (const char* finger : {"9,0,0", "1,0", "1,a,0", "5,0,0", "1,0,-4.5", "1,0,0,sideways"}) {
-    const CommandResult result = run("stability " + kScenes + "plan_a.json --pose 0 0 0 --step 1 0 0 " +
-                           "--finger " + finger);
+    const CommandResult result = run(
+        "stability " + kScenes + "plan_a.json --pose 0 0 0 --step 1 0 0 " + "--finger " + finger);
     EXPECT_EQ(result.exit_code, 2) << finger << ": " << result.output;
     EXPECT_NE(result.output.find("--finger"), std::string::npos) << result.output;
   }
@@ -87,7 +89,8 @@ TEST(SceneErrors, ExitTwoNamingFileAndKey) {
   EXPECT_NE(result.output.find("object.size[1]"), std::string::npos) << result.output;
   const CommandResult missing = run("plan /nonexistent.json -o /tmp/never.json");
   EXPECT_EQ(missing.exit_code, 2);
-  const CommandResult unknown = run("plan " + write_temp("unknown.json", R"({"speed": 3})") + " -o x.json");
+  const CommandResult unknown =
+      run("plan " + write_temp("unknown.json", R"({"speed": 3})") + " -o x.json");
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.output.find("'speed'"), std::string::npos) << unknown.output;
 }

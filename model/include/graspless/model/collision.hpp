@@ -1,9 +1,8 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
 #include <span>
-
-#include <Eigen/Core>
 
 #include "graspless/model/body.hpp"
 #include "graspless/model/pose.hpp"

@@ -14,10 +14,10 @@ namespace graspless {
 double pose_distance(const Eigen::Vector3d& weights, const Pose& a, const Pose& b);
 
 enum class MoveStop {
-  kReached,         // every step was connectable
-  kObjectCollision, // the object would leave the field or hit an obstacle
-  kFingerCollision, // a finger sphere would hit the floor, an obstacle or another finger
-  kUnstable,        // z below z_min (or no equilibrium at all)
+  kReached,          // every step was connectable
+  kObjectCollision,  // the object would leave the field or hit an obstacle
+  kFingerCollision,  // a finger sphere would hit the floor, an obstacle or another finger
+  kUnstable,         // z below z_min (or no equilibrium at all)
 };
 const char* to_string(MoveStop stop);
 
