@@ -1,7 +1,7 @@
 # Replay of a plan in Bullet (SPEC 6): the world, the finger controllers, the schedule and the trace.
 add_library(sim
   src/bullet_world.cpp
-  src/finger_friction.cpp
+  src/contact_friction.cpp
   src/force_controller.cpp
   src/prism_geometry.cpp
   src/replay.cpp

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "finger_friction.hpp"
+#include "contact_friction.hpp"
 #include "prism_geometry.hpp"
 
 namespace graspless::sim {
@@ -26,7 +26,8 @@ constexpr int kObjectMask = kEnvironmentGroup | kFingerGroup;
 constexpr int kFingerMask = kObjectGroup;
 
 // User indices mark the role of each collision object in contact manifolds.
-constexpr int kEnvironmentIndex = -2;
+constexpr int kEnvironmentIndex = -2;  // obstacles
+constexpr int kGroundIndex = -3;
 constexpr int kObjectIndex = -1;  // fingers use their own index 0, 1, ...
 
 btVector3 to_bt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -83,7 +84,11 @@ struct BulletWorld::Impl {
   double finger_radius = 0.0;
   double object_floor_friction = 0.0;
   double object_finger_friction = 0.0;
-  FingerFrictionGains finger_friction_gains;
+  FrictionGains finger_friction_gains;
+  // The footprint's corners (object frame, on the floor) and their ties to the floor.
+  std::vector<Eigen::Vector3d> corners;
+  std::vector<FloorFriction> corner_friction;
+  Eigen::Vector3d floor_friction_on_object = Eigen::Vector3d::Zero();  // in the last step
   Eigen::Vector3d gravity;
   Eigen::Isometry3d body_in_object;  // Bullet body frame (centre of mass) in the object frame
   std::int64_t ticks = 0;
@@ -110,18 +115,24 @@ struct BulletWorld::Impl {
   void add_ground(const Scene& scene);
   void add_obstacle(const Obstacle& obstacle);
   void add_object(const Scene& scene, const Body& body, const Pose& pose);
-  btRigidBody& add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Isometry3d& pose);
+  btRigidBody& add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Isometry3d& pose,
+                              double friction, int user_index);
+  void add_floor_friction(const Body& body, const WorldSettings& world_settings);
   void place_finger_body(Finger& finger, FingerBodyMode mode);
   Finger& finger_at(int index);
   const Finger& finger_at(int index) const;
   ObjectState object_state() const;
   FingerTouch touch(int finger) const;
-  void apply_finger_friction();
+  void apply_finger_friction(const ObjectState& state);
+  std::vector<double> corner_normal_forces(const ObjectState& state) const;
+  void apply_floor_friction(const ObjectState& state);
 
   static void pre_tick_trampoline(btDynamicsWorld* world, btScalar dt) {
     auto* impl = static_cast<Impl*>(world->getWorldUserInfo());
     if (impl->pre_tick) impl->pre_tick(*impl->owner, dt);
-    impl->apply_finger_friction();
+    const ObjectState state = impl->object_state();
+    impl->apply_finger_friction(state);
+    impl->apply_floor_friction(state);
   }
 };
 
@@ -133,15 +144,16 @@ BulletWorld::Impl::Impl(const Scene& scene, const Body& body, const Pose& pose,
       object_finger_friction(scene.friction.object_finger),
       gravity(0.0, 0.0, -scene.gravity) {
   if (!(settings.time_step > 0.0) || settings.solver_iterations < 1 ||
-      !(settings.finger_mass > 0.0) || !(settings.finger_friction_bandwidth > 0.0) ||
-      !(settings.finger_friction_damping_ratio >= 0.0)) {
+      !(settings.finger_mass > 0.0) || !(settings.contact_friction_bandwidth > 0.0) ||
+      !(settings.contact_friction_damping_ratio >= 0.0)) {
     throw std::invalid_argument(
-        "BulletWorld: time step, finger mass and finger friction bandwidth must be positive");
+        "BulletWorld: time step, finger mass and contact friction bandwidth must be positive");
   }
+  // A box turning about a point of a side face weighs about a quarter of its mass there.
   finger_friction_gains =
-      sim::finger_friction_gains(settings.finger_mass, body.mass(),
-                                 settings.finger_friction_bandwidth,
-                                 settings.finger_friction_damping_ratio);
+      friction_gains(std::min(settings.finger_mass, body.mass() / 4),
+                     settings.contact_friction_bandwidth, settings.contact_friction_damping_ratio);
+  add_floor_friction(body, settings);
   configuration = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(configuration.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
@@ -169,15 +181,26 @@ BulletWorld::Impl::~Impl() {
   world.reset();
 }
 
+void BulletWorld::Impl::add_floor_friction(const Body& body, const WorldSettings& world_settings) {
+  const double share = body.mass() / static_cast<double>(body.footprint().size());
+  const FrictionGains gains = friction_gains(share, world_settings.contact_friction_bandwidth,
+                                             world_settings.contact_friction_damping_ratio);
+  for (const Eigen::Vector2d& corner : body.footprint()) {
+    corners.emplace_back(corner.x(), corner.y(), 0.0);
+    corner_friction.emplace_back(gains, object_floor_friction);
+  }
+}
+
 btRigidBody& BulletWorld::Impl::add_static_box(const Eigen::Vector3d& half_extents,
-                                               const Eigen::Isometry3d& pose) {
+                                               const Eigen::Isometry3d& pose, double friction,
+                                               int user_index) {
   auto shape = std::make_unique<btBoxShape>(to_bt(half_extents));
   btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get(), btVector3(0, 0, 0));
   info.m_startWorldTransform = to_bt(pose);
   auto body = std::make_unique<btRigidBody>(info);
   // Pair friction is the product of the two coefficients and the object's is 1.
-  configure_surface(*body, object_floor_friction);
-  body->setUserIndex(kEnvironmentIndex);
+  configure_surface(*body, friction);
+  body->setUserIndex(user_index);
   world->addRigidBody(body.get(), kEnvironmentGroup, kEnvironmentMask);
   shapes.push_back(std::move(shape));
   static_bodies.push_back(std::move(body));
@@ -191,7 +214,8 @@ void BulletWorld::Impl::add_ground(const Scene& scene) {
   const Eigen::Vector3d half(scene.field.x() / 2 + pad, scene.field.y() / 2 + pad, half_thickness);
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(scene.field.x() / 2, scene.field.y() / 2, -half_thickness);
-  add_static_box(half, pose);
+  // The floor's friction is FloorFriction's, not Bullet's.
+  add_static_box(half, pose, 0.0, kGroundIndex);
 }
 
 void BulletWorld::Impl::add_obstacle(const Obstacle& obstacle) {
@@ -199,7 +223,7 @@ void BulletWorld::Impl::add_obstacle(const Obstacle& obstacle) {
   pose.linear() = Eigen::AngleAxisd(obstacle.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   pose.translation() =
       Eigen::Vector3d(obstacle.center.x(), obstacle.center.y(), obstacle.size.z() / 2);
-  add_static_box(obstacle.size / 2, pose);
+  add_static_box(obstacle.size / 2, pose, object_floor_friction, kEnvironmentIndex);
 }
 
 void BulletWorld::Impl::add_object(const Scene& scene, const Body& body, const Pose& pose) {
@@ -374,6 +398,10 @@ FingerState BulletWorld::finger_state(int finger) const {
 
 namespace {
 
+bool is_environment(int user_index) {
+  return user_index == kEnvironmentIndex || user_index == kGroundIndex;
+}
+
 // Force that one manifold's points exerted on the object during the last step. Bullet applies the
 // normal and friction impulses to body 0 along +normal and +friction direction, to body 1 opposite.
 void accumulate_manifold(const btPersistentManifold& manifold, bool object_is_body0, double dt,
@@ -421,8 +449,7 @@ BulletWorld::Impl::FingerTouch BulletWorld::Impl::touch(int finger) const {
 }
 
 // Friction of every touching fingertip for the coming step, from the contacts of the last one.
-void BulletWorld::Impl::apply_finger_friction() {
-  const ObjectState state = object_state();
+void BulletWorld::Impl::apply_finger_friction(const ObjectState& state) {
   for (std::size_t i = 0; i < fingers.size(); ++i) {
     Finger& finger = fingers[i];
     finger.friction_on_object.setZero();
@@ -446,6 +473,51 @@ void BulletWorld::Impl::apply_finger_friction() {
   }
 }
 
+// What each footprint corner pressed on the floor with in the last step: every contact point of
+// the object on the ground counts for the corner nearest to it.
+std::vector<double> BulletWorld::Impl::corner_normal_forces(const ObjectState& state) const {
+  std::vector<double> forces(corners.size(), 0.0);
+  const Eigen::Isometry3d world_to_object = state.object_to_world.inverse();
+  for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold& manifold = *dispatcher->getManifoldByIndexInternal(m);
+    const int index0 = manifold.getBody0()->getUserIndex();
+    const int index1 = manifold.getBody1()->getUserIndex();
+    const bool object_is_body0 = index0 == kObjectIndex && index1 == kGroundIndex;
+    if (!object_is_body0 && !(index1 == kObjectIndex && index0 == kGroundIndex)) continue;
+    for (int i = 0; i < manifold.getNumContacts(); ++i) {
+      const btManifoldPoint& point = manifold.getContactPoint(i);
+      const Eigen::Vector3d on_object =
+          world_to_object *
+          to_eigen(object_is_body0 ? point.getPositionWorldOnA() : point.getPositionWorldOnB());
+      std::size_t nearest = 0;
+      for (std::size_t c = 1; c < corners.size(); ++c) {
+        if ((corners[c] - on_object).squaredNorm() < (corners[nearest] - on_object).squaredNorm()) {
+          nearest = c;
+        }
+      }
+      forces[nearest] += point.getAppliedImpulse() / settings.time_step;
+    }
+  }
+  return forces;
+}
+
+// Friction of every footprint corner on the floor for the coming step.
+void BulletWorld::Impl::apply_floor_friction(const ObjectState& state) {
+  const std::vector<double> pressing = corner_normal_forces(state);
+  floor_friction_on_object.setZero();
+  for (std::size_t c = 0; c < corners.size(); ++c) {
+    if (pressing[c] <= 0.0) {
+      corner_friction[c].release();
+      continue;
+    }
+    const Eigen::Vector3d corner = state.object_to_world * corners[c];
+    const Eigen::Vector3d force =
+        corner_friction[c].force(corner, state.point_velocity(corner), pressing[c]);
+    object->applyForce(to_bt(force), to_bt(Eigen::Vector3d(corner - state.center_of_mass)));
+    floor_friction_on_object += force;
+  }
+}
+
 FingerContact BulletWorld::finger_contact(int finger) const {
   const Impl::Finger& f = impl_->finger_at(finger);
   FingerContact contact;
@@ -466,11 +538,12 @@ EnvironmentContact BulletWorld::environment_contact() const {
     const btPersistentManifold& manifold = *dispatcher.getManifoldByIndexInternal(m);
     const int index0 = manifold.getBody0()->getUserIndex();
     const int index1 = manifold.getBody1()->getUserIndex();
-    const bool object_is_body0 = index0 == kObjectIndex && index1 == kEnvironmentIndex;
-    const bool object_is_body1 = index1 == kObjectIndex && index0 == kEnvironmentIndex;
+    const bool object_is_body0 = index0 == kObjectIndex && is_environment(index1);
+    const bool object_is_body1 = index1 == kObjectIndex && is_environment(index0);
     if (!object_is_body0 && !object_is_body1) continue;
     accumulate_manifold(manifold, object_is_body0, impl_->settings.time_step, contact);
   }
+  contact.force_on_object += impl_->floor_friction_on_object;
   return contact;
 }
 

@@ -63,6 +63,7 @@ struct Slot {
   int contact_ticks = 0;
   int ticks = 0;
   bool in_contact = false;
+  double last_normal_force = 0.0;  // of the last step
 };
 
 class Replayer {
@@ -143,6 +144,7 @@ void Replayer::measure_contacts() {
     Slot& slot = slots_[static_cast<std::size_t>(s)];
     const FingerContact contact = world_.finger_contact(s);
     slot.in_contact = contact.points > 0 && contact.min_distance <= options_.contact_tolerance;
+    slot.last_normal_force = contact.normal_force;
     slot.normal_sum += contact.normal_force;
     slot.tangential_sum += contact.tangential_force;
     slot.contact_ticks += slot.in_contact ? 1 : 0;
@@ -181,6 +183,10 @@ std::optional<std::string> Replayer::blow_up_reason() const {
     const Eigen::Vector3d center = world_.finger_state(s).center;
     if (!finite(center)) return "non-finite state of finger " + std::to_string(s);
     if (world_.finger_mode(s) == FingerBodyMode::kGhost) continue;
+    const double force = slots_[static_cast<std::size_t>(s)].last_normal_force;
+    if (force > limits.max_finger_force_factor * plan_.scene.fingers.max_normal_force) {
+      return "finger " + std::to_string(s) + " jammed (normal force " + std::to_string(force) + ")";
+    }
     // Distance of the centre outside the convex object (exact on faces, a lower bound near edges,
     // where the chosen limit of half a radius stays clear of touching spheres).
     const Eigen::Vector3d p = world_to_object * center;

@@ -2,15 +2,15 @@
 
 #include <algorithm>
 #include <climits>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "graspless/model/atomic_file.hpp"
-#include "graspless/model/scene.hpp"
 #include "graspless/model/json_reader.hpp"
+#include "graspless/model/scene.hpp"
 
 namespace graspless::sim {
 
@@ -102,8 +102,8 @@ json segment_to_json(const Segment& s) {
 Segment segment_from(const JsonNode& node) {
   Segment s;
   s.index = int_from(node.child("index"));
-  s.kind = *segment_kind_from_string(
-      node.child("kind").one_of({"settle", "move", "regrasp", "hold"}));
+  s.kind =
+      *segment_kind_from_string(node.child("kind").one_of({"settle", "move", "regrasp", "hold"}));
   s.start_time = node.child("start_time").number();
   s.end_time = node.child("end_time").number();
   s.first_waypoint = int_from(node.child("first_waypoint"));
@@ -174,8 +174,7 @@ TraceSample sample_from(const JsonNode& node, int finger_count) {
   s.simulated = pose_from(node.child("simulated"));
   const JsonNode fingers = node.child("fingers");
   if (fingers.array_size() != static_cast<std::size_t>(finger_count)) {
-    fingers.fail("one entry per finger slot (finger_count = " + std::to_string(finger_count) +
-                 ")");
+    fingers.fail("one entry per finger slot (finger_count = " + std::to_string(finger_count) + ")");
   }
   for (std::size_t i = 0; i < fingers.array_size(); ++i) {
     s.fingers.push_back(finger_from(fingers.element(i)));

@@ -107,9 +107,41 @@ TEST(BulletWorld, FingerFrictionIsTheScenesCoefficient) {
   EXPECT_NEAR(world.object_state().object_to_world.translation().x(), 20.0, 5e-3);
 }
 
-// Two kinematic fingers on adjacent faces push the box diagonally. Bullet's own friction direction
-// would let them hold up a third of its weight (see FingerFrictionSolver); the floor must carry it
-// all, so its friction is mu m g and the box does not turn.
+// A top finger pressing with 50 N drags the box with a force that grows by 20 N per second: at
+// 80 % of mu (m g + 50) = 29.9 the floor still holds the box, and a little above it the box slides
+// against exactly that friction. (Bullet's own floor friction let it creep at 0.011 units per
+// second at a third of the limit and broke away only at 1.07 times the limit.)
+TEST(BulletWorld, FloorHoldsTheBoxUntilItsFrictionIsUsedUp) {
+  Scene scene = reference_box_scene();
+  scene.object.size = {10.0, 5.0, 5.0};  // lying, so that the drag on its top does not tip it
+  const Body body(scene.object);
+  const Pose pose{20.0, 20.0, 0.0};
+  BulletWorld world(scene, body, pose);
+  const int finger = world.add_finger(
+      world_point(pose, body.sphere_center({4, -2.25, 0.67}, scene.fingers.radius)),
+      FingerBodyMode::kDynamic);
+  const Eigen::Vector3d direction = Eigen::Vector3d(1, 1, 0).normalized();
+  double drag = 0.0;
+  world.set_pre_tick_hook([&](BulletWorld& w, double dt) {
+    drag += 20.0 * dt;
+    w.apply_finger_force(
+        finger, drag * direction - Eigen::Vector3d(0, 0, 50) - w.finger_mass() * w.gravity());
+  });
+  const double limit = 0.5 * (9.8 + 50.0);
+  while (drag < 0.8 * limit) world.step();
+  // Only the contacts' elastic give: a fraction of a thousandth, no creep.
+  EXPECT_NEAR(
+      (world.object_state().object_to_world.translation() - Eigen::Vector3d(20, 20, 0)).norm(), 0.0,
+      1e-3);
+  while (drag < 1.05 * limit) world.step();
+  EXPECT_GT(world.object_state().linear_velocity.norm(), 0.01);
+  EXPECT_NEAR(world.environment_contact().force_on_object.head<2>().norm(), limit, 0.01 * limit);
+}
+
+// Two kinematic fingers on adjacent faces push the box diagonally. A rigid friction solver may let
+// them hold up part of its weight (Bullet's own did: a third); with compliant fingertip friction
+// nothing strains them vertically, so the floor carries it all, its friction is mu m g and the box
+// does not turn.
 TEST(BulletWorld, FingersOnAdjacentFacesLeaveTheWeightOnTheFloor) {
   const Scene scene = reference_box_scene();
   const Body body(scene.object);

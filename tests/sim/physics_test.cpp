@@ -1,5 +1,6 @@
 // The physics suite of the replay (nightly): pushing at several headings, force control, a pinch,
-// regrasps, a prism, and blow-ups that must stop the replay cleanly.
+// grasps that turn the box, a corner, regrasps, a prism, and blow-ups that must stop the replay
+// cleanly.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -152,6 +153,83 @@ TEST(Pinch, DragsTheBoxSideways) {
   EXPECT_NEAR(last.simulated.x, 30.0, 0.05);
   EXPECT_LT(worst_force, 0.05);
   EXPECT_LT(max_tilt_deg(trace), 1.0);
+}
+
+double max_heading_error_deg(const Trace& trace) {
+  double error = 0.0;
+  for (const TraceSample& s : trace.samples) {
+    error = std::max(error, std::abs(wrap_angle(s.simulated.yaw - s.planned.yaw)) * kDegrees);
+  }
+  return error;
+}
+
+double max_slip(const Trace& trace) {
+  double slip = 0.0;
+  for (const TraceSample& s : trace.samples) {
+    for (const FingerSample& f : s.fingers) slip = std::max(slip, f.slip.norm());
+  }
+  return slip;
+}
+
+void expect_tracks(const Plan& plan, const char* label) {
+  const Trace trace = replay_plan(plan);
+  ASSERT_TRUE(trace.completed) << why_stopped(trace);
+  std::printf("%s: max heading error %.3f deg, position error %.4f, tilt %.3f deg, slip %.4f\n",
+              label, max_heading_error_deg(trace), max_position_error(trace), max_tilt_deg(trace),
+              max_slip(trace));
+  EXPECT_LT(max_heading_error_deg(trace), 0.5);
+  EXPECT_LT(max_position_error(trace), 0.05);
+  EXPECT_LT(max_tilt_deg(trace), 0.5);
+  EXPECT_LT(max_slip(trace), 0.05);
+}
+
+// Fast plan_a seed 1: a pinch offset by 2 across the box (its 50 N make a couple of 100 that only
+// the fingertips' friction can hold) drags the box diagonally while it turns. Rigid one-row
+// fingertip friction let it turn 30 degrees ahead of the plan; the fingertips must stick.
+TEST(TurningGrasp, OffsetPinchTurnsWithThePlan) {
+  const Plan plan = straight_plan(
+      reference_box_scene(), {30.0, 30.0, 0.0}, {7.0, 7.0, 0.2}, {{0, 1.0, -3.06}, {1, 1.0, -3.06}},
+      std::vector<ControlMode>{ControlMode::kPosition, ControlMode::kForce}, 50.0);
+  expect_tracks(plan, "offset pinch turning");
+}
+
+// Two position-controlled pushers on adjacent faces while the box turns (paper plan_a seed 1,
+// segment 3 turned 67 degrees and ended 20.7 degrees ahead).
+TEST(TurningGrasp, AdjacentPushersTurnWithThePlan) {
+  const Plan plan = straight_plan(
+      reference_box_scene(), {30.0, 30.0, 0.0}, {5.0, 2.0, 0.2}, {{1, -1.5, -3.0}, {3, 1.5, -3.0}},
+      std::vector<ControlMode>{ControlMode::kPosition, ControlMode::kPosition});
+  expect_tracks(plan, "adjacent pushers turning");
+}
+
+// A pinch at two heights makes a pitch couple; the fingertips' friction holds it and the box
+// stays flat (one rigid friction row per contact let it tip to 3.6 degrees).
+TEST(TurningGrasp, PinchAtTwoHeightsStaysFlat) {
+  const Plan plan = straight_plan(
+      reference_box_scene(), {30.0, 30.0, 0.0}, {0.0, 5.0, 0.0}, {{0, 0.0, -1.0}, {1, 0.0, -2.0}},
+      std::vector<ControlMode>{ControlMode::kForce, ControlMode::kPosition}, 30.0);
+  expect_tracks(plan, "pinch at two heights");
+}
+
+// A path that turns a right angle under the same two pushers (on adjacent faces): the move stops
+// at the corner, so no finger takes a knock (at cruise speed a 147-degree corner gave 175 N).
+TEST(Corner, RightAngleCornerGivesNoKnock) {
+  const Scene scene = reference_box_scene();
+  const std::vector<FingerLocation> corner_pushers = {{1, -1.5, -3.0}, {3, 1.5, -3.0}};
+  const std::vector<ControlMode> pushing{ControlMode::kPosition, ControlMode::kPosition};
+  Plan plan = straight_plan(scene, {30.0, 30.0, 0.0}, {2.0, 0.0, 0.0}, corner_pushers, pushing);
+  const Plan second =
+      straight_plan(scene, plan.path.back().pose, {0.0, 2.0, 0.0}, corner_pushers, pushing);
+  plan.path.insert(plan.path.end(), second.path.begin() + 1, second.path.end());
+  const Trace trace = replay_plan(plan);
+  ASSERT_TRUE(trace.completed) << why_stopped(trace);
+  double worst = 0.0;
+  for (const TraceSample& s : trace.samples) {
+    for (const FingerSample& f : s.fingers) worst = std::max(worst, f.normal_force);
+  }
+  std::printf("right-angle corner: largest finger force %.3f (mu m g %.2f)\n", worst, kMuMg);
+  EXPECT_LT(worst, 1.5 * kMuMg);
+  EXPECT_LT(max_position_error(trace), 0.05);
 }
 
 void expect_regrasp_in_place(const Plan& plan, const char* label) {

@@ -191,6 +191,51 @@ TEST(Schedule, ModeChangeBetweenMovesSwitchesInPlace) {
             ControlMode::kForce);
 }
 
+// Speed of the planned object (in the planner's metric) at time t.
+double planned_speed(const Schedule& schedule, const Eigen::Vector3d& weights, double t) {
+  const double h = 1e-5;
+  const Eigen::Vector3d step =
+      pose_difference(schedule.planned_pose(t - h), schedule.planned_pose(t + h)) / (2 * h);
+  return step.cwiseProduct(weights.cwiseSqrt()).norm();
+}
+
+// Two straight runs joined at a right angle: the move stops at the corner instead of turning its
+// velocity round within a tick, and each leg has the smooth profile of a move of its own.
+TEST(Schedule, MoveComesToRestAtACorner) {
+  const Scene scene = reference_box_scene();
+  Plan plan = straight_plan(scene, {20, 20, 0}, {2, 0, 0}, kLowPair);
+  const Plan second =
+      straight_plan(scene, plan.path.back().pose, {0, 2, 0}, kLowPair,
+                    std::vector<ControlMode>{ControlMode::kPosition, ControlMode::kPosition});
+  for (std::size_t i = 1; i < second.path.size(); ++i) plan.path.push_back(second.path[i]);
+  const Schedule schedule(plan, {});
+  ASSERT_EQ(schedule.segments().size(), 3u);
+  const Segment& move = schedule.segments()[1];
+  const ScheduleOptions& o = schedule.options();
+  // Two legs of 2 d-units: 2 / speed + ramp each.
+  EXPECT_NEAR(move.duration(), 2 * (2.0 / o.speed + o.ramp_time), 1e-9);
+  const double corner_time = move.start_time + move.duration() / 2;
+  const Pose corner = schedule.planned_pose(corner_time);
+  EXPECT_NEAR(corner.x, 22.0, 1e-9);
+  EXPECT_NEAR(corner.y, 20.0, 1e-9);
+  const Eigen::Vector3d& w = scene.planner.weights;
+  EXPECT_NEAR(planned_speed(schedule, w, corner_time), 0.0, 1e-3);
+  EXPECT_NEAR(planned_speed(schedule, w, move.start_time + o.ramp_time + 0.5), o.speed, 1e-6);
+}
+
+TEST(Schedule, StraightMoveDoesNotStop) {
+  const Plan plan = straight_plan(reference_box_scene(), {20, 20, 0}, {3, 0, 0.2}, kLowPair);
+  const Schedule schedule(plan, {});
+  const Segment& move = schedule.segments()[1];
+  const Eigen::Vector3d& w = plan.scene.planner.weights;
+  const double length = std::sqrt(w.x() * 9.0 + w.z() * 0.04);
+  EXPECT_NEAR(move.duration(), length / schedule.options().speed + schedule.options().ramp_time,
+              1e-9);
+  const double cruise =
+      planned_speed(schedule, plan.scene.planner.weights, (move.start_time + move.end_time) / 2);
+  EXPECT_NEAR(cruise, schedule.options().speed, 1e-6);
+}
+
 TEST(Schedule, RejectsPlansItCannotReplay) {
   Plan plan = straight_plan(reference_box_scene(), {20, 20, 0}, {1, 0, 0}, kLowPair);
   Plan empty = plan;
@@ -211,6 +256,9 @@ TEST(Schedule, RejectsPlansItCannotReplay) {
   ScheduleOptions still;
   still.speed = 0.0;
   EXPECT_THROW(Schedule(plan, still), InputError);
+  ScheduleOptions no_corners;
+  no_corners.corner_angle_deg = -1.0;
+  EXPECT_THROW(Schedule(plan, no_corners), InputError);
 }
 
 }  // namespace

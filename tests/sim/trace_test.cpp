@@ -41,6 +41,7 @@ Trace small_trace() {
   }
   trace.blow_up = BlowUp{0.02, 1, "runaway object speed 30"};
   trace.stats = {3.0, 0.1, 3000};
+  trace.schedule.corner_angle_deg = 2.5;
   return trace;
 }
 
@@ -69,6 +70,7 @@ TEST(Trace, RoundTripsThroughItsFile) {
   EXPECT_EQ(loaded.blow_up->reason, "runaway object speed 30");
   EXPECT_DOUBLE_EQ(loaded.stats.speed(), 30.0);
   EXPECT_EQ(loaded.schedule.speed, trace.schedule.speed);
+  EXPECT_EQ(loaded.schedule.corner_angle_deg, trace.schedule.corner_angle_deg);
 }
 
 // The message must name the file, the key and what would be accepted.

@@ -56,19 +56,24 @@ struct WorldSettings {
   double time_step = 1e-3;
   int solver_iterations = 100;
   double finger_mass = 0.1;  // mass of a dynamic (force-controlled) finger sphere
-  // Tangential compliance of fingertip contacts (their friction is a stiff spring that slides at
-  // mu N), as a bandwidth on the lighter of the finger sphere and the object. With the defaults
-  // the reference finger deflects 4 thousandths of a unit at its full friction of 35.
-  double finger_friction_bandwidth = 300.0;  // rad/s
-  double finger_friction_damping_ratio = 1.0;
+  // Tangential compliance of the fingertip and floor contacts (their friction is a stiff spring
+  // that slides at mu N; see src/contact_friction.hpp), as a bandwidth on the mass each contact
+  // moves: the lighter of the finger sphere and a quarter of the object, or the object's share
+  // per footprint corner. With the defaults a reference fingertip deflects 4 thousandths of a unit
+  // at its full friction of 35. Bullet's step of 1 ms keeps such springs stable up to some
+  // 2000 rad/s.
+  double contact_friction_bandwidth = 300.0;  // rad/s
+  double contact_friction_damping_ratio = 0.7;
 };
 
 // The whole Bullet world of one replay (SPEC 6): a static box ground whose top is z = 0, static
-// obstacle boxes, the object and the finger spheres, in double precision. Pair friction is exact
-// without Bullet's global callbacks: Bullet multiplies the two bodies' coefficients, so the object
-// gets 1 and floor and obstacles get mu_floor. Fingertip friction (mu_finger) is not Bullet's but
-// a compliant Coulomb contact applied each step (see FingerFriction in src/). Fingers collide with
-// the object only. Two worlds share no mutable state; a world is not thread-safe.
+// obstacle boxes, the object and the finger spheres, in double precision. Bullet resolves the
+// normal contact forces; the friction of the object on the floor (mu_floor) and on the fingertips
+// (mu_finger) is a compliant Coulomb contact applied every step (src/contact_friction.hpp), so
+// Bullet's own friction is off there. Object-obstacle friction is Bullet's, exact without global
+// callbacks: Bullet multiplies the two bodies' coefficients, the object gets 1 and obstacles
+// mu_floor. Fingers collide with the object only. Two worlds share no mutable state; a world is
+// not thread-safe.
 class BulletWorld {
  public:
   // Called once per step before Bullet integrates forces; apply finger forces from here.

@@ -10,10 +10,11 @@
 //
 // The timeline comes from Schedule: a settle (fingers approach and press on), one segment per run
 // of moves with the same fingers and modes (smooth start, cruise at `schedule.speed` d-units per
-// second, smooth stop), a regrasp segment wherever fingers change (force-controlled fingers unload,
-// moving fingers lift off, travel touching nothing, approach and press on; fingers that only change
-// mode switch in place) and a final hold. Trace finger i is finger slot i: a finger that stays
-// where it is across a regrasp keeps its slot, whatever order the plan lists it in.
+// second, smooth stop, and a smooth stop and start at every corner of its path), a regrasp segment
+// wherever fingers change (force-controlled fingers unload, moving fingers lift off, travel
+// touching nothing, approach and press on; fingers that only change mode switch in place) and a
+// final hold. Trace finger i is finger slot i: a finger that stays where it is across a regrasp
+// keeps its slot, whatever order the plan lists it in.
 namespace graspless::sim {
 
 // Gains of the hybrid position/force controller of a force-controlled finger (SPEC 6). Given as
@@ -30,6 +31,10 @@ struct BlowUpLimits {
   double max_object_angular_speed = 50.0;  // rad/s
   // The finger's sphere reaching further than this share of its radius into the object.
   double max_finger_penetration = 0.5;
+  // A finger pressing with more than this many times the scene's max_normal_force: a kinematic
+  // finger is squeezing the object against something (an obstacle, another finger) and would
+  // push through it.
+  double max_finger_force_factor = 20.0;
   // Allowed distance of the object frame's origin outside the field, in footprint radii.
   double field_margin = 1.0;
 };

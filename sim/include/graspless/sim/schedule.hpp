@@ -14,8 +14,8 @@ namespace graspless::sim {
 // Timing of a replay. Everything the validator needs to recompute the planned motion at a trace
 // time; it is stored in the trace.
 struct ScheduleOptions {
-  double speed = 1.0;          // cruise speed of a move, in the planner's metric d per second
-  double ramp_time = 1.0;      // s to reach (and to leave) cruise speed, smoothly
+  double speed = 1.0;      // cruise speed of a move, in the planner's metric d per second
+  double ramp_time = 1.0;  // s to reach (and to leave) cruise speed, smoothly
   // A move comes to rest (smoothly) wherever its path turns by more than this in the planner's
   // metric: rounding such a corner at cruise speed would change the velocity within one tick, a
   // knock no quasi-static plan accounts for (a 147-degree corner gave a finger 175 N).

@@ -1,0 +1,67 @@
+#include "contact_friction.hpp"
+
+#include <algorithm>
+
+namespace graspless::sim {
+namespace {
+
+Eigen::Vector3d tangential(const Eigen::Vector3d& v, const Eigen::Vector3d& normal) {
+  return v - v.dot(normal) * normal;
+}
+
+}  // namespace
+
+FrictionGains friction_gains(double mass, double bandwidth, double damping_ratio) {
+  return {mass * bandwidth * bandwidth, 2 * damping_ratio * mass * bandwidth};
+}
+
+Eigen::Vector3d tie_force(const Eigen::Vector3d& deflection, const Eigen::Vector3d& rate,
+                          const FrictionGains& gains, double limit, bool& sliding) {
+  Eigen::Vector3d force = gains.stiffness * deflection + gains.damping * rate;
+  const double magnitude = force.norm();
+  limit = std::max(limit, 0.0);
+  sliding = magnitude > limit;
+  if (sliding) force *= magnitude > 0.0 ? limit / magnitude : 0.0;
+  return force;
+}
+
+FingerFriction::FingerFriction(const FrictionGains& gains, double mu) : gains_(gains), mu_(mu) {}
+
+Eigen::Vector3d FingerFriction::force(const FingertipContact& contact, const ObjectState& object) {
+  const Eigen::Vector3d& n = contact.normal;
+  // The contact point moves with the centre while the normal turns with the object.
+  const Eigen::Vector3d tip = contact.finger_center - contact.radius * n;
+  const Eigen::Vector3d tip_velocity =
+      contact.finger_velocity - contact.radius * object.angular_velocity.cross(n);
+  if (!anchor_in_object_) anchor_in_object_ = object.object_to_world.inverse() * tip;
+
+  const Eigen::Vector3d deflection =
+      tangential(tip - object.object_to_world * *anchor_in_object_, n);
+  const Eigen::Vector3d rate = tangential(tip_velocity - object.point_velocity(tip), n);
+  bool sliding = false;
+  const Eigen::Vector3d force =
+      tie_force(deflection, rate, gains_, mu_ * contact.normal_force, sliding);
+  // Sliding: the object's end of the tie follows the fingertip so that the spring holds exactly
+  // the force on the cone's edge.
+  if (sliding) {
+    anchor_in_object_ = object.object_to_world.inverse() * (tip - force / gains_.stiffness);
+  }
+  return force;
+}
+
+FloorFriction::FloorFriction(const FrictionGains& gains, double mu) : gains_(gains), mu_(mu) {}
+
+Eigen::Vector3d FloorFriction::force(const Eigen::Vector3d& corner,
+                                     const Eigen::Vector3d& corner_velocity, double normal_force) {
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  if (!anchor_on_floor_) anchor_on_floor_ = tangential(corner, up);
+  const Eigen::Vector3d deflection = tangential(*anchor_on_floor_ - corner, up);
+  bool sliding = false;
+  const Eigen::Vector3d force =
+      tie_force(deflection, tangential(-corner_velocity, up), gains_, mu_ * normal_force, sliding);
+  // Sliding: the floor's end of the tie follows the corner.
+  if (sliding) anchor_on_floor_ = tangential(corner, up) + force / gains_.stiffness;
+  return force;
+}
+
+}  // namespace graspless::sim
