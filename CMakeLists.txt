@@ -12,6 +12,11 @@ endif()
 option(GRASPLESS_WERROR "Treat compiler warnings as errors" OFF)
 option(GRASPLESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRASPLESS_BUILD_TESTS "Build the test suite" ON)
+option(GRASPLESS_WITH_OMPL "Build the comparison with OMPL's planners (compare/) when OMPL is found" ON)
+option(GRASPLESS_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(GRASPLESS_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "GRASPLESS_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+endif()
 
 include(cmake/Dependencies.cmake)
 
@@ -24,17 +29,46 @@ if(GRASPLESS_SANITIZE)
     -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(graspless_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
+if(GRASPLESS_FUZZ)
+  # Coverage instrumentation everywhere; only the fuzz targets link libFuzzer's main.
+  target_compile_options(graspless_build_flags INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  target_link_options(graspless_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
 
 add_subdirectory(model)
 add_subdirectory(planner)
+# Optional: Debian's libompl-dev ships a CMake config (variables, no imported target).
+if(GRASPLESS_WITH_OMPL)
+  find_package(ompl CONFIG QUIET)
+endif()
+if(OMPL_FOUND)
+  add_subdirectory(compare)
+endif()
 add_subdirectory(sim)
 add_subdirectory(validate)
 add_subdirectory(render)
 add_subdirectory(report)
+add_subdirectory(regress)
 add_subdirectory(tools)
 add_subdirectory(bench)
+if(GRASPLESS_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(GRASPLESS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# GCC 12's sanitizer instrumentation makes -Wmaybe-uninitialized fire falsely inside libstdc++'s
+# std::regex; only the sources that use it lose the warning, and only in that build.
+if(GRASPLESS_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(tools/cmd_render.cpp DIRECTORY tools
+    PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  if(GRASPLESS_BUILD_TESTS)
+    set_source_files_properties(tests/report/bundle_test.cpp DIRECTORY tests/report
+      PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  endif()
 endif()

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <functional>
@@ -15,6 +16,25 @@ inline constexpr int kSuccess = 0;
 inline constexpr int kNegative = 1;  // no plan found, validation failed, regression
 inline constexpr int kBadInput = 2;
 inline constexpr int kInternalError = 3;
+
+// Seconds for a budget: positive and finite. CLI::PositiveNumber lets "nan" through, and a NaN
+// budget would never run out.
+inline CLI::Validator finite_positive_seconds() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double value = 0.0;
+        try {
+          std::size_t used = 0;
+          value = std::stod(text, &used);
+          if (used != text.size()) value = 0.0;
+        } catch (const std::exception&) {
+          value = 0.0;
+        }
+        if (std::isfinite(value) && value > 0.0) return {};
+        return "value " + text + " not in range: expected a positive, finite number of seconds";
+      },
+      "POSITIVE");
+}
 
 // What a subcommand does once its arguments are parsed; returns the exit code.
 using Action = std::function<int()>;

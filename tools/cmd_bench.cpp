@@ -6,22 +6,108 @@
 #include "graspless/model/atomic_file.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/planner/bench.hpp"
+#ifdef GRASPLESS_HAVE_OMPL
+#include "graspless/compare/ompl_planner.hpp"
+#endif
 
 namespace graspless::cli {
 namespace {
+
+constexpr const char* kOmplPrefix = "ompl:";
+constexpr const char* kOmplNames[] = {"RRT", "RRTConnect", "KPIECE1"};
 
 struct BenchArguments {
   std::string scene;
   int trials = 100;
   int jobs = 1;
   std::uint64_t seed = 1;
+  std::vector<std::string> planners{"gmrrt"};
   std::optional<std::string> profile;
   std::optional<double> time_limit;
   std::optional<std::string> json;
 };
 
-std::string problem_label(const std::string& path) {
-  return std::filesystem::path(path).stem().string();
+// One --planner value: GMRRT with a profile (none: --profile or the scene's), or an OMPL planner.
+struct PlannerChoice {
+  std::string spec;
+  std::optional<std::string> profile;
+  std::optional<std::string> ompl_name;
+};
+
+std::string accepted_planners() {
+  std::string accepted = "gmrrt, gmrrt:fast, gmrrt:paper";
+  for (const char* name : kOmplNames) accepted += std::string(", ") + kOmplPrefix + name;
+  return accepted;
+}
+
+PlannerChoice parse_planner(const std::string& spec, const std::optional<std::string>& profile) {
+  if (spec == "gmrrt") return {spec, profile, std::nullopt};
+  if (spec == "gmrrt:fast" || spec == "gmrrt:paper") return {spec, spec.substr(6), std::nullopt};
+  if (spec.rfind(kOmplPrefix, 0) == 0) {
+#ifdef GRASPLESS_HAVE_OMPL
+    const std::string name = spec.substr(std::string(kOmplPrefix).size());
+    try {
+      const OmplPlanner known(name);  // rejects unknown names before any work starts
+    } catch (const InputError& error) {
+      throw InputError("--planner " + spec + ": " + error.what());
+    }
+    return {spec, std::nullopt, name};
+#else
+    throw InputError("--planner " + spec +
+                     ": OMPL is not available in this build (it was not found, or "
+                     "GRASPLESS_WITH_OMPL was off, when the build was configured; install "
+                     "libompl-dev and configure again)");
+#endif
+  }
+  throw InputError("--planner '" + spec + "' is not known (accepted: " + accepted_planners() + ")");
+}
+
+std::vector<PlannerChoice> parse_planners(const BenchArguments& args) {
+  std::vector<PlannerChoice> choices;
+  bool plain_gmrrt = false;
+  for (const std::string& spec : args.planners) {
+    choices.push_back(parse_planner(spec, args.profile));
+    plain_gmrrt = plain_gmrrt || spec == "gmrrt";
+  }
+  if (args.profile && !plain_gmrrt) {
+    throw InputError("--profile applies to --planner gmrrt only (use gmrrt:fast or gmrrt:paper)");
+  }
+  return choices;
+}
+
+std::vector<TrialResult> run_choice(const Scene& scene, const PlannerChoice& choice,
+                                    BenchOptions options) {
+  if (!choice.ompl_name) {
+    options.profile = choice.profile;
+    return run_bench(scene, options);
+  }
+#ifdef GRASPLESS_HAVE_OMPL
+  return run_ompl_bench(scene, OmplPlanner(*choice.ompl_name), options);
+#else
+  throw InputError("--planner " + choice.spec + ": OMPL is not available in this build");
+#endif
+}
+
+std::string problem_label(const std::string& path, const PlannerChoice& choice) {
+  const std::string stem = std::filesystem::path(path).stem().string();
+  return choice.spec == "gmrrt" ? stem : stem + " " + choice.spec;
+}
+
+std::string planner_help() {
+  std::string help =
+      "Planner, repeatable to compare several in one run: gmrrt (the default; profile from "
+      "--profile or the scene), gmrrt:fast, gmrrt:paper";
+  for (const char* name : kOmplNames) help += std::string(", ") + kOmplPrefix + name;
+#ifdef GRASPLESS_HAVE_OMPL
+  help +=
+      " (OMPL's planners over object pose and finger set, GMRRT's step check as motion "
+      "validator; this build has OMPL)";
+#else
+  help +=
+      " (OMPL's planners: not available in this build, OMPL was not found or not wanted "
+      "when it was configured; asking for one exits with 2)";
+#endif
+  return help;
 }
 
 }  // namespace
@@ -31,8 +117,9 @@ void add_bench_command(CLI::App& app, Action& action) {
       "bench",
       "Run many independently seeded planning trials in parallel and print Table-1 style "
       "statistics (success, CPU time percentiles, regrasps, candidates per face, samples) next "
-      "to the paper's row. Trial i uses a seed derived from --seed and i, so results do not "
-      "depend on --jobs. Exit 1 when a trial failed or a plan failed check-plan.");
+      "to the paper's row, one table per --planner. Trial i uses a seed derived from --seed and "
+      "i, so results do not depend on --jobs. Exit 1 when a trial failed or a plan failed "
+      "check-plan.");
   auto args = std::make_shared<BenchArguments>();
   command->add_option("scene", args->scene, "Scene file (JSON)")->required();
   command->add_option("--trials", args->trials, "Number of trials")
@@ -44,46 +131,61 @@ void add_bench_command(CLI::App& app, Action& action) {
   command->add_option("--seed", args->seed, "Base seed")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  command->add_option("--planner", args->planners, planner_help())->capture_default_str();
   command
       ->add_option("--profile", args->profile,
-                   "Planner profile: fast (the default) or paper (the published algorithm)")
+                   "Profile of --planner gmrrt: fast (the default) or paper (the published "
+                   "algorithm)")
       ->check(CLI::IsMember({"fast", "paper"}));
   command
       ->add_option("--time-limit", args->time_limit,
                    "Wall-clock budget per trial in seconds (default: the scene's)")
-      ->check(CLI::PositiveNumber);
-  command->add_option("--json", args->json, "Write every trial and the summary to this file");
+      ->check(finite_positive_seconds());
+  command->add_option("--json", args->json,
+                      "Write every trial and the summary to this file (an array of them when "
+                      "several planners run)");
   command->callback([args, &action] {
     action = [args] {
+      const std::vector<PlannerChoice> choices = parse_planners(*args);
       const Scene scene = load_scene(args->scene);
       if (args->json) prepare_output_path(*args->json, "--json");
       const InterruptGuard guard;
       ProgressLine progress;
-      BenchOptions options;
-      options.trials = args->trials;
-      options.jobs = args->jobs;
-      options.seed = args->seed;
-      options.profile = args->profile;
-      options.time_limit_s = args->time_limit;
-      options.cancel = &guard.flag();
-      options.on_trial = [&progress](int finished, int total) {
-        progress.update("bench: " + std::to_string(finished) + "/" + std::to_string(total) +
-                        " trials");
-      };
-      const auto trials = run_bench(scene, options);
-      progress.clear();
-      const std::string label = problem_label(args->scene);
-      const BenchSummary summary = summarize(trials);
-      std::cout << format_bench_table(scene, label, summary);
+      nlohmann::json runs = nlohmann::json::array();
+      bool all_good = true;
+      for (const PlannerChoice& choice : choices) {
+        BenchOptions options;
+        options.trials = args->trials;
+        options.jobs = args->jobs;
+        options.seed = args->seed;
+        options.time_limit_s = args->time_limit;
+        options.cancel = &guard.flag();
+        options.on_trial = [&progress, &choice](int finished, int total) {
+          progress.update("bench " + choice.spec + ": " + std::to_string(finished) + "/" +
+                          std::to_string(total) + " trials");
+        };
+        const auto trials = run_choice(scene, choice, options);
+        progress.clear();
+        const std::string label = problem_label(args->scene, choice);
+        const BenchSummary summary = summarize(trials);
+        std::cout << "planner " << choice.spec << "\n"
+                  << format_bench_table(scene, label, summary) << std::flush;
+        nlohmann::json run = bench_to_json(label, summary, trials);
+        run["planner"] = choice.spec;
+        runs.push_back(std::move(run));
+        all_good = all_good && summary.reached == summary.trials && summary.invalid_plans == 0;
+        if (guard.interrupted()) {
+          print_error("interrupted after " + std::to_string(trials.size()) +
+                      " finished trials of " + choice.spec);
+          break;
+        }
+      }
       if (args->json) {
-        write_file_atomically(*args->json, bench_to_json(label, summary, trials).dump(1) + "\n");
+        const nlohmann::json& document = runs.size() == 1 ? runs.front() : runs;
+        write_file_atomically(*args->json, document.dump(1) + "\n");
         std::printf("wrote %s\n", args->json->c_str());
       }
-      if (guard.interrupted()) {
-        print_error("interrupted after " + std::to_string(trials.size()) + " finished trials");
-        return guard.exit_code();
-      }
-      const bool all_good = summary.reached == summary.trials && summary.invalid_plans == 0;
+      if (guard.interrupted()) return guard.exit_code();
       return all_good ? kSuccess : kNegative;
     };
   });

@@ -65,7 +65,7 @@ void add_plan_command(CLI::App& app, Action& action) {
   command
       ->add_option("--time-limit", args->time_limit,
                    "Wall-clock budget in seconds (default: the scene's planner.time_limit_s)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive_seconds());
   command
       ->add_option("--max-iterations", args->max_iterations,
                    "Iteration cap (default: the scene's planner.max_iterations)")

@@ -1,66 +1,17 @@
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "cli_support.hpp"
+#include "finger_argument.hpp"
 #include "graspless/model/body.hpp"
 #include "graspless/model/mechanics.hpp"
 #include "graspless/model/scene.hpp"
 
 namespace graspless::cli {
 namespace {
-
-struct FingerArgument {
-  FingerLocation location;
-  std::optional<ControlMode> mode;
-};
-
-FingerArgument parse_finger(const std::string& text, const Body& body, const FingerSpec& spec) {
-  const std::string usage =
-      "option --finger '" + text + "': expected FACE,U,V[,MODE] with FACE an integer 0.." +
-      std::to_string(body.face_count() - 2) + ", U and V numbers and MODE position or force";
-  std::vector<std::string> parts;
-  std::stringstream stream(text);
-  for (std::string part; std::getline(stream, part, ',');) parts.push_back(part);
-  if (parts.size() != 3 && parts.size() != 4) throw InputError(usage);
-  FingerArgument finger;
-  try {
-    std::size_t used = 0;
-    finger.location.face = std::stoi(parts[0], &used);
-    if (used != parts[0].size()) throw InputError(usage);
-    finger.location.u = std::stod(parts[1], &used);
-    if (used != parts[1].size()) throw InputError(usage);
-    finger.location.v = std::stod(parts[2], &used);
-    if (used != parts[2].size()) throw InputError(usage);
-  } catch (const std::logic_error&) {
-    throw InputError(usage);
-  }
-  if (!std::isfinite(finger.location.u) || !std::isfinite(finger.location.v)) {
-    throw InputError(usage);
-  }
-  if (finger.location.face < 0 || finger.location.face >= body.face_count() ||
-      finger.location.face == body.bottom_face()) {
-    throw InputError(usage + " (the bottom face " + std::to_string(body.bottom_face()) +
-                     " carries no finger)");
-  }
-  if (parts.size() == 4) {
-    if (parts[3] == "position") {
-      finger.mode = ControlMode::kPosition;
-    } else if (parts[3] == "force") {
-      finger.mode = ControlMode::kForce;
-    } else {
-      throw InputError(usage);
-    }
-  }
-  if (!body.location_on_usable_area(finger.location, spec)) {
-    throw InputError("option --finger '" + text +
-                     "': not a usable location (it must lie edge_margin inside the face and its "
-                     "sphere must clear the floor)");
-  }
-  return finger;
-}
 
 // Modes the user fixed are kept; the rules choose the others, keeping the largest z.
 StabilityResult evaluate(StabilityEvaluator& evaluator, const Pose& pose,
@@ -166,7 +117,7 @@ void add_stability_command(CLI::App& app, Action& action) {
       const Body body(scene.object);
       std::vector<FingerArgument> fingers;
       for (const auto& text : args->fingers) {
-        fingers.push_back(parse_finger(text, body, scene.fingers));
+        fingers.push_back(parse_finger_argument(text, body, scene.fingers));
       }
       for (double value : args->pose) {
         if (!std::isfinite(value)) throw InputError("option --pose: expected finite numbers");

@@ -35,8 +35,9 @@ sim::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard) {
 }
 
 void print_replay_summary(const sim::Trace& trace) {
-  std::printf("replayed %.2f s in %.2f s wall (%.0fx real time)%s\n", trace.stats.sim_time_s,
-              trace.stats.wall_time_s, trace.stats.speed(),
+  std::printf("replayed %.2f s in %.2f s wall, %.2f s CPU (%.0fx real time per CPU second)%s\n",
+              trace.stats.sim_time_s, trace.stats.wall_time_s, trace.stats.cpu_time_s,
+              trace.stats.cpu_speed(),
               trace.completed ? "" : (", stopped early: " + trace.stop_reason).c_str());
 }
 
@@ -169,7 +170,7 @@ void add_verify_command(CLI::App& app, Action& action) {
                    "Planner profile: fast (the default) or paper (the published algorithm)")
       ->check(CLI::IsMember({"fast", "paper"}));
   command->add_option("--time-limit", args->time_limit, "Planning budget in seconds")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive_seconds());
   command->callback([args, &action] {
     action = [args] {
       const Scene scene = load_scene(args->scene);

@@ -5,6 +5,11 @@
 #include "cli_support.hpp"
 #include "graspless/model/scene.hpp"
 
+namespace graspless::cli {
+// regress and regress-merge (tools/cmd_regress.cpp).
+void add_regress_commands(CLI::App& app, Action& action);
+}  // namespace graspless::cli
+
 int main(int argc, char** argv) {
   using namespace graspless;
   CLI::App app{
@@ -21,6 +26,7 @@ int main(int argc, char** argv) {
   cli::add_bench_command(app, action);
   cli::add_replay_commands(app, action);
   cli::add_render_command(app, action);
+  cli::add_regress_commands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,6 +1,7 @@
 #include "command_search.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 namespace graspless {
@@ -20,16 +21,22 @@ double scale_of(double z) { return std::max(1.0, std::abs(z)); }
 
 }  // namespace
 
-void CommandSearch::start_search(std::span<const ControlMode> modes) {
+void CommandSearch::start_search(std::span<const ControlMode> modes,
+                                 std::span<const double> ceilings) {
+  assert(ceilings.empty() || ceilings.size() == modes.size());
   modes_.assign(modes.begin(), modes.end());
   force_fingers_.clear();
+  ceiling_.clear();
   for (std::size_t i = 0; i < modes.size(); ++i) {
-    if (modes[i] == ControlMode::kForce) force_fingers_.push_back(static_cast<int>(i));
+    if (modes[i] != ControlMode::kForce) continue;
+    force_fingers_.push_back(static_cast<int>(i));
+    ceiling_.push_back(ceilings.empty() ? max_normal_force_
+                                        : std::clamp(ceilings[i], 0.0, max_normal_force_));
   }
   cuts_.clear();
   for (auto& points : solved_at_) points.clear();
   lower_.assign(force_fingers_.size(), 0.0);
-  upper_.assign(force_fingers_.size(), max_normal_force_);
+  upper_ = ceiling_;
 }
 
 // With one force finger, the commands with an undisturbed equilibrium are an interval that two
@@ -44,8 +51,9 @@ CornerSolver::CommandRange::Outcome CommandSearch::narrow_to_equilibrium_range(
   corners.set_controls(modes_, commands_);
   const CornerSolver::CommandRange range = corners.command_range(force_fingers_[0]);
   if (range.outcome != Outcome::kRange) return range.outcome;
+  if (range.lo > ceiling_[0]) return Outcome::kEmpty;
   lower_[0] = std::max(0.0, range.lo);
-  upper_[0] = std::min(max_normal_force_, std::max(lower_[0], range.hi));
+  upper_[0] = std::min(ceiling_[0], std::max(lower_[0], range.hi));
   point[0] = std::clamp(point[0], lower_[0], upper_[0]);
   return Outcome::kRange;
 }
@@ -60,8 +68,9 @@ std::vector<double> CommandSearch::full_commands(std::span<const double> point) 
 
 std::vector<double> CommandSearch::force_commands(std::span<const double> commands) const {
   std::vector<double> point;
-  for (int finger : force_fingers_) {
-    point.push_back(std::clamp(commands[static_cast<std::size_t>(finger)], 0.0, max_normal_force_));
+  for (std::size_t f = 0; f < force_fingers_.size(); ++f) {
+    const double command = commands[static_cast<std::size_t>(force_fingers_[f])];
+    point.push_back(std::clamp(command, 0.0, ceiling_[f]));
   }
   return point;
 }
@@ -179,7 +188,7 @@ DenseSimplex::Status CommandSearch::solve_closest_master(std::span<const double>
   const int cut_count = static_cast<int>(cuts_.size());
   master_.reset(n + cut_count, 3 * n + cut_count);
   for (int i = 0; i < n; ++i) {
-    master_.set_bounds(i, 0.0, max_normal_force_);
+    master_.set_bounds(i, 0.0, ceiling_[static_cast<std::size_t>(i)]);
     master_.set_coefficient(i, i, 1.0);
     master_.set_coefficient(i, n + i, -1.0);
     master_.set_coefficient(i, 2 * n + i, 1.0);
@@ -199,7 +208,8 @@ DenseSimplex::Status CommandSearch::solve_closest_master(std::span<const double>
   if (status != DenseSimplex::Status::kOptimal) return status;
   next.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    next[static_cast<std::size_t>(i)] = std::clamp(master_.value(i), 0.0, max_normal_force_);
+    const auto f = static_cast<std::size_t>(i);
+    next[f] = std::clamp(master_.value(i), 0.0, ceiling_[f]);
   }
   return status;
 }
@@ -247,10 +257,11 @@ CommandChoice CommandSearch::conclusion(CommandChoice::Outcome outcome, double z
 }
 
 CommandChoice CommandSearch::maximize(CornerSolver& corners, std::span<const ControlMode> modes,
-                                      std::span<const double> start, double give_up_at) {
+                                      std::span<const double> start, double give_up_at,
+                                      std::span<const double> ceilings) {
   using Outcome = CommandChoice::Outcome;
   using Status = DenseSimplex::Status;
-  start_search(modes);
+  start_search(modes, ceilings);
   std::vector<double> point = force_commands(start);
   switch (narrow_to_equilibrium_range(corners, point)) {
     case CornerSolver::CommandRange::Outcome::kRange:
@@ -285,8 +296,9 @@ CommandChoice CommandSearch::maximize(CornerSolver& corners, std::span<const Con
 
 CommandChoice CommandSearch::closest(CornerSolver& corners, std::span<const ControlMode> modes,
                                      std::span<const double> target, double z_min,
-                                     const CornerEvaluation* seed) {
-  start_search(modes);
+                                     const CornerEvaluation* seed,
+                                     std::span<const double> ceilings) {
+  start_search(modes, ceilings);
   const double z_required = z_min + kClosestMargin * scale_of(z_min);
   const std::vector<double> goal = force_commands(target);
   std::vector<double> point = goal;

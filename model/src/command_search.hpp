@@ -41,15 +41,18 @@ class CommandSearch {
   explicit CommandSearch(double max_normal_force) : max_normal_force_(max_normal_force) {}
 
   // The largest z over the commands, starting at `start` (per finger). Stops with kGaveUp once
-  // the bound shows the largest z is at most `give_up_at`.
+  // the bound shows the largest z is at most `give_up_at`. `ceilings` (per finger, or empty for
+  // Nmax everywhere) bounds each command from above.
   CommandChoice maximize(CornerSolver& corners, std::span<const ControlMode> modes,
-                         std::span<const double> start, double give_up_at);
+                         std::span<const double> start, double give_up_at,
+                         std::span<const double> ceilings = {});
 
   // The commands closest to `target` in L1 among those reaching z_min (the same cutting planes
   // with t fixed at z_min, and the distance as objective). `seed`, when given, is an
   // evaluation at `target` itself, whose cuts are reused.
   CommandChoice closest(CornerSolver& corners, std::span<const ControlMode> modes,
-                        std::span<const double> target, double z_min, const CornerEvaluation* seed);
+                        std::span<const double> target, double z_min, const CornerEvaluation* seed,
+                        std::span<const double> ceilings = {});
 
   std::int64_t master_solves() const { return master_solves_; }
   std::int64_t evaluations() const { return evaluations_; }
@@ -68,7 +71,7 @@ class CommandSearch {
     bool found() const { return !point.empty(); }
   };
 
-  void start_search(std::span<const ControlMode> modes);
+  void start_search(std::span<const ControlMode> modes, std::span<const double> ceilings);
   CornerSolver::CommandRange::Outcome narrow_to_equilibrium_range(CornerSolver& corners,
                                                                   std::vector<double>& point);
   const CornerEvaluation& evaluate(CornerSolver& corners, std::span<const double> point,
@@ -90,6 +93,7 @@ class CommandSearch {
   double max_normal_force_;
   std::vector<ControlMode> modes_;
   std::vector<int> force_fingers_;  // the master's N variables, as finger indices
+  std::vector<double> ceiling_;     // per force finger: the largest command allowed
   std::vector<double> lower_;       // the master's bounds on them
   std::vector<double> upper_;
   std::vector<Cut> cuts_;

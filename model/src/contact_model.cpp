@@ -1,7 +1,9 @@
 #include "contact_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace graspless {
 namespace {
@@ -26,6 +28,18 @@ Wrench unit_wrench(const Eigen::Vector3d& lever, const Eigen::Vector3d& force) {
   return w;
 }
 
+// Distance from the centroid (the origin) to the nearest edge of a convex counter-clockwise
+// polygon.
+double inradius(const std::vector<Eigen::Vector2d>& polygon) {
+  double radius = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d edge = polygon[(i + 1) % polygon.size()] - a;
+    radius = std::min(radius, std::abs(edge.x() * a.y() - edge.y() * a.x()) / edge.norm());
+  }
+  return radius;
+}
+
 }  // namespace
 
 ContactModel::ContactModel(const Scene& scene, const Body& body)
@@ -34,6 +48,8 @@ ContactModel::ContactModel(const Scene& scene, const Body& body)
       mu_floor_(scene.friction.object_floor),
       mu_finger_(scene.friction.object_finger),
       weight_(scene.object.mass * scene.gravity),
+      z_min_(scene.planner.z_min),
+      footprint_inradius_(inradius(body.footprint())),
       ell_(body.footprint_radius()),
       corners_(disturbance_corners(body.footprint_radius())) {
   for (int l = 0; l < scene.friction.cone_edges; ++l) {
@@ -51,7 +67,7 @@ Wrench ContactModel::load() const {
 
 void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& step,
                                     std::span<const FingerLocation> fingers,
-                                    std::vector<Generator>& out) const {
+                                    std::vector<Generator>& out, FingerFriction friction) const {
   out.clear();
   const Eigen::Vector3d com = body_->center_of_mass();
   const Eigen::Vector2d translation = world_to_object_direction(pose, step.head<2>());
@@ -76,6 +92,14 @@ void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& ste
   for (std::size_t i = 0; i < fingers.size(); ++i) {
     const Face& face = body_->face(fingers[i].face);
     const Eigen::Vector3d lever = body_->location_point(fingers[i]) - com;
+    if (friction == FingerFriction::kHorizontal && !on_top_face(fingers[i])) {
+      // Side faces have t1 horizontal and t2 = +z.
+      for (const double sign : {1.0, -1.0}) {
+        const Eigen::Vector3d force = -face.normal + sign * mu_finger_ * face.t1;
+        out.push_back({unit_wrench(lever, force), static_cast<int>(i)});
+      }
+      continue;
+    }
     for (std::size_t l = 0; l < cone_cos_.size(); ++l) {
       const Eigen::Vector3d force =
           -face.normal + mu_finger_ * (cone_cos_[l] * face.t1 + cone_sin_[l] * face.t2);
@@ -88,6 +112,41 @@ bool ContactModel::on_top_face(const FingerLocation& finger) const {
   return body_->face(finger.face).normal.z() >= 0.5;
 }
 
+// SPEC section 3's pinch: inward normals that oppose.
+bool ContactModel::opposed(const FingerLocation& a, const FingerLocation& b) const {
+  return body_->face(a.face).normal.dot(body_->face(b.face).normal) <= -0.5;
+}
+
+std::vector<double> ContactModel::planning_command_ceilings(
+    std::span<const FingerLocation> fingers) const {
+  std::vector<double> ceilings(fingers.size(), max_normal_force_);
+  for (std::size_t i = 0; i < fingers.size(); ++i) {
+    const double height = body_->location_point(fingers[i]).z();
+    for (std::size_t j = 0; j < fingers.size(); ++j) {
+      if (j == i || !opposed(fingers[i], fingers[j])) continue;
+      double ceiling = std::max(0.0, max_normal_force_ - pinch_reserve());
+      const double height_difference = std::abs(height - body_->location_point(fingers[j]).z());
+      if (height_difference * ceiling > weight_ * footprint_inradius_) {
+        ceiling = weight_ * footprint_inradius_ / height_difference;
+      }
+      ceilings[i] = std::min(ceilings[i], ceiling);
+    }
+  }
+  return ceilings;
+}
+
+bool ContactModel::planning_controls_admissible(std::span<const FingerLocation> fingers,
+                                                std::span<const FingerControl> controls) const {
+  std::vector<ControlMode> modes;
+  for (const auto& control : controls) modes.push_back(control.mode);
+  if (!modes_admissible(fingers, modes)) return false;
+  const auto ceilings = planning_command_ceilings(fingers);
+  for (std::size_t i = 0; i < controls.size(); ++i) {
+    if (modes[i] == ControlMode::kForce && controls[i].normal_force > ceilings[i]) return false;
+  }
+  return true;
+}
+
 std::vector<std::vector<ControlMode>> ContactModel::admissible_modes(
     std::span<const FingerLocation> fingers) const {
   const std::size_t n = fingers.size();
@@ -96,9 +155,8 @@ std::vector<std::vector<ControlMode>> ContactModel::admissible_modes(
   std::vector<std::size_t> open;
   for (std::size_t i = 0; i < n; ++i) {
     if (on_top_face(fingers[i])) continue;
-    const Eigen::Vector3d& normal = body_->face(fingers[i].face).normal;
     for (std::size_t j = 0; j < n; ++j) {
-      if (j != i && normal.dot(body_->face(fingers[j].face).normal) <= -0.5) {
+      if (j != i && opposed(fingers[i], fingers[j])) {
         open.push_back(i);
         break;
       }
@@ -123,11 +181,9 @@ bool ContactModel::modes_admissible(std::span<const FingerLocation> fingers,
   if (modes.size() != n) return false;
   std::vector<bool> in_pinch(n, false);
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d& ni = body_->face(fingers[i].face).normal;
     if (on_top_face(fingers[i]) && modes[i] != ControlMode::kForce) return false;
     for (std::size_t j = i + 1; j < n; ++j) {
-      const Eigen::Vector3d& nj = body_->face(fingers[j].face).normal;
-      if (ni.dot(nj) > -0.5) continue;
+      if (!opposed(fingers[i], fingers[j])) continue;
       in_pinch[i] = in_pinch[j] = true;
       if (modes[i] == ControlMode::kPosition && modes[j] == ControlMode::kPosition) return false;
     }

@@ -36,24 +36,55 @@ class ContactModel {
   // What the contacts must carry without disturbance: the weight.
   Wrench load() const;
 
+  // Which fingertip friction the generators allow.
+  enum class FingerFriction {
+    kCone,        // SPEC section 3: the polyhedral cone
+    kHorizontal,  // only its horizontal part: a side-face finger gets -n +- mu t1
+  };
+
   // Floor vertex generators (one per sliding vertex, a cone for a vertex that does not move),
-  // then cone_edges generators per finger, in finger order. Replaces `out`.
+  // then the generators of each finger (cone_edges of them for kCone), in finger order.
+  // Replaces `out`.
   void build_generators(const Pose& pose, const Eigen::Vector3d& step,
-                        std::span<const FingerLocation> fingers, std::vector<Generator>& out) const;
+                        std::span<const FingerLocation> fingers, std::vector<Generator>& out,
+                        FingerFriction friction = FingerFriction::kCone) const;
 
   std::vector<std::vector<ControlMode>> admissible_modes(
       std::span<const FingerLocation> fingers) const;
   bool modes_admissible(std::span<const FingerLocation> fingers,
                         std::span<const ControlMode> modes) const;
 
+  // The largest command the planner gives each finger (SPEC section 3 allows [0, Nmax]). The
+  // LP may balance a pinch with vertical finger friction, an internal force no controller
+  // commands and the replay does not reproduce; a finger in a pinch is therefore held where the
+  // grip works without it:
+  // - at most Nmax - pinch_reserve(), so that the opposed position finger, which carries the
+  //   command plus the floor friction along the pinch axis plus the disturbance, stays within
+  //   Nmax without fingers pressing the object down;
+  // - at most m g r / |dh|, where dh is the height difference of the two contacts and r the
+  //   footprint's inradius: the pinch's couple N dh is then one the weight can hold by shifting
+  //   the floor's normal forces, not one that needs the fingers to pull up and press down.
+  // The ceilings depend on the fingers only, not on their modes, so that an assignment with more
+  // force fingers stays dominated (see mechanics.cpp's undominated()).
+  std::vector<double> planning_command_ceilings(std::span<const FingerLocation> fingers) const;
+  // Whether controls (from an earlier step) obey the rules and those ceilings.
+  bool planning_controls_admissible(std::span<const FingerLocation> fingers,
+                                    std::span<const FingerControl> controls) const;
+  // What an opposed position finger may have to add to the command: the object's whole floor
+  // friction and a disturbance of z_min.
+  double pinch_reserve() const { return mu_floor_ * weight_ + z_min_; }
+
  private:
   bool on_top_face(const FingerLocation& finger) const;
+  bool opposed(const FingerLocation& a, const FingerLocation& b) const;
 
   const Body* body_;
   double max_normal_force_;
   double mu_floor_;
   double mu_finger_;
   double weight_;  // m g
+  double z_min_;
+  double footprint_inradius_;
   double ell_;
   std::array<Wrench, kCorners> corners_;
   std::vector<double> cone_cos_;

@@ -91,7 +91,26 @@ struct StabilityEvaluator::Impl {
   };
 
   Impl(const Scene& s, const Body& b)
-      : scene(s), body(&b), model(s, b), corners(model), search(s.fingers.max_normal_force) {}
+      : scene(s),
+        body(&b),
+        model(s, b),
+        corners(model),
+        planar_corners(model),
+        search(s.fingers.max_normal_force) {}
+
+  // Whether the step has an undisturbed equilibrium at `controls` when the fingertips' friction
+  // is only horizontal; nullopt when the solve failed.
+  std::optional<bool> holds_without_vertical_friction(const Pose& pose, const Eigen::Vector3d& step,
+                                                      std::span<const FingerLocation> fingers,
+                                                      std::span<const FingerControl> controls) {
+    model.build_generators(pose, step, fingers, planar_generators,
+                           ContactModel::FingerFriction::kHorizontal);
+    planar_corners.load_step(planar_generators, static_cast<int>(fingers.size()));
+    planar_corners.set_controls(controls);
+    const CornerEvaluation& e = planar_corners.evaluate(kZCap);
+    if (e.outcome == CornerEvaluation::Outcome::kFailed) return std::nullopt;
+    return e.outcome == CornerEvaluation::Outcome::kSolved;
+  }
 
   void load(const Pose& pose, const Eigen::Vector3d& step,
             std::span<const FingerLocation> fingers) {
@@ -112,10 +131,18 @@ struct StabilityEvaluator::Impl {
     StabilityResult result;
   };
 
+  // Which commands a search may choose: any in SPEC section 3's [0, Nmax], or the planner's
+  // (ContactModel::planning_command_ceilings).
+  enum class Commands { kAny, kPlanning };
+
   ModeSelection select_modes(std::span<const FingerLocation> fingers, double z_needed,
-                             std::span<const FingerControl> previous);
+                             std::span<const FingerControl> previous, Commands commands);
   ModeResult solve_modes(std::span<const ControlMode> modes, double give_up_at,
-                         std::span<const FingerControl> previous);
+                         std::span<const FingerControl> previous, std::span<const double> ceilings);
+  std::vector<double> ceilings(std::span<const FingerLocation> fingers, Commands commands) const {
+    if (commands == Commands::kAny) return {};
+    return model.planning_command_ceilings(fingers);
+  }
 
   // Answers one call with the GLPK reference: created, used and destroyed here, in the calling
   // thread, as GLPK requires.
@@ -132,16 +159,18 @@ struct StabilityEvaluator::Impl {
   const Body* body;
   ContactModel model;
   CornerSolver corners;
+  CornerSolver planar_corners;  // for holds_without_vertical_friction()
   CommandSearch search;
   std::vector<Generator> generators;
+  std::vector<Generator> planar_generators;
   std::int64_t reference_solves = 0;
   std::int64_t fallbacks = 0;
 };
 
 // The best z for one assignment, unless it is proven to be at most `give_up_at`.
 StabilityEvaluator::Impl::ModeResult StabilityEvaluator::Impl::solve_modes(
-    std::span<const ControlMode> modes, double give_up_at,
-    std::span<const FingerControl> previous) {
+    std::span<const ControlMode> modes, double give_up_at, std::span<const FingerControl> previous,
+    std::span<const double> ceilings) {
   if (!has_force(modes)) {
     const auto controls = controls_of(modes, {});
     const CornerEvaluation& e = fixed(controls, give_up_at);
@@ -158,7 +187,7 @@ StabilityEvaluator::Impl::ModeResult StabilityEvaluator::Impl::solve_modes(
     return {outcome, {e.z, controls}};
   }
   const auto start = search_start(modes, previous, model.max_normal_force());
-  const CommandChoice choice = search.maximize(corners, modes, start, give_up_at);
+  const CommandChoice choice = search.maximize(corners, modes, start, give_up_at, ceilings);
   switch (choice.outcome) {
     case CommandChoice::Outcome::kFound:
       return {ModeResult::Outcome::kSolved, {choice.z, controls_of(modes, choice.commands)}};
@@ -180,7 +209,7 @@ StabilityEvaluator::Impl::ModeResult StabilityEvaluator::Impl::solve_modes(
 // (Without a threshold that relaxation rarely pays: measured slower on pinches.)
 StabilityEvaluator::Impl::ModeSelection StabilityEvaluator::Impl::select_modes(
     std::span<const FingerLocation> fingers, double z_needed,
-    std::span<const FingerControl> previous) {
+    std::span<const FingerControl> previous, Commands commands) {
   using Outcome = ModeSelection::Outcome;
   const auto candidates = undominated(model.admissible_modes(fingers));
   const auto first_controls = controls_of(candidates.front(), {});
@@ -204,7 +233,7 @@ StabilityEvaluator::Impl::ModeSelection StabilityEvaluator::Impl::select_modes(
     if (best && best->z >= bound - tie_tolerance(bound)) break;
     double give_up_at = threshold ? z_needed - tie_tolerance(z_needed) : -kZCap;
     if (best) give_up_at = std::max(give_up_at, best->z + tie_tolerance(best->z));
-    ModeResult mode_result = solve_modes(modes, give_up_at, previous);
+    ModeResult mode_result = solve_modes(modes, give_up_at, previous, ceilings(fingers, commands));
     switch (mode_result.outcome) {
       case ModeResult::Outcome::kFailed:
         return {Outcome::kFailed, {}};
@@ -257,7 +286,7 @@ StabilityResult StabilityEvaluator::evaluate_modes(const Pose& pose, const Eigen
                                                    std::span<const ControlMode> modes) {
   assert(fingers.size() == modes.size());
   impl_->load(pose, step, fingers);
-  auto mode_result = impl_->solve_modes(modes, -kZCap, {});
+  auto mode_result = impl_->solve_modes(modes, -kZCap, {}, {});
   if (mode_result.outcome == Impl::ModeResult::Outcome::kSolved) {
     return std::move(mode_result.result);
   }
@@ -269,7 +298,7 @@ StabilityResult StabilityEvaluator::evaluate_modes(const Pose& pose, const Eigen
 StabilityResult StabilityEvaluator::evaluate_auto(const Pose& pose, const Eigen::Vector3d& step,
                                                   std::span<const FingerLocation> fingers) {
   impl_->load(pose, step, fingers);
-  auto selection = impl_->select_modes(fingers, -DenseSimplex::kInfinity, {});
+  auto selection = impl_->select_modes(fingers, -DenseSimplex::kInfinity, {}, Impl::Commands::kAny);
   if (selection.outcome == Impl::ModeSelection::Outcome::kBest) return std::move(selection.result);
   return impl_->with_reference([&](ReferenceStabilityEvaluator& reference) {
     return reference.evaluate_auto(pose, step, fingers);
@@ -280,16 +309,33 @@ StabilityResult StabilityEvaluator::evaluate_step(const Pose& pose, const Eigen:
                                                   std::span<const FingerLocation> fingers,
                                                   double z_min,
                                                   std::span<const FingerControl> previous) {
+  StabilityResult result = step_controls(pose, step, fingers, z_min, previous);
+  if (result.z < z_min) return result;
+  std::optional<bool> holds =
+      impl_->holds_without_vertical_friction(pose, step, fingers, result.controls);
+  if (!holds) {
+    holds = impl_->with_reference([&](ReferenceStabilityEvaluator& reference) {
+      return reference.holds_without_vertical_friction(pose, step, fingers, result.controls);
+    });
+  }
+  if (!*holds) result.z = kInfeasibleZ;
+  return result;
+}
+
+StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen::Vector3d& step,
+                                                  std::span<const FingerLocation> fingers,
+                                                  double z_min,
+                                                  std::span<const FingerControl> previous) {
   using Outcome = Impl::ModeSelection::Outcome;
   const auto fall_back = [&] {
     return impl_->with_reference([&](ReferenceStabilityEvaluator& reference) {
-      return reference.evaluate_step(pose, step, fingers, z_min, previous);
+      return reference.step_controls(pose, step, fingers, z_min, previous);
     });
   };
   std::vector<ControlMode> previous_modes;
   for (const auto& control : previous) previous_modes.push_back(control.mode);
   const bool keep_previous =
-      !previous.empty() && impl_->model.modes_admissible(fingers, previous_modes);
+      !previous.empty() && impl_->model.planning_controls_admissible(fingers, previous);
   impl_->load(pose, step, fingers);
   std::optional<CornerEvaluation> at_previous;
   if (keep_previous) {
@@ -300,7 +346,7 @@ StabilityResult StabilityEvaluator::evaluate_step(const Pose& pose, const Eigen:
     }
     at_previous = e;
   }
-  auto selection = impl_->select_modes(fingers, z_min, previous);
+  auto selection = impl_->select_modes(fingers, z_min, previous, Impl::Commands::kPlanning);
   if (selection.outcome == Outcome::kFailed) return fall_back();
   StabilityResult& best = selection.result;
   if (selection.outcome == Outcome::kBelow || !keep_previous) return std::move(best);
@@ -315,7 +361,9 @@ StabilityResult StabilityEvaluator::evaluate_step(const Pose& pose, const Eigen:
   }
   if (!has_force(modes)) return std::move(best);
   const CornerEvaluation* seed = modes == previous_modes ? &*at_previous : nullptr;
-  const CommandChoice choice = impl_->search.closest(impl_->corners, modes, target, z_min, seed);
+  const auto ceilings = impl_->ceilings(fingers, Impl::Commands::kPlanning);
+  const CommandChoice choice =
+      impl_->search.closest(impl_->corners, modes, target, z_min, seed, ceilings);
   switch (choice.outcome) {
     case CommandChoice::Outcome::kFound:
       return {choice.z, controls_of(modes, choice.commands)};

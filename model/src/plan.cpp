@@ -1,7 +1,10 @@
 #include "graspless/model/plan.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "graspless/model/atomic_file.hpp"
 #include "graspless/model/json_reader.hpp"
@@ -40,12 +43,25 @@ json waypoint_to_json(const Waypoint& waypoint) {
   return out;
 }
 
-PlannedFinger read_finger(const JsonNode& node, int face_count) {
+// Face coordinates must lie on the face: a location far outside it has no meaning and would send
+// the replay's finger on an endless journey.
+double read_face_coordinate(const JsonNode& node, const Face& face, int axis) {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (const Eigen::Vector2d& corner : face.outline) {
+    lo = std::min(lo, corner[axis]);
+    hi = std::max(hi, corner[axis]);
+  }
+  return node.in_range(lo, hi);
+}
+
+PlannedFinger read_finger(const JsonNode& node, const Body& body) {
   node.require_object({"face", "u", "v", "mode", "normal_force"});
   PlannedFinger finger;
-  finger.location.face = static_cast<int>(node.child("face").integer(0, face_count - 1));
-  finger.location.u = node.child("u").number();
-  finger.location.v = node.child("v").number();
+  finger.location.face = static_cast<int>(node.child("face").integer(0, body.face_count() - 1));
+  const Face& face = body.face(finger.location.face);
+  finger.location.u = read_face_coordinate(node.child("u"), face, 0);
+  finger.location.v = read_face_coordinate(node.child("v"), face, 1);
   const std::string mode = node.child("mode").one_of({"position", "force"});
   finger.control.mode = mode == "force" ? ControlMode::kForce : ControlMode::kPosition;
   const JsonNode force = node.child("normal_force");
@@ -57,21 +73,29 @@ PlannedFinger read_finger(const JsonNode& node, int face_count) {
   return finger;
 }
 
-Waypoint read_waypoint(const JsonNode& node, int face_count, int finger_count) {
+Waypoint read_waypoint(const JsonNode& node, const Body& body, const Scene& scene) {
   node.require_object({"action", "pose", "fingers", "z"});
   Waypoint waypoint;
   const std::string action = node.child("action").one_of({"start", "move", "regrasp"});
   waypoint.action = action == "start"  ? WaypointAction::kStart
                     : action == "move" ? WaypointAction::kMove
                                        : WaypointAction::kRegrasp;
-  const auto pose = node.child("pose").numbers(3);
+  const JsonNode pose_node = node.child("pose");
+  const auto pose = pose_node.numbers(3);
+  if (pose[0] < 0.0 || pose[0] > scene.field.x() || pose[1] < 0.0 || pose[1] > scene.field.y()) {
+    std::ostringstream expected;
+    expected << "a pose [x, y, theta] with x in [0, " << scene.field.x() << "] and y in [0, "
+             << scene.field.y() << "] (inside the scene's field)";
+    pose_node.fail(expected.str());
+  }
   waypoint.pose = {pose[0], pose[1], pose[2]};
+  const int finger_count = scene.fingers.count;
   const JsonNode fingers = node.child("fingers");
   if (fingers.array_size() != static_cast<std::size_t>(finger_count)) {
     fingers.fail("an array of " + std::to_string(finger_count) + " fingers (scene fingers.count)");
   }
   for (std::size_t i = 0; i < fingers.array_size(); ++i) {
-    waypoint.fingers.push_back(read_finger(fingers.element(i), face_count));
+    waypoint.fingers.push_back(read_finger(fingers.element(i), body));
   }
   const JsonNode z = node.child("z");
   if (!z.raw().is_null()) waypoint.z = z.number();
@@ -132,13 +156,14 @@ json plan_to_json(const Plan& plan) {
 Plan parse_plan(const json& document, std::string_view source_view) {
   const std::string source(source_view);
   const JsonNode root(document, source, "");
-  root.require_object(
-      {"format", "version", "status", "reason", "seed", "profile", "scene", "stats", "path"});
+  // Format and version first: another kind of file should be named as such, not by its keys.
   const JsonNode format = root.child("format");
   if (!format.raw().is_string() || format.raw().get<std::string>() != "graspless-plan") {
     format.fail("\"graspless-plan\" (this is not a graspless plan file)");
   }
   root.child("version").integer(kPlanVersion, kPlanVersion);
+  root.require_object(
+      {"format", "version", "status", "reason", "seed", "profile", "scene", "stats", "path"});
   Plan plan;
   plan.reached = root.child("status").one_of({"reached", "failed"}) == "reached";
   if (!plan.reached) plan.reason = root.child("reason").string();
@@ -149,8 +174,7 @@ Plan parse_plan(const json& document, std::string_view source_view) {
   const Body body(plan.scene.object);
   const JsonNode path = root.child("path");
   for (std::size_t i = 0; i < path.array_size(); ++i) {
-    plan.path.push_back(
-        read_waypoint(path.element(i), body.face_count(), plan.scene.fingers.count));
+    plan.path.push_back(read_waypoint(path.element(i), body, plan.scene));
   }
   return plan;
 }

@@ -83,7 +83,8 @@ double ReferenceStabilityEvaluator::solve_corners(double stop_below) {
 // of (6 equilibrium + one per finger), then one distance row per force finger when a target is
 // given (the objective is then the L1 distance of the commands to it, with r >= r_min).
 ReferenceStabilityEvaluator::CoupledLayout ReferenceStabilityEvaluator::load_coupled_lp(
-    std::span<const ControlMode> modes, std::span<const double> target, double r_min) {
+    std::span<const ControlMode> modes, std::span<const double> target, double r_min,
+    std::span<const double> ceilings) {
   const int finger_count = static_cast<int>(modes.size());
   CoupledLayout layout;
   int column = 1;
@@ -104,7 +105,7 @@ ReferenceStabilityEvaluator::CoupledLayout ReferenceStabilityEvaluator::load_cou
   entries.reserve(static_cast<std::size_t>(kCorners) * (generators_.size() * 7 + 8));
   add_coupled_entries(modes, layout, target, entries);
   coupled_lp_.reset(rows, columns, entries);
-  set_coupled_bounds(modes, layout, target, r_min);
+  set_coupled_bounds(modes, layout, target, r_min, ceilings);
   return layout;
 }
 
@@ -151,7 +152,8 @@ void ReferenceStabilityEvaluator::add_coupled_entries(
 
 void ReferenceStabilityEvaluator::set_coupled_bounds(std::span<const ControlMode> modes,
                                                      const CoupledLayout& layout,
-                                                     std::span<const double> target, double r_min) {
+                                                     std::span<const double> target, double r_min,
+                                                     std::span<const double> ceilings) {
   const int finger_count = static_cast<int>(modes.size());
   const int block_rows = kWrenchRows + finger_count;
   const Wrench b = model_.load();
@@ -170,7 +172,9 @@ void ReferenceStabilityEvaluator::set_coupled_bounds(std::span<const ControlMode
   }
   for (int i = 0; i < finger_count; ++i) {
     const int command = layout.command_column[static_cast<std::size_t>(i)];
-    if (command >= 0) coupled_lp_.set_column_bounds(command, 0.0, model_.max_normal_force());
+    if (command >= 0) {
+      coupled_lp_.set_column_bounds(command, 0.0, ceiling(ceilings, static_cast<std::size_t>(i)));
+    }
   }
   coupled_lp_.set_column_bounds(0, r_min, kZCap);
   if (target.empty()) {
@@ -185,14 +189,20 @@ void ReferenceStabilityEvaluator::set_coupled_bounds(std::span<const ControlMode
   }
 }
 
+double ReferenceStabilityEvaluator::ceiling(std::span<const double> ceilings,
+                                            std::size_t finger) const {
+  return ceilings.empty() ? model_.max_normal_force() : ceilings[finger];
+}
+
 std::vector<FingerControl> ReferenceStabilityEvaluator::read_commands(
-    std::span<const ControlMode> modes, const CoupledLayout& layout) const {
+    std::span<const ControlMode> modes, const CoupledLayout& layout,
+    std::span<const double> ceilings) const {
   std::vector<FingerControl> controls;
   for (std::size_t i = 0; i < modes.size(); ++i) {
     FingerControl control{modes[i], 0.0};
     if (layout.command_column[i] >= 0) {
       const double value = coupled_lp_.column_value(layout.command_column[i]);
-      control.normal_force = std::clamp(value, 0.0, model_.max_normal_force());
+      control.normal_force = std::clamp(value, 0.0, ceiling(ceilings, i));
     }
     controls.push_back(control);
   }
@@ -212,6 +222,14 @@ StabilityResult ReferenceStabilityEvaluator::evaluate_modes(const Pose& pose,
                                                             const Eigen::Vector3d& step,
                                                             std::span<const FingerLocation> fingers,
                                                             std::span<const ControlMode> modes) {
+  return best_commands(pose, step, fingers, modes, false);
+}
+
+StabilityResult ReferenceStabilityEvaluator::best_commands(const Pose& pose,
+                                                           const Eigen::Vector3d& step,
+                                                           std::span<const FingerLocation> fingers,
+                                                           std::span<const ControlMode> modes,
+                                                           bool planning) {
   assert(fingers.size() == modes.size());
   const bool any_force = std::find(modes.begin(), modes.end(), ControlMode::kForce) != modes.end();
   if (!any_force) {
@@ -219,18 +237,27 @@ StabilityResult ReferenceStabilityEvaluator::evaluate_modes(const Pose& pose,
     return {evaluate_fixed(pose, step, fingers, controls), controls};
   }
   model_.build_generators(pose, step, fingers, generators_);
-  const auto layout = load_coupled_lp(modes, {}, 0.0);
+  std::vector<double> ceilings;
+  if (planning) ceilings = model_.planning_command_ceilings(fingers);
+  const auto layout = load_coupled_lp(modes, {}, 0.0, ceilings);
   if (coupled_lp_.maximize() != LinearProgram::Status::kOptimal) {
     return {kInfeasibleZ, controls_with_zero_commands(modes)};
   }
-  return {std::max(0.0, coupled_lp_.objective_value()), read_commands(modes, layout)};
+  return {std::max(0.0, coupled_lp_.objective_value()), read_commands(modes, layout, ceilings)};
 }
 
 StabilityResult ReferenceStabilityEvaluator::evaluate_auto(
     const Pose& pose, const Eigen::Vector3d& step, std::span<const FingerLocation> fingers) {
+  return best_modes(pose, step, fingers, false);
+}
+
+StabilityResult ReferenceStabilityEvaluator::best_modes(const Pose& pose,
+                                                        const Eigen::Vector3d& step,
+                                                        std::span<const FingerLocation> fingers,
+                                                        bool planning) {
   StabilityResult best;
   for (const auto& modes : model_.admissible_modes(fingers)) {
-    StabilityResult result = evaluate_modes(pose, step, fingers, modes);
+    StabilityResult result = best_commands(pose, step, fingers, modes, planning);
     if (best.controls.empty() || result.z > best.z) best = std::move(result);
   }
   return best;
@@ -239,14 +266,36 @@ StabilityResult ReferenceStabilityEvaluator::evaluate_auto(
 StabilityResult ReferenceStabilityEvaluator::evaluate_step(
     const Pose& pose, const Eigen::Vector3d& step, std::span<const FingerLocation> fingers,
     double z_min, std::span<const FingerControl> previous) {
+  StabilityResult result = step_controls(pose, step, fingers, z_min, previous);
+  if (result.z >= z_min && !holds_without_vertical_friction(pose, step, fingers, result.controls)) {
+    result.z = kInfeasibleZ;
+  }
+  return result;
+}
+
+bool ReferenceStabilityEvaluator::holds_without_vertical_friction(
+    const Pose& pose, const Eigen::Vector3d& step, std::span<const FingerLocation> fingers,
+    std::span<const FingerControl> controls) {
+  model_.build_generators(pose, step, fingers, generators_,
+                          ContactModel::FingerFriction::kHorizontal);
+  load_corner_lp(controls);
+  // Every corner: one corner's disturbance may itself balance the object, but no pair of
+  // opposite corners can unless the undisturbed equilibrium exists (their solutions average).
+  return solve_corners(-1.0) >= 0.0;
+}
+
+StabilityResult ReferenceStabilityEvaluator::step_controls(
+    const Pose& pose, const Eigen::Vector3d& step, std::span<const FingerLocation> fingers,
+    double z_min, std::span<const FingerControl> previous) {
   std::vector<ControlMode> previous_modes;
   for (const auto& control : previous) previous_modes.push_back(control.mode);
-  const bool keep_previous = !previous.empty() && model_.modes_admissible(fingers, previous_modes);
+  const bool keep_previous =
+      !previous.empty() && model_.planning_controls_admissible(fingers, previous);
   if (keep_previous) {
     const double z = evaluate_fixed(pose, step, fingers, previous);
     if (z >= z_min) return {z, std::vector<FingerControl>(previous.begin(), previous.end())};
   }
-  StabilityResult best = evaluate_auto(pose, step, fingers);
+  StabilityResult best = best_modes(pose, step, fingers, true);
   if (best.z < z_min || !keep_previous) return best;
   std::vector<ControlMode> modes;
   std::vector<double> target;
@@ -262,9 +311,10 @@ StabilityResult ReferenceStabilityEvaluator::evaluate_step(
   // Aim a hair above z_min: the LP's optimum sits on r = z_min, and recomputed at fixed commands
   // it lands on either side of it by rounding, which would discard the closest commands.
   const double r_min = z_min + kClosestCommandsMargin * std::max(1.0, std::abs(z_min));
-  const auto layout = load_coupled_lp(modes, target, r_min);
+  const auto ceilings = model_.planning_command_ceilings(fingers);
+  const auto layout = load_coupled_lp(modes, target, r_min, ceilings);
   if (coupled_lp_.maximize() != LinearProgram::Status::kOptimal) return best;
-  std::vector<FingerControl> closest = read_commands(modes, layout);
+  std::vector<FingerControl> closest = read_commands(modes, layout, ceilings);
   const double z = evaluate_fixed(pose, step, fingers, closest);
   if (z < z_min) return best;
   return {z, closest};

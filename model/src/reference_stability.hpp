@@ -31,6 +31,13 @@ class ReferenceStabilityEvaluator {
   StabilityResult evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers, double z_min,
                                 std::span<const FingerControl> previous = {});
+  // The parts of evaluate_step (see mechanics.hpp): the controls, and the vertical-friction rule.
+  StabilityResult step_controls(const Pose& pose, const Eigen::Vector3d& step,
+                                std::span<const FingerLocation> fingers, double z_min,
+                                std::span<const FingerControl> previous);
+  bool holds_without_vertical_friction(const Pose& pose, const Eigen::Vector3d& step,
+                                       std::span<const FingerLocation> fingers,
+                                       std::span<const FingerControl> controls);
 
   const ContactModel& model() const { return model_; }
   std::int64_t lp_solves() const { return corner_lp_.solves() + coupled_lp_.solves(); }
@@ -47,15 +54,25 @@ class ReferenceStabilityEvaluator {
   void load_corner_lp(std::span<const FingerControl> controls);
   void set_corner(const Wrench& d);
   double solve_corners(double stop_below);
+  // `ceilings`: per finger, the largest command; empty for Nmax.
   CoupledLayout load_coupled_lp(std::span<const ControlMode> modes, std::span<const double> target,
-                                double r_min);
+                                double r_min, std::span<const double> ceilings);
   void add_coupled_entries(std::span<const ControlMode> modes, const CoupledLayout& layout,
                            std::span<const double> target,
                            std::vector<LinearProgram::Entry>& entries) const;
   void set_coupled_bounds(std::span<const ControlMode> modes, const CoupledLayout& layout,
-                          std::span<const double> target, double r_min);
+                          std::span<const double> target, double r_min,
+                          std::span<const double> ceilings);
   std::vector<FingerControl> read_commands(std::span<const ControlMode> modes,
-                                           const CoupledLayout& layout) const;
+                                           const CoupledLayout& layout,
+                                           std::span<const double> ceilings) const;
+  double ceiling(std::span<const double> ceilings, std::size_t finger) const;
+  // evaluate_modes / evaluate_auto with the commands bounded by `planning` ceilings or not.
+  StabilityResult best_commands(const Pose& pose, const Eigen::Vector3d& step,
+                                std::span<const FingerLocation> fingers,
+                                std::span<const ControlMode> modes, bool planning);
+  StabilityResult best_modes(const Pose& pose, const Eigen::Vector3d& step,
+                             std::span<const FingerLocation> fingers, bool planning);
 
   ContactModel model_;
   LinearProgram corner_lp_;

@@ -8,10 +8,10 @@
 #include <numeric>
 #include <thread>
 
+#include "graspless/model/thread_cpu_time.hpp"
 #include "graspless/planner/gmrrt.hpp"
 #include "graspless/planner/plan_checker.hpp"
 #include "graspless/planner/random.hpp"
-#include "thread_cpu_time.hpp"
 
 namespace graspless {
 namespace {
@@ -23,7 +23,8 @@ TrialResult run_trial(const Scene& scene, const BenchOptions& options, int index
   planner.time_limit_s = options.time_limit_s;
   planner.max_iterations = options.max_iterations;
   planner.cancel = options.cancel;
-  const Plan plan = plan_manipulation(scene, planner);
+  const Plan plan =
+      options.planner ? options.planner(scene, planner) : plan_manipulation(scene, planner);
   TrialResult result;
   result.index = index;
   result.seed = *planner.seed;

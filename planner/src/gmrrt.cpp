@@ -9,9 +9,9 @@
 #include "graspless/model/candidates.hpp"
 #include "graspless/model/collision.hpp"
 #include "graspless/model/mechanics.hpp"
+#include "graspless/model/thread_cpu_time.hpp"
 #include "graspless/planner/move_checker.hpp"
 #include "graspless/planner/random.hpp"
-#include "thread_cpu_time.hpp"
 
 namespace graspless {
 namespace {
@@ -184,8 +184,11 @@ std::optional<std::vector<FingerLocation>> Gmrrt::random_fingers(
   for (int draw = 0; draw < kFingerDraws; ++draw) {
     const bool pinch = fast_ && random_.chance(kFastPinchProbability);
     std::vector<FingerLocation> fingers = pinch ? draw_pinch_fingers() : draw_uniform_fingers();
-    std::vector<FingerLocation> sorted = fingers;
-    const bool distinct = std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
+    bool distinct = true;
+    for (std::size_t i = 0; i < fingers.size(); ++i) {
+      distinct = distinct && std::find(fingers.begin() + static_cast<std::ptrdiff_t>(i) + 1,
+                                       fingers.end(), fingers[i]) == fingers.end();
+    }
     const bool same = std::equal(fingers.begin(), fingers.end(), avoid.begin(), avoid.end());
     if (distinct && !same && collision_.fingers_free(pose, fingers)) return fingers;
   }

@@ -8,7 +8,7 @@
 
 #include "graspless/model/body.hpp"
 #include "graspless/model/pose.hpp"
-#include "html_writer.hpp"
+#include "graspless/report/html_writer.hpp"
 #include "plot_data.hpp"
 
 namespace graspless::report {
@@ -512,8 +512,10 @@ std::string replay_section(const MotionTimeline& timeline) {
                              std::to_string(trace->blow_up->segment) + ")");
   }
   table.add("simulated time", format_fixed(trace->stats.sim_time_s, 2) + " s in " +
-                                  format_fixed(trace->stats.wall_time_s, 2) + " s wall clock (" +
-                                  format_number(trace->stats.speed(), 3) + "&times; real time)");
+                                  format_fixed(trace->stats.wall_time_s, 2) + " s wall clock, " +
+                                  format_fixed(trace->stats.cpu_time_s, 2) + " s CPU (" +
+                                  format_number(trace->stats.cpu_speed(), 3) +
+                                  "&times; real time per CPU second)");
   table.add("time step", format_number(trace->time_step) + " s, " +
                              std::to_string(trace->stats.ticks) + " ticks");
   table.add("solver iterations", std::to_string(trace->solver_iterations));

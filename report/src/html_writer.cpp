@@ -1,4 +1,4 @@
-#include "html_writer.hpp"
+#include "graspless/report/html_writer.hpp"
 
 #include <cmath>
 #include <cstdio>

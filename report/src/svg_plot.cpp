@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "html_writer.hpp"
+#include "graspless/report/html_writer.hpp"
 
 namespace graspless::report {
 namespace {

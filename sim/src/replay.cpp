@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 
 #include "force_controller.hpp"
 #include "graspless/model/body.hpp"
+#include "graspless/model/thread_cpu_time.hpp"
 #include "graspless/sim/bullet_world.hpp"
 
 namespace graspless::sim {
@@ -110,10 +112,28 @@ Replayer::Replayer(const Plan& plan, const ReplayOptions& options, const Progres
   world_.set_pre_tick_hook([this](BulletWorld&, double) { apply_forces(); });
 }
 
+// The plan fixes x, y and yaw; the rigid model puts the object's base exactly on the floor, but
+// Bullet's floor contact lets it ride some ten-thousandths above or below. Fingers that held the
+// planned height against that would stretch their stiff friction ties vertically and press the
+// object onto the floor (or lift it) with tens of newtons, an internal force the planner neither
+// commands nor allows for. So the finger targets ride with the object's lowest base corner: that
+// follows the contact's drift but not a tilt (where it stays on the floor), which the fingers
+// must resist rather than follow.
+Eigen::Vector3d height_offset(const ObjectState& object, const Body& body) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector2d& corner : body.footprint()) {
+    lowest = std::min(lowest,
+                      (object.object_to_world * Eigen::Vector3d(corner.x(), corner.y(), 0.0)).z());
+  }
+  return {0.0, 0.0, lowest};
+}
+
 void Replayer::prepare_tick(double t_next) {
+  const Eigen::Vector3d offset = height_offset(world_.object_state(), body_);
   for (int s = 0; s < schedule_.slot_count(); ++s) {
     Slot& slot = slots_[static_cast<std::size_t>(s)];
     slot.target = schedule_.finger_target(s, t_next);
+    slot.target.center += offset;
     const FingerBodyMode mode = body_mode_for(slot.target);
     const FingerBodyMode previous = world_.finger_mode(s);
     if (mode != previous) {
@@ -260,6 +280,7 @@ void Replayer::report_progress(double t, Clock::time_point started) {
 
 Trace Replayer::run() {
   const auto started = Clock::now();
+  const double cpu_started = thread_cpu_seconds();
   const double dt = options_.time_step;
   const auto total_ticks = static_cast<std::int64_t>(std::ceil(schedule_.duration() / dt - 1e-9));
   const auto ticks_per_sample = std::max<std::int64_t>(
@@ -304,6 +325,7 @@ Trace Replayer::run() {
   trace.stats.ticks = tick;
   trace.stats.sim_time_s = static_cast<double>(tick) * dt;
   trace.stats.wall_time_s = std::chrono::duration<double>(Clock::now() - started).count();
+  trace.stats.cpu_time_s = thread_cpu_seconds() - cpu_started;
   report_progress(trace.stats.sim_time_s, started);
   return trace;
 }

@@ -210,7 +210,9 @@ Schedule::Schedule(const Plan& plan, const ScheduleOptions& options)
     : options_(options),
       body_(plan.scene.object),
       finger_radius_(plan.scene.fingers.radius),
-      weights_(plan.scene.planner.weights) {
+      weights_(plan.scene.planner.weights),
+      ramp_time_(std::max(options.ramp_time, 1.5 * options.speed * plan.scene.object.mass /
+                                                 plan.scene.planner.z_min)) {
   if (!(options_.speed > 0.0) || !(options_.ramp_time >= 0.0) || !(options_.travel_speed > 0.0) ||
       !(options_.corner_angle_deg >= 0.0)) {
     throw InputError(
@@ -386,8 +388,8 @@ void Schedule::add_legs(Motion& motion) const {
     Motion::Leg leg;
     leg.start_time = motion.duration();
     leg.start_distance = motion.distance[leg_start];
-    leg.profile = MotionProfile(motion.distance[k] - motion.distance[leg_start], options_.speed,
-                                options_.ramp_time);
+    leg.profile =
+        MotionProfile(motion.distance[k] - motion.distance[leg_start], options_.speed, ramp_time_);
     motion.legs.push_back(leg);
     leg_start = k;
   }

@@ -72,6 +72,9 @@ json schedule_to_json(const ScheduleOptions& o) {
 }
 
 ScheduleOptions schedule_from(const JsonNode& node) {
+  node.require_object({"speed", "ramp_time", "corner_angle_deg", "approach_gap", "lift_distance",
+                       "unload_time", "lift_time", "travel_speed", "min_travel_time",
+                       "approach_time", "press_time", "hold_time", "final_hold_time"});
   auto number = [&](std::string_view key) { return node.child(key).number(); };
   ScheduleOptions o;
   o.speed = number("speed");
@@ -100,6 +103,8 @@ json segment_to_json(const Segment& s) {
 }
 
 Segment segment_from(const JsonNode& node) {
+  node.require_object(
+      {"index", "kind", "start_time", "end_time", "first_waypoint", "last_waypoint"});
   Segment s;
   s.index = int_from(node.child("index"));
   s.kind =
@@ -140,6 +145,8 @@ std::optional<ControlMode> mode_from(const JsonNode& node) {
 }
 
 FingerSample finger_from(const JsonNode& node) {
+  node.require_object({"phase", "mode", "center", "in_contact", "contact_fraction", "normal_force",
+                       "tangential_force", "commanded_force", "slip"});
   FingerSample s;
   s.phase = *phase_from_string(
       node.child("phase").one_of({"absent", "lift", "travel", "approach", "engaged"}));
@@ -167,6 +174,7 @@ json sample_to_json(const TraceSample& s) {
 }
 
 TraceSample sample_from(const JsonNode& node, int finger_count) {
+  node.require_object({"time", "segment", "planned", "simulated", "fingers"});
   TraceSample s;
   s.time = node.child("time").number();
   s.segment = int_from(node.child("segment"));
@@ -183,14 +191,17 @@ TraceSample sample_from(const JsonNode& node, int finger_count) {
 }
 
 BlowUp blow_up_from(const JsonNode& node) {
+  node.require_object({"time", "segment", "reason"});
   return {node.child("time").number(), int_from(node.child("segment")),
           node.child("reason").string()};
 }
 
 ReplayStats stats_from(const JsonNode& node) {
+  node.require_object({"sim_time_s", "wall_time_s", "cpu_time_s", "ticks", "speed", "cpu_speed"});
   ReplayStats stats;
   stats.sim_time_s = node.child("sim_time_s").number();
   stats.wall_time_s = node.child("wall_time_s").number();
+  if (auto cpu = node.optional_child("cpu_time_s")) stats.cpu_time_s = cpu->number();
   stats.ticks = node.child("ticks").integer(0, INT64_MAX);
   return stats;
 }
@@ -260,8 +271,10 @@ json trace_to_json(const Trace& trace) {
           {"stats",
            {{"sim_time_s", trace.stats.sim_time_s},
             {"wall_time_s", trace.stats.wall_time_s},
+            {"cpu_time_s", trace.stats.cpu_time_s},
             {"ticks", trace.stats.ticks},
-            {"speed", trace.stats.speed()}}},
+            {"speed", trace.stats.speed()},
+            {"cpu_speed", trace.stats.cpu_speed()}}},
           {"segments", std::move(segments)},
           {"samples", std::move(samples)}};
 }
@@ -270,6 +283,9 @@ Trace parse_trace(const json& document, std::string_view source) {
   const JsonNode top(document, std::string(source), "");
   if (top.child("format").string() != kFormat) top.child("format").fail("\"graspless-trace\"");
   top.child("version").integer(kVersion, kVersion);
+  top.require_object({"format", "version", "pose_layout", "time_step", "sample_rate",
+                      "solver_iterations", "contact_tolerance", "schedule", "finger_count",
+                      "completed", "stop_reason", "blow_up", "stats", "segments", "samples"});
   Trace trace;
   trace.time_step = top.child("time_step").positive();
   trace.sample_rate = top.child("sample_rate").positive();

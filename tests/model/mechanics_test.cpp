@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "contact_model.hpp"
 #include "dense_simplex.hpp"
 #include "graspless/model/body.hpp"
 #include "graspless/model/scene.hpp"
@@ -182,6 +183,77 @@ TEST_F(Analytic, StepKeepsPreviousCommandsWhenTheyStillWork) {
   // z(N) rises through z_min = 0.5 between N = 2 (infeasible) and N = 5 (z = 0.63).
   EXPECT_GT(moved.controls[0].normal_force, 2.0);
   EXPECT_LT(moved.controls[0].normal_force, 5.0);
+}
+
+// A low pinch pushed along its axis: z is largest at N = Nmax (SPEC's reading, with vertical
+// finger friction pressing the box down), but the planner keeps the command where the leading
+// position finger stays within Nmax on the floor friction and z_min alone.
+TEST_F(Analytic, PlannerKeepsPinchCommandsBelowTheCeiling) {
+  const std::vector<FingerLocation> pinch{{0, 0, -3}, {1, 0, -3}};
+  const Eigen::Vector3d push{1, 0, 0};
+  const auto force_command = [](const StabilityResult& result) {
+    for (const auto& control : result.controls) {
+      if (control.mode == F) return control.normal_force;
+    }
+    return -1.0;
+  };
+  // SPEC's z is as large with the trailing finger force-controlled at Nmax as anywhere (12.41;
+  // the optimum is not unique here).
+  const StabilityResult spec = evaluator_.evaluate_auto(Pose{}, push, pinch);
+  const std::vector<FingerControl> strong{{P, 0.0}, {F, scene_.fingers.max_normal_force}};
+  EXPECT_NEAR(evaluator_.evaluate_fixed(Pose{}, push, pinch, strong), spec.z, 1e-6);
+
+  const double ceiling = scene_.fingers.max_normal_force -
+                         scene_.friction.object_floor * scene_.object.mass * scene_.gravity -
+                         scene_.planner.z_min;
+  const StabilityResult planned = evaluator_.evaluate_step(Pose{}, push, pinch, 0.5);
+  ASSERT_GE(planned.z, 0.5);
+  EXPECT_GE(force_command(planned), 0.0);
+  EXPECT_LE(force_command(planned), ceiling + 1e-9);
+  EXPECT_NEAR(planned.z, evaluator_.evaluate_fixed(Pose{}, push, pinch, planned.controls), 1e-6);
+
+  // Commands above the ceiling from an earlier step are not kept.
+  const StabilityResult moved = evaluator_.evaluate_step(Pose{}, push, pinch, 0.5, strong);
+  EXPECT_LE(force_command(moved), ceiling + 1e-9);
+}
+
+// Contacts at different heights make the pinch a couple N dh; the planner keeps it within what
+// the weight holds on the footprint (m g times the inradius 2.5).
+TEST_F(Analytic, PinchCeilingsFollowFloorFrictionAndTheCouple) {
+  const ContactModel model(scene_, body_);
+  const double weight = scene_.object.mass * scene_.gravity;
+  const double level = scene_.fingers.max_normal_force -
+                       (scene_.friction.object_floor * weight + scene_.planner.z_min);
+  const std::vector<FingerLocation> even{{0, 0, -3}, {1, 0, -3}};
+  EXPECT_EQ(model.planning_command_ceilings(even), (std::vector<double>{level, level}));
+  const std::vector<FingerLocation> uneven{{0, 0, -3}, {1, 0, 1}};
+  const double couple = weight * 2.5 / 4.0;
+  const auto ceilings = model.planning_command_ceilings(uneven);
+  EXPECT_NEAR(ceilings[0], couple, 1e-12);
+  EXPECT_NEAR(ceilings[1], couple, 1e-12);
+  const std::vector<FingerLocation> top_and_back{{4, 0, 0}, {1, 0, -3}};
+  EXPECT_EQ(model.planning_command_ceilings(top_and_back),
+            (std::vector<double>(2, scene_.fingers.max_normal_force)));
+}
+
+// A high pinch dragging a tall box: the LP holds the tipping moment of the floor friction with
+// vertical fingertip friction, which the planner does not rely on.
+TEST_F(Analytic, StepsNeedingVerticalFingerFrictionAreRejected) {
+  const std::vector<FingerLocation> high{{0, 0, 2}, {1, 0, 2}};
+  const Eigen::Vector3d push{1, 0, 0};
+  ASSERT_GE(evaluator_.evaluate_auto(Pose{}, push, high).z, 0.5);
+  EXPECT_EQ(evaluator_.evaluate_step(Pose{}, push, high, 0.5).z, kInfeasibleZ);
+  // The same pinch low (push height 2: 4.9 * 2 < 9.8 * 2.5) passes.
+  const std::vector<FingerLocation> low{{0, 0, -3}, {1, 0, -3}};
+  EXPECT_GE(evaluator_.evaluate_step(Pose{}, push, low, 0.5).z, 0.5);
+}
+
+// A top finger is in no pinch: its command may reach Nmax (SPEC reference row 5).
+TEST_F(Analytic, TopFingerCommandsMayReachNmax) {
+  const std::vector<FingerLocation> top_and_back{{4, 0, 0}, {1, 0, -3}};
+  const StabilityResult planned = evaluator_.evaluate_step(Pose{}, {1, 0, 0}, top_and_back, 0.5);
+  EXPECT_NEAR(planned.z, 19.615, 1e-3);
+  EXPECT_NEAR(planned.controls[0].normal_force, 50.0, 1e-6);
 }
 
 }  // namespace
@@ -441,11 +513,27 @@ TEST_P(CrossCheck, FastPathMatchesGlpk) {
     const StabilityResult step_reference =
         reference.evaluate_step(pose, step, fingers, z_min, previous);
     const bool accepted = step_fast.z >= z_min;
-    disagreements.check(accepted == (step_reference.z >= z_min),
+    const bool reference_accepted = step_reference.z >= z_min;
+    // Where the optimum's commands are not unique the two may pick different ones, and the
+    // vertical-friction rule may then hold at one and not the other: that is no disagreement
+    // when GLPK confirms the rule at both choices.
+    const auto rule_holds = [&](const StabilityResult& result) {
+      return result.controls.size() == fingers.size() &&
+             reference.holds_without_vertical_friction(pose, step, fingers, result.controls);
+    };
+    const bool explained_by_rule =
+        accepted != reference_accepted &&
+        same_z(fast.evaluate_fixed(pose, step, fingers, step_fast.controls),
+               reference.evaluate_fixed(pose, step, fingers, step_reference.controls)) &&
+        rule_holds(accepted ? step_fast : step_reference) &&
+        !rule_holds(accepted ? step_reference : step_fast);
+    disagreements.check(accepted == reference_accepted || explained_by_rule,
                         text("step decision", previous) + " z_min " + std::to_string(z_min) +
                             " fast " + std::to_string(step_fast.z) + " glpk " +
                             std::to_string(step_reference.z));
     if (accepted) {
+      disagreements.check(rule_holds(step_fast),
+                          text("step holds without vertical friction", step_fast.controls));
       const double again = reference.evaluate_fixed(pose, step, fingers, step_fast.controls);
       disagreements.check(same_z(again, step_fast.z) && again >= z_min - 1e-9,
                           text("step commands reproduce z", step_fast.controls) + " glpk " +

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "graspless/report/html_report.hpp"
+#include "graspless/report/html_writer.hpp"
 #include "graspless/validate/validate.hpp"
-#include "html_writer.hpp"
 #include "report_fixtures.hpp"
 #include "svg_plot.hpp"
 

@@ -12,3 +12,8 @@ graspless_add_test(sim_physics_tests
   SOURCES physics_test.cpp test_plans.cpp
   LIBS sim
   LABELS nightly)
+
+# Numerical blow-ups stop the replay and fail validation with their time (fast).
+graspless_add_test(sim_blowup_tests
+  SOURCES blowup_test.cpp test_plans.cpp
+  LIBS sim validate)

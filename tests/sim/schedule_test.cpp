@@ -60,8 +60,10 @@ TEST(Schedule, OneMoveIsSettleMoveHold) {
   const Segment& move = schedule.segments()[1];
   EXPECT_EQ(move.first_waypoint, 1);
   EXPECT_EQ(move.last_waypoint, static_cast<int>(plan.path.size()) - 1);
-  // 3 d-units at 1 d/s plus one ramp time.
-  EXPECT_NEAR(move.duration(), 4.0, 1e-9);
+  // 3 d-units at 1 d/s plus one ramp time. The paper's mass 1 and z_min 0.5 need a ramp of
+  // 1.5 * 1 * 1 / 0.5 = 3 s for the peak inertial force to stay within z_min.
+  EXPECT_NEAR(schedule.ramp_time(), 3.0, 1e-12);
+  EXPECT_NEAR(move.duration(), 6.0, 1e-9);
   EXPECT_DOUBLE_EQ(schedule.segments()[0].end_time, move.start_time);
 
   const Pose at_start = schedule.planned_pose(0.0);
@@ -203,24 +205,26 @@ double planned_speed(const Schedule& schedule, const Eigen::Vector3d& weights, d
 // velocity round within a tick, and each leg has the smooth profile of a move of its own.
 TEST(Schedule, MoveComesToRestAtACorner) {
   const Scene scene = reference_box_scene();
-  Plan plan = straight_plan(scene, {20, 20, 0}, {2, 0, 0}, kLowPair);
+  Plan plan = straight_plan(scene, {20, 20, 0}, {6, 0, 0}, kLowPair);
   const Plan second =
-      straight_plan(scene, plan.path.back().pose, {0, 2, 0}, kLowPair,
+      straight_plan(scene, plan.path.back().pose, {0, 6, 0}, kLowPair,
                     std::vector<ControlMode>{ControlMode::kPosition, ControlMode::kPosition});
   for (std::size_t i = 1; i < second.path.size(); ++i) plan.path.push_back(second.path[i]);
   const Schedule schedule(plan, {});
   ASSERT_EQ(schedule.segments().size(), 3u);
   const Segment& move = schedule.segments()[1];
   const ScheduleOptions& o = schedule.options();
-  // Two legs of 2 d-units: 2 / speed + ramp each.
-  EXPECT_NEAR(move.duration(), 2 * (2.0 / o.speed + o.ramp_time), 1e-9);
+  // Two legs of 6 d-units, long enough to cruise: 6 / speed + ramp each.
+  ASSERT_GE(6.0, o.speed * schedule.ramp_time());
+  EXPECT_NEAR(move.duration(), 2 * (6.0 / o.speed + schedule.ramp_time()), 1e-9);
   const double corner_time = move.start_time + move.duration() / 2;
   const Pose corner = schedule.planned_pose(corner_time);
-  EXPECT_NEAR(corner.x, 22.0, 1e-9);
+  EXPECT_NEAR(corner.x, 26.0, 1e-9);
   EXPECT_NEAR(corner.y, 20.0, 1e-9);
   const Eigen::Vector3d& w = scene.planner.weights;
   EXPECT_NEAR(planned_speed(schedule, w, corner_time), 0.0, 1e-3);
-  EXPECT_NEAR(planned_speed(schedule, w, move.start_time + o.ramp_time + 0.5), o.speed, 1e-6);
+  EXPECT_NEAR(planned_speed(schedule, w, move.start_time + schedule.ramp_time() + 0.5), o.speed,
+              1e-6);
 }
 
 TEST(Schedule, StraightMoveDoesNotStop) {
@@ -229,8 +233,7 @@ TEST(Schedule, StraightMoveDoesNotStop) {
   const Segment& move = schedule.segments()[1];
   const Eigen::Vector3d& w = plan.scene.planner.weights;
   const double length = std::sqrt(w.x() * 9.0 + w.z() * 0.04);
-  EXPECT_NEAR(move.duration(), length / schedule.options().speed + schedule.options().ramp_time,
-              1e-9);
+  EXPECT_NEAR(move.duration(), length / schedule.options().speed + schedule.ramp_time(), 1e-9);
   const double cruise =
       planned_speed(schedule, plan.scene.planner.weights, (move.start_time + move.end_time) / 2);
   EXPECT_NEAR(cruise, schedule.options().speed, 1e-6);

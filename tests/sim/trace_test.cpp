@@ -40,7 +40,10 @@ Trace small_trace() {
     trace.samples.push_back(s);
   }
   trace.blow_up = BlowUp{0.02, 1, "runaway object speed 30"};
-  trace.stats = {3.0, 0.1, 3000};
+  trace.stats.sim_time_s = 3.0;
+  trace.stats.wall_time_s = 0.1;
+  trace.stats.cpu_time_s = 0.05;
+  trace.stats.ticks = 3000;
   trace.schedule.corner_angle_deg = 2.5;
   return trace;
 }
@@ -69,6 +72,8 @@ TEST(Trace, RoundTripsThroughItsFile) {
   ASSERT_TRUE(loaded.blow_up);
   EXPECT_EQ(loaded.blow_up->reason, "runaway object speed 30");
   EXPECT_DOUBLE_EQ(loaded.stats.speed(), 30.0);
+  EXPECT_DOUBLE_EQ(loaded.stats.cpu_time_s, 0.05);
+  EXPECT_DOUBLE_EQ(loaded.stats.cpu_speed(), 60.0);
   EXPECT_EQ(loaded.schedule.speed, trace.schedule.speed);
   EXPECT_EQ(loaded.schedule.corner_angle_deg, trace.schedule.corner_angle_deg);
 }

@@ -1,2 +1,16 @@
 graspless_add_test(cli_tests SOURCES cli_test.cpp LIBS model nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests graspless)
+
+# Reliability (issue #7): bad input on every path, SIGINT/SIGTERM, bench determinism across jobs.
+graspless_add_test(cli_reliability_tests
+  SOURCES bad_input_cli_test.cpp interrupt_test.cpp bench_determinism_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(cli_reliability_tests graspless)
+
+# The planner's wall-clock and iteration budgets on a problem without a solution.
+graspless_add_test(planner_budget_tests SOURCES budget_test.cpp LIBS planner)
+
+# The --finger parser, and every fuzzer regression input and seed through its parser.
+graspless_add_test(parser_regression_tests
+  SOURCES finger_argument_test.cpp fuzz_regressions_test.cpp
+  LIBS model cli_arguments)

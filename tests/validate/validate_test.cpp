@@ -68,7 +68,9 @@ Trace perfect_trace(const Plan& plan, const std::function<void(TraceSample&)>& e
     if (edit) edit(s);
     trace.samples.push_back(s);
   }
-  trace.stats = {schedule.duration(), 0.1, static_cast<std::int64_t>(schedule.duration() * 1000)};
+  trace.stats.sim_time_s = schedule.duration();
+  trace.stats.wall_time_s = 0.1;
+  trace.stats.ticks = static_cast<std::int64_t>(schedule.duration() * 1000);
   return trace;
 }
 

@@ -63,6 +63,13 @@ class StabilityEvaluator {
   // them. When the step is accepted (z >= z_min) the returned z is the stability at the returned
   // controls. When it is rejected, z < z_min is only an upper bound on the best stability (the
   // search stops once no controls can reach z_min) and the controls need not attain it.
+  //
+  // Two of the planner's own rules make it stricter than z alone (z is still SPEC's, exact at
+  // the returned controls): the commands of fingers in a pinch stay below ceilings (see
+  // ContactModel::planning_command_ceilings), and a step whose equilibrium needs vertical
+  // fingertip friction (fingers pulling the object up or pressing it down, an internal force no
+  // controller commands) is rejected with z = kInfeasibleZ: at the returned controls the
+  // undisturbed equilibrium must also exist with only the horizontal part of the finger cones.
   StabilityResult evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers, double z_min,
                                 std::span<const FingerControl> previous = {});
@@ -80,6 +87,11 @@ class StabilityEvaluator {
   std::int64_t reference_fallbacks() const;
 
  private:
+  // evaluate_step() without the vertical-friction rule.
+  StabilityResult step_controls(const Pose& pose, const Eigen::Vector3d& step,
+                                std::span<const FingerLocation> fingers, double z_min,
+                                std::span<const FingerControl> previous);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

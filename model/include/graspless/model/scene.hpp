@@ -92,5 +92,7 @@ nlohmann::json scene_to_json(const Scene& scene);
 
 // Reads a JSON document, throwing InputError (with the path) when it cannot be read or parsed.
 nlohmann::json read_json_file(const std::filesystem::path& path);
+// The same for text already in memory; `source` names it in the message.
+nlohmann::json parse_json_text(std::string_view text, std::string_view source);
 
 }  // namespace graspless

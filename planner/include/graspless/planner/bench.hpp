@@ -10,6 +10,7 @@
 
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
+#include "graspless/planner/gmrrt.hpp"
 
 namespace graspless {
 
@@ -37,6 +38,9 @@ struct BenchOptions {
   // Called after each finished trial (from worker threads, serialised by the runner).
   std::function<void(int finished, int total)> on_trial;
   const std::atomic<bool>* cancel = nullptr;
+  // The planner under test; empty for GMRRT (plan_manipulation with `profile`). Called from the
+  // worker threads, once per trial.
+  std::function<Plan(const Scene&, const PlannerOptions&)> planner;
 };
 
 // Trial i plans with seed derive_seed(options.seed, i), so results do not depend on `jobs`.

@@ -14,8 +14,11 @@ namespace graspless::sim {
 // Timing of a replay. Everything the validator needs to recompute the planned motion at a trace
 // time; it is stored in the trace.
 struct ScheduleOptions {
-  double speed = 1.0;      // cruise speed of a move, in the planner's metric d per second
-  double ramp_time = 1.0;  // s to reach (and to leave) cruise speed, smoothly
+  double speed = 1.0;  // cruise speed of a move, in the planner's metric d per second
+  // s to reach (and to leave) cruise speed, smoothly; at least the ramp whose peak inertial
+  // force m a = 1.5 m speed / ramp stays within the planner's disturbance margin z_min, so
+  // that the motion is quasi-static in the sense the plan was checked for.
+  double ramp_time = 1.0;
   // A move comes to rest (smoothly) wherever its path turns by more than this in the planner's
   // metric: rounding such a corner at cruise speed would change the velocity within one tick, a
   // knock no quasi-static plan accounts for (a 147-degree corner gave a finger 175 N).
@@ -97,6 +100,8 @@ class Schedule {
   double duration() const;
   int slot_count() const { return slot_count_; }
   const ScheduleOptions& options() const { return options_; }
+  // The ramp the moves use: options().ramp_time, or longer (see ScheduleOptions::ramp_time).
+  double ramp_time() const { return ramp_time_; }
 
   // Index of the segment running at time t (clamped to the first and last).
   int segment_at(double t) const;
@@ -133,6 +138,7 @@ class Schedule {
   Body body_;
   double finger_radius_ = 0.0;
   Eigen::Vector3d weights_;
+  double ramp_time_ = 0.0;  // the ramp moves use (see ScheduleOptions::ramp_time)
   int slot_count_ = 0;
   std::vector<Waypoint> path_;
   std::vector<Segment> segments_;

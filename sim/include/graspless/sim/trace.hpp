@@ -60,9 +60,11 @@ struct BlowUp {
 struct ReplayStats {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
+  double cpu_time_s = 0.0;  // of the replaying thread: what the replay costs, whatever the load
   std::int64_t ticks = 0;
-  // Simulated seconds per wall-clock second.
+  // Simulated seconds per wall-clock second, and per CPU second.
   double speed() const { return wall_time_s > 0.0 ? sim_time_s / wall_time_s : 0.0; }
+  double cpu_speed() const { return cpu_time_s > 0.0 ? sim_time_s / cpu_time_s : 0.0; }
 };
 
 // The recorded replay of one plan (SPEC 6).

@@ -1,0 +1,14 @@
+# The nightly physics regression suite (issue #6): suite files, the plan-replay-validate runs,
+# shards and their merge, the baseline comparison and the summary files.
+add_library(regress
+  src/baseline.cpp
+  src/outputs.cpp
+  src/runner.cpp
+  src/suite.cpp
+  src/summary.cpp
+)
+add_library(graspless::regress ALIAS regress)
+target_include_directories(regress PUBLIC include PRIVATE src)
+target_link_libraries(regress
+  PUBLIC model validate
+  PRIVATE planner sim report nlohmann_json::nlohmann_json graspless_build_flags)

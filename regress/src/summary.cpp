@@ -1,0 +1,381 @@
+#include "graspless/regress/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "graspless/model/json_reader.hpp"
+#include "graspless/model/scene.hpp"
+#include "graspless/planner/bench.hpp"
+
+namespace graspless::regress {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::string_view kSummaryFormat = "graspless-regress-summary";
+
+std::string absolute_path(const fs::path& path) {
+  return fs::absolute(path).lexically_normal().generic_string();
+}
+
+// Planner CPU times through the bench statistics, so percentiles mean the same in both tools.
+BenchSummary planning_statistics(const std::vector<const RunResult*>& runs) {
+  std::vector<TrialResult> trials;
+  for (const RunResult* run : runs) {
+    TrialResult trial;
+    trial.index = run->index;
+    trial.seed = run->seed;
+    trial.reached = run->planned;
+    trial.stats.cpu_time_s = run->cpu_time_s;
+    trial.stats.regrasps = run->regrasps;
+    trial.plan_valid = run->plan_valid;
+    trials.push_back(trial);
+  }
+  return summarize(trials);
+}
+
+// Mean and worst of the validation metric `name` over the validated runs; nothing when none.
+struct Spread {
+  int count = 0;
+  double sum = 0.0;
+  double worst = 0.0;
+};
+Spread spread_of(const std::vector<const RunResult*>& runs, const std::string& name) {
+  Spread spread;
+  for (const RunResult* run : runs) {
+    const auto found = run->metrics.find(name);
+    if (!run->validated || found == run->metrics.end()) continue;
+    spread.worst = spread.count == 0 ? found->second : std::max(spread.worst, found->second);
+    spread.sum += found->second;
+    ++spread.count;
+  }
+  return spread;
+}
+
+void add_error_metrics(const std::vector<const RunResult*>& runs, CaseSummary& summary) {
+  const Spread final_position = spread_of(runs, "final_position_error");
+  if (final_position.count > 0) {
+    summary.metrics["mean_final_position_error"] = final_position.sum / final_position.count;
+    summary.metrics["worst_final_position_error"] = final_position.worst;
+  }
+  const std::pair<const char*, const char*> worst_of[] = {
+      {"final_heading_error_deg", "worst_final_heading_error_deg"},
+      {"max_position_error", "worst_position_error"},
+      {"max_heading_error_deg", "worst_heading_error_deg"},
+  };
+  for (const auto& [source, target] : worst_of) {
+    const Spread spread = spread_of(runs, source);
+    if (spread.count > 0) summary.metrics[target] = spread.worst;
+  }
+}
+
+// Why runs failed, most frequent first: planning reasons, plan check failures, failed checks.
+std::vector<std::string> failure_causes(const std::vector<const RunResult*>& runs) {
+  std::map<std::string, int> counts;
+  for (const RunResult* run : runs) {
+    if (!run->planned) ++counts["no plan (" + run->plan_reason + ")"];
+    if (!run->plan_valid) ++counts["plan fails check-plan"];
+    if (!run->error.empty()) ++counts["replay error"];
+    std::set<std::string> names;  // a check counts once per run
+    for (const std::string& line : run->failed_checks) names.insert(line.substr(0, line.find(' ')));
+    for (const std::string& name : names) ++counts[name];
+  }
+  std::vector<std::pair<std::string, int>> sorted(counts.begin(), counts.end());
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::vector<std::string> causes;
+  for (const auto& [cause, count] : sorted)
+    causes.push_back(cause + " (" + std::to_string(count) + ")");
+  return causes;
+}
+
+CaseSummary summarize_case(const CaseInfo& info, const std::vector<RunResult>& all_runs) {
+  CaseSummary summary;
+  summary.info = info;
+  summary.runs_expected = static_cast<int>(info.seeds.size());
+  std::vector<const RunResult*> runs;
+  for (const RunResult& run : all_runs) {
+    if (run.case_name == info.name) runs.push_back(&run);
+  }
+  summary.runs = static_cast<int>(runs.size());
+  for (const RunResult* run : runs) {
+    summary.planned += run->planned ? 1 : 0;
+    summary.invalid_plans += run->plan_valid ? 0 : 1;
+    summary.validated += run->validated ? 1 : 0;
+    summary.passed += run->passed() ? 1 : 0;
+    summary.errors += run->error.empty() ? 0 : 1;
+  }
+  summary.failure_causes = failure_causes(runs);
+  if (runs.empty()) return summary;
+  const BenchSummary planning = planning_statistics(runs);
+  summary.metrics["planning_success_rate"] = static_cast<double>(summary.planned) / summary.runs;
+  summary.metrics["invalid_plans"] = summary.invalid_plans;
+  summary.metrics["cpu_time_p50_s"] = planning.median_cpu_s;
+  summary.metrics["cpu_time_p90_s"] = planning.p90_cpu_s;
+  if (summary.planned > 0) {
+    summary.metrics["mean_regrasps"] = planning.mean_regrasps;
+    const auto passed_validation = std::count_if(
+        runs.begin(), runs.end(), [](const RunResult* r) { return r->validation_passed; });
+    summary.metrics["validation_pass_rate"] =
+        static_cast<double>(passed_validation) / summary.planned;
+  }
+  add_error_metrics(runs, summary);
+  return summary;
+}
+
+nlohmann::json case_info_to_json(const CaseInfo& info) {
+  return {{"name", info.name},
+          {"scene", info.scene},
+          {"profile", info.profile},
+          {"seeds", info.seeds},
+          {"expect", to_string(info.expect)},
+          {"note", info.note}};
+}
+
+CaseInfo parse_case_info(const JsonNode& node) {
+  node.require_object({"name", "scene", "profile", "seeds", "expect", "note"});
+  CaseInfo info;
+  info.name = node.child("name").string();
+  info.scene = node.child("scene").string();
+  info.profile = node.child("profile").string();
+  const JsonNode seeds = node.child("seeds");
+  for (std::size_t i = 0; i < seeds.array_size(); ++i) {
+    info.seeds.push_back(seeds.element(i).unsigned_integer());
+  }
+  info.expect = node.child("expect").one_of({"pass", "known-hard"}) == "pass"
+                    ? Expectation::kPass
+                    : Expectation::kKnownHard;
+  info.note = node.child("note").string();
+  return info;
+}
+
+nlohmann::json run_to_json(const RunResult& run) {
+  return {{"index", run.index},
+          {"case", run.case_name},
+          {"seed", run.seed},
+          {"planned", run.planned},
+          {"plan_reason", run.plan_reason},
+          {"cpu_time_s", run.cpu_time_s},
+          {"regrasps", run.regrasps},
+          {"waypoints", run.waypoints},
+          {"plan_valid", run.plan_valid},
+          {"check_reason", run.check_reason},
+          {"validated", run.validated},
+          {"validation_passed", run.validation_passed},
+          {"metrics", run.metrics},
+          {"failed_checks", run.failed_checks},
+          {"error", run.error},
+          {"wall_time_s", run.wall_time_s},
+          {"folder", run.folder},
+          {"report", run.report},
+          {"snapshot", run.snapshot}};
+}
+
+RunResult parse_run(const JsonNode& node) {
+  node.require_object({"index", "case", "seed", "planned", "plan_reason", "cpu_time_s", "regrasps",
+                       "waypoints", "plan_valid", "check_reason", "validated", "validation_passed",
+                       "metrics", "failed_checks", "error", "wall_time_s", "folder", "report",
+                       "snapshot"});
+  RunResult run;
+  run.index = static_cast<int>(node.child("index").integer(0, INT32_MAX));
+  run.case_name = node.child("case").string();
+  run.seed = node.child("seed").unsigned_integer();
+  run.planned = node.child("planned").boolean();
+  run.plan_reason = node.child("plan_reason").string();
+  run.cpu_time_s = node.child("cpu_time_s").non_negative();
+  run.regrasps = static_cast<int>(node.child("regrasps").integer(0, INT32_MAX));
+  run.waypoints = static_cast<int>(node.child("waypoints").integer(0, INT32_MAX));
+  run.plan_valid = node.child("plan_valid").boolean();
+  run.check_reason = node.child("check_reason").string();
+  run.validated = node.child("validated").boolean();
+  run.validation_passed = node.child("validation_passed").boolean();
+  const JsonNode metrics = node.child("metrics");
+  if (!metrics.raw().is_object()) metrics.fail("an object of validation metrics");
+  for (const auto& [name, unused] : metrics.raw().items()) {
+    run.metrics[name] = metrics.child(name).number();
+  }
+  const JsonNode failed = node.child("failed_checks");
+  for (std::size_t i = 0; i < failed.array_size(); ++i) {
+    run.failed_checks.push_back(failed.element(i).string());
+  }
+  run.error = node.child("error").string();
+  run.wall_time_s = node.child("wall_time_s").non_negative();
+  run.folder = node.child("folder").string();
+  run.report = node.child("report").string();
+  run.snapshot = node.child("snapshot").string();
+  return run;
+}
+
+void check_same_suite(const RegressSummary& first, const RegressSummary& other,
+                      const std::string& source) {
+  if (other.suite.name != first.suite.name || other.suite.cases != first.suite.cases) {
+    throw InputError(source + ": key 'suite': expected the suite '" + first.suite.name +
+                     "' with the same cases and seeds as the first shard, got the suite '" +
+                     other.suite.name + "'");
+  }
+}
+
+// A path written relative to a shard's folder, rewritten relative to the merged output.
+std::string rebase(const std::string& relative, const fs::path& shard, const fs::path& out) {
+  if (relative.empty()) return relative;
+  const fs::path absolute = fs::absolute(shard / relative).lexically_normal();
+  return absolute.lexically_relative(fs::absolute(out).lexically_normal()).generic_string();
+}
+
+}  // namespace
+
+int SuiteInfo::total_runs() const {
+  int total = 0;
+  for (const CaseInfo& info : cases) total += static_cast<int>(info.seeds.size());
+  return total;
+}
+
+SuiteInfo describe_suite(const Suite& suite) {
+  SuiteInfo info;
+  info.name = suite.name;
+  info.path = absolute_path(suite.path);
+  info.baseline = absolute_path(suite.baseline_path);
+  for (const RegressCase& c : suite.cases) {
+    // Shown relative to the suite file, as the suite names it; absolute when it cannot be.
+    std::string scene = c.scene_path.lexically_relative(suite.path.parent_path()).string();
+    if (scene.empty()) scene = absolute_path(c.scene_path);
+    info.cases.push_back({c.name, scene, c.profile, c.seeds, c.expect, c.note});
+  }
+  return info;
+}
+
+double Tolerance::allowed(double baseline) const {
+  return absolute + relative * std::abs(baseline);
+}
+
+const std::vector<MetricDefinition>& case_metrics() {
+  // Rates and plan validity are deterministic for a given seed (the planner stops on its
+  // iteration cap long before its wall-clock budget), so any drop is news. CPU times measure a
+  // shared machine and get a factor of two; pose errors move with every physics tweak and get
+  // half their value plus a floor.
+  static const std::vector<MetricDefinition> metrics = {
+      {"planning_success_rate", Better::kHigher, {0.0, 0.0}, "runs that reached the goal"},
+      {"invalid_plans", Better::kLower, {0.0, 0.0}, "returned plans failing check-plan"},
+      {"validation_pass_rate", Better::kHigher, {0.0, 0.0}, "planned runs passing validation"},
+      {"cpu_time_p50_s", Better::kLower, {1.0, 1.0}, "median planning CPU time"},
+      {"cpu_time_p90_s", Better::kLower, {1.0, 1.0}, "90th percentile planning CPU time"},
+      {"mean_regrasps", Better::kLower, {0.5, 0.25}, "regrasps on the returned paths"},
+      {"mean_final_position_error", Better::kLower, {0.05, 0.5}, "final position error"},
+      {"worst_final_position_error", Better::kLower, {0.05, 0.5}, "worst final position error"},
+      {"worst_final_heading_error_deg", Better::kLower, {0.25, 0.5}, "worst final heading error"},
+      {"worst_position_error", Better::kLower, {0.05, 0.5}, "worst position error on the way"},
+      {"worst_heading_error_deg", Better::kLower, {0.25, 0.5}, "worst heading error on the way"},
+  };
+  return metrics;
+}
+
+const MetricDefinition* find_metric(std::string_view name) {
+  for (const MetricDefinition& metric : case_metrics()) {
+    if (metric.name == name) return &metric;
+  }
+  return nullptr;
+}
+
+std::vector<CaseSummary> summarize_cases(const RegressSummary& summary) {
+  std::vector<CaseSummary> cases;
+  for (const CaseInfo& info : summary.suite.cases)
+    cases.push_back(summarize_case(info, summary.runs));
+  return cases;
+}
+
+nlohmann::json runs_to_json(const RegressSummary& summary) {
+  nlohmann::json cases = nlohmann::json::array();
+  for (const CaseInfo& info : summary.suite.cases) cases.push_back(case_info_to_json(info));
+  nlohmann::json runs = nlohmann::json::array();
+  for (const RunResult& run : summary.runs) runs.push_back(run_to_json(run));
+  return {{"format", kSummaryFormat},
+          {"version", 1},
+          {"suite",
+           {{"name", summary.suite.name},
+            {"path", summary.suite.path},
+            {"baseline", summary.suite.baseline},
+            {"cases", cases}}},
+          {"shards", summary.shards},
+          {"interrupted", summary.interrupted},
+          {"complete", summary.complete()},
+          {"runs_total", summary.suite.total_runs()},
+          {"runs_finished", summary.runs.size()},
+          {"wall_time_s", summary.wall_time_s},
+          {"jobs", summary.jobs},
+          {"runs", runs}};
+}
+
+RegressSummary parse_summary(const nlohmann::json& json, std::string_view source) {
+  const JsonNode root(json, std::string(source), "");
+  // The derived keys (case summaries, comparison) are recomputed from the runs, never trusted.
+  root.require_object({"format", "version", "suite", "shards", "interrupted", "complete",
+                       "runs_total", "runs_finished", "wall_time_s", "jobs", "runs", "cases",
+                       "comparison"});
+  root.child("format").one_of({kSummaryFormat});
+  root.child("version").integer(1, 1);
+  RegressSummary summary;
+  const JsonNode suite = root.child("suite");
+  suite.require_object({"name", "path", "baseline", "cases"});
+  summary.suite.name = suite.child("name").string();
+  summary.suite.path = suite.child("path").string();
+  summary.suite.baseline = suite.child("baseline").string();
+  const JsonNode cases = suite.child("cases");
+  for (std::size_t i = 0; i < cases.array_size(); ++i) {
+    summary.suite.cases.push_back(parse_case_info(cases.element(i)));
+  }
+  const JsonNode shards = root.child("shards");
+  for (std::size_t i = 0; i < shards.array_size(); ++i) {
+    summary.shards.push_back(shards.element(i).string());
+  }
+  summary.interrupted = root.child("interrupted").boolean();
+  summary.wall_time_s = root.child("wall_time_s").non_negative();
+  summary.jobs = static_cast<int>(root.child("jobs").integer(1, 4096));
+  const JsonNode runs = root.child("runs");
+  for (std::size_t i = 0; i < runs.array_size(); ++i) {
+    RunResult run = parse_run(runs.element(i));
+    const bool known = std::any_of(summary.suite.cases.begin(), summary.suite.cases.end(),
+                                   [&](const CaseInfo& c) { return c.name == run.case_name; });
+    if (!known) runs.element(i).child("case").fail("the name of a case of this suite");
+    summary.runs.push_back(std::move(run));
+  }
+  return summary;
+}
+
+RegressSummary load_summary(const fs::path& path) {
+  return parse_summary(read_json_file(path), path.string());
+}
+
+RegressSummary merge_summaries(const std::vector<std::pair<RegressSummary, fs::path>>& shards,
+                               const fs::path& out) {
+  if (shards.empty()) throw InputError("regress-merge: expected at least one shard folder");
+  RegressSummary merged;
+  merged.suite = shards.front().first.suite;
+  std::map<int, std::string> owner;  // run index -> the shard folder it came from
+  for (const auto& [shard, folder] : shards) {
+    const std::string source = (folder / "summary.json").string();
+    check_same_suite(shards.front().first, shard, source);
+    merged.shards.insert(merged.shards.end(), shard.shards.begin(), shard.shards.end());
+    merged.interrupted = merged.interrupted || shard.interrupted;
+    merged.wall_time_s += shard.wall_time_s;
+    merged.jobs = std::max(merged.jobs, shard.jobs);
+    for (RunResult run : shard.runs) {
+      const auto [existing, inserted] = owner.emplace(run.index, folder.string());
+      if (!inserted) {
+        throw InputError(source + ": run " + std::to_string(run.index) + " (" + run.case_name +
+                         ", seed " + std::to_string(run.seed) + ") is also in " + existing->second +
+                         "; expected shards that do not overlap");
+      }
+      run.folder = rebase(run.folder, folder, out);
+      run.report = rebase(run.report, folder, out);
+      run.snapshot = rebase(run.snapshot, folder, out);
+      merged.runs.push_back(std::move(run));
+    }
+  }
+  std::sort(merged.runs.begin(), merged.runs.end(),
+            [](const RunResult& a, const RunResult& b) { return a.index < b.index; });
+  return merged;
+}
+
+}  // namespace graspless::regress

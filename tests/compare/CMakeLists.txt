@@ -1,0 +1,2 @@
+graspless_add_test(compare_tests SOURCES ompl_planner_test.cpp LIBS ompl_compare)
+add_dependencies(compare_tests graspless)

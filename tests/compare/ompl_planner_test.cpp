@@ -1,0 +1,96 @@
+#include "graspless/compare/ompl_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "command_runner.hpp"
+#include "graspless/planner/plan_checker.hpp"
+
+namespace graspless {
+namespace {
+
+Scene plan_a() {
+  return load_scene(std::string(GRASPLESS_SOURCE_DIR) + "/assets/scenes/plan_a.json");
+}
+
+// Budgets are motion checks, not seconds, so the outcome does not depend on the machine's load.
+PlannerOptions small_budget(std::uint64_t seed) {
+  PlannerOptions options;
+  options.seed = seed;
+  options.max_iterations = 20000;
+  options.time_limit_s = 600;
+  return options;
+}
+
+std::vector<Pose> poses_of(const Plan& plan) {
+  std::vector<Pose> poses;
+  for (const Waypoint& waypoint : plan.path) poses.push_back(waypoint.pose);
+  return poses;
+}
+
+class EveryOmplPlanner : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryOmplPlanner, SolvesPlanAWithAPlanThatPassesCheckPlan) {
+  const OmplPlanner planner(GetParam());
+  const Plan plan = planner.plan(plan_a(), small_budget(7));
+  ASSERT_TRUE(plan.reached) << GetParam() << " stopped: " << plan.reason;
+  const PlanCheck check = check_plan(plan);
+  EXPECT_TRUE(check.valid) << "waypoint " << check.waypoint << ": " << check.reason;
+  EXPECT_EQ(plan.profile, "ompl:" + GetParam());
+  EXPECT_GT(plan.stats.step_checks, 0);
+  EXPECT_GT(plan.stats.tree_nodes, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Compare, EveryOmplPlanner,
+                         ::testing::ValuesIn(OmplPlanner::known_names()));
+
+TEST(OmplPlanner, SameSeedSamePlanWhateverRanBefore) {
+  const OmplPlanner planner("KPIECE1");
+  const Plan first = planner.plan(plan_a(), small_budget(3));
+  const Plan other = OmplPlanner("RRT").plan(plan_a(), small_budget(4));
+  const Plan again = planner.plan(plan_a(), small_budget(3));
+  ASSERT_TRUE(first.reached);
+  EXPECT_EQ(poses_of(first), poses_of(again));
+  EXPECT_EQ(first.stats.step_checks, again.stats.step_checks);
+  EXPECT_NE(poses_of(first), poses_of(other));
+}
+
+TEST(OmplPlanner, StopsAtTheIterationCapWithAReason) {
+  PlannerOptions options = small_budget(1);
+  options.max_iterations = 3;
+  const Plan plan = OmplPlanner("RRT").plan(plan_a(), options);
+  EXPECT_FALSE(plan.reached);
+  EXPECT_EQ(plan.reason, "max_iterations");
+  EXPECT_TRUE(plan.path.empty());
+}
+
+TEST(OmplPlanner, RejectsAnUnknownPlannerNamingTheAcceptedOnes) {
+  try {
+    OmplPlanner planner("PRM");
+    FAIL() << "an unknown planner was accepted";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("'PRM'"), std::string::npos) << message;
+    EXPECT_NE(message.find("RRT, RRTConnect, KPIECE1"), std::string::npos) << message;
+  }
+}
+
+TEST(BenchCommand, RejectsAnUnknownOmplPlannerWithExitTwo) {
+  const auto result = testing::run_graspless(std::string("bench ") + GRASPLESS_SOURCE_DIR +
+                                             "/assets/scenes/plan_a.json --planner ompl:PRM");
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find("ompl:PRM"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("accepted"), std::string::npos) << result.output;
+}
+
+TEST(BenchCommand, ComparesOmplAndGmrrtInOneRun) {
+  const auto result = testing::run_graspless(
+      std::string("bench ") + GRASPLESS_SOURCE_DIR +
+      "/assets/scenes/plan_a.json --trials 2 --planner gmrrt:fast --planner ompl:RRTConnect");
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("planner gmrrt:fast"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("planner ompl:RRTConnect"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("plans failing check-plan 0"), std::string::npos) << result.output;
+}
+
+}  // namespace
+}  // namespace graspless
