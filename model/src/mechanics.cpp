@@ -131,18 +131,12 @@ struct StabilityEvaluator::Impl {
     StabilityResult result;
   };
 
-  // Which commands a search may choose: any in SPEC section 3's [0, Nmax], or the planner's
-  // (ContactModel::planning_command_ceilings).
-  enum class Commands { kAny, kPlanning };
-
+  // `ceilings`: per finger, the largest command a search may choose (empty: SPEC's Nmax).
   ModeSelection select_modes(std::span<const FingerLocation> fingers, double z_needed,
-                             std::span<const FingerControl> previous, Commands commands);
+                             std::span<const FingerControl> previous,
+                             std::span<const double> ceilings);
   ModeResult solve_modes(std::span<const ControlMode> modes, double give_up_at,
                          std::span<const FingerControl> previous, std::span<const double> ceilings);
-  std::vector<double> ceilings(std::span<const FingerLocation> fingers, Commands commands) const {
-    if (commands == Commands::kAny) return {};
-    return model.planning_command_ceilings(fingers);
-  }
 
   // Answers one call with the GLPK reference: created, used and destroyed here, in the calling
   // thread, as GLPK requires.
@@ -209,7 +203,7 @@ StabilityEvaluator::Impl::ModeResult StabilityEvaluator::Impl::solve_modes(
 // (Without a threshold that relaxation rarely pays: measured slower on pinches.)
 StabilityEvaluator::Impl::ModeSelection StabilityEvaluator::Impl::select_modes(
     std::span<const FingerLocation> fingers, double z_needed,
-    std::span<const FingerControl> previous, Commands commands) {
+    std::span<const FingerControl> previous, std::span<const double> ceilings) {
   using Outcome = ModeSelection::Outcome;
   const auto candidates = undominated(model.admissible_modes(fingers));
   const auto first_controls = controls_of(candidates.front(), {});
@@ -233,7 +227,7 @@ StabilityEvaluator::Impl::ModeSelection StabilityEvaluator::Impl::select_modes(
     if (best && best->z >= bound - tie_tolerance(bound)) break;
     double give_up_at = threshold ? z_needed - tie_tolerance(z_needed) : -kZCap;
     if (best) give_up_at = std::max(give_up_at, best->z + tie_tolerance(best->z));
-    ModeResult mode_result = solve_modes(modes, give_up_at, previous, ceilings(fingers, commands));
+    ModeResult mode_result = solve_modes(modes, give_up_at, previous, ceilings);
     switch (mode_result.outcome) {
       case ModeResult::Outcome::kFailed:
         return {Outcome::kFailed, {}};
@@ -298,7 +292,7 @@ StabilityResult StabilityEvaluator::evaluate_modes(const Pose& pose, const Eigen
 StabilityResult StabilityEvaluator::evaluate_auto(const Pose& pose, const Eigen::Vector3d& step,
                                                   std::span<const FingerLocation> fingers) {
   impl_->load(pose, step, fingers);
-  auto selection = impl_->select_modes(fingers, -DenseSimplex::kInfinity, {}, Impl::Commands::kAny);
+  auto selection = impl_->select_modes(fingers, -DenseSimplex::kInfinity, {}, {});
   if (selection.outcome == Impl::ModeSelection::Outcome::kBest) return std::move(selection.result);
   return impl_->with_reference([&](ReferenceStabilityEvaluator& reference) {
     return reference.evaluate_auto(pose, step, fingers);
@@ -346,7 +340,8 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
     }
     at_previous = e;
   }
-  auto selection = impl_->select_modes(fingers, z_min, previous, Impl::Commands::kPlanning);
+  const std::vector<double> ceilings = impl_->model.planning_command_ceilings(fingers);
+  auto selection = impl_->select_modes(fingers, z_min, previous, ceilings);
   if (selection.outcome == Outcome::kFailed) return fall_back();
   StabilityResult& best = selection.result;
   if (selection.outcome == Outcome::kBelow || !keep_previous) return std::move(best);
@@ -361,7 +356,6 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
   }
   if (!has_force(modes)) return std::move(best);
   const CornerEvaluation* seed = modes == previous_modes ? &*at_previous : nullptr;
-  const auto ceilings = impl_->ceilings(fingers, Impl::Commands::kPlanning);
   const CommandChoice choice =
       impl_->search.closest(impl_->corners, modes, target, z_min, seed, ceilings);
   switch (choice.outcome) {
