@@ -8,6 +8,7 @@ add_library(model
   src/contact_model.cpp
   src/corner_solver.cpp
   src/dense_simplex.cpp
+  src/force_spread.cpp
   src/glpk_lp.cpp
   src/json_reader.cpp
   src/mechanics.cpp
@@ -15,6 +16,7 @@ add_library(model
   src/pose.cpp
   src/reference_stability.cpp
   src/scene.cpp
+  src/step_outcome.cpp
 )
 add_library(graspless::model ALIAS model)
 target_include_directories(model PUBLIC include PRIVATE src)

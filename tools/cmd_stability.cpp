@@ -49,7 +49,8 @@ StabilityResult evaluate(StabilityEvaluator& evaluator, const Pose& pose,
   return *best;
 }
 
-void print_text(const StabilityResult& result, const std::vector<FingerArgument>& fingers) {
+void print_text(const StabilityResult& result, const std::optional<ForceRange>& range,
+                const std::vector<FingerArgument>& fingers) {
   if (result.feasible()) {
     std::printf("z = %.6g (feasible%s)\n", result.z, result.z >= kZCap ? ", capped" : "");
   } else {
@@ -63,23 +64,36 @@ void print_text(const StabilityResult& result, const std::vector<FingerArgument>
     if (control.mode == ControlMode::kForce && result.feasible()) {
       std::printf("  N_cmd = %.6g", control.normal_force);
     }
+    if (range && range->equilibrium && control.mode == ControlMode::kPosition) {
+      std::printf("  N in [%.6g, %.6g]", range->lowest[i], range->highest[i]);
+    }
     std::printf("\n");
+  }
+  if (range && range->equilibrium) {
+    std::printf(
+        "force margin = %.6g (how far every position finger's force stays inside (0, "
+        "max_normal_force) over all undisturbed equilibria)\n",
+        range->margin);
   }
 }
 
-void print_json(const StabilityResult& result) {
+void print_json(const StabilityResult& result, const std::optional<ForceRange>& range) {
+  const bool ranged = range && range->equilibrium;
   nlohmann::json fingers = nlohmann::json::array();
-  for (const auto& control : result.controls) {
+  for (std::size_t i = 0; i < result.controls.size(); ++i) {
+    const auto& control = result.controls[i];
     nlohmann::json finger = {{"mode", to_string(control.mode)}};
     if (control.mode == ControlMode::kForce && result.feasible()) {
       finger["normal_force"] = control.normal_force;
     } else {
       finger["normal_force"] = nullptr;
     }
+    finger["force_range"] =
+        ranged ? nlohmann::json{range->lowest[i], range->highest[i]} : nlohmann::json(nullptr);
     fingers.push_back(finger);
   }
-  const nlohmann::json out = {
-      {"z", result.z}, {"feasible", result.feasible()}, {"fingers", fingers}};
+  nlohmann::json out = {{"z", result.z}, {"feasible", result.feasible()}, {"fingers", fingers}};
+  out["force_margin"] = ranged ? nlohmann::json(range->margin) : nlohmann::json(nullptr);
   std::cout << out.dump() << "\n";
 }
 
@@ -110,7 +124,8 @@ void add_stability_command(CLI::App& app, Action& action) {
       ->required()
       ->allow_extra_args(false);
   command->add_flag("--json", args->json,
-                    "Print one JSON object {z, feasible, fingers: [{mode, normal_force}]}");
+                    "Print one JSON object {z, feasible, force_margin, fingers: [{mode, "
+                    "normal_force, force_range}]}");
   command->callback([args, &action] {
     action = [args] {
       const Scene scene = load_scene(args->scene);
@@ -129,10 +144,16 @@ void add_stability_command(CLI::App& app, Action& action) {
       const Eigen::Vector3d step(args->step[0], args->step[1], args->step[2]);
       StabilityEvaluator evaluator(scene, body);
       const StabilityResult result = evaluate(evaluator, pose, step, fingers);
+      std::optional<ForceRange> range;
+      if (result.feasible()) {
+        std::vector<FingerLocation> locations;
+        for (const auto& finger : fingers) locations.push_back(finger.location);
+        range = evaluator.force_range(pose, step, locations, result.controls);
+      }
       if (args->json) {
-        print_json(result);
+        print_json(result, range);
       } else {
-        print_text(result, fingers);
+        print_text(result, range, fingers);
       }
       return kSuccess;
     };

@@ -1,5 +1,6 @@
 # Comparison of a replay trace with its plan (SPEC 7).
 add_library(validate
+  src/diagnosis.cpp
   src/validate.cpp
 )
 add_library(graspless::validate ALIAS validate)

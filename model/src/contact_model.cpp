@@ -42,6 +42,24 @@ double inradius(const std::vector<Eigen::Vector2d>& polygon) {
 
 }  // namespace
 
+void merge_force_ranges(std::optional<ForceRange>& into, const ForceRange& range) {
+  if (!into) {
+    into = range;
+    return;
+  }
+  into->equilibrium = into->equilibrium && range.equilibrium;
+  into->margin = std::min(into->margin, range.margin);
+  if (!into->equilibrium) {
+    into->lowest.clear();
+    into->highest.clear();
+    return;
+  }
+  for (std::size_t i = 0; i < into->lowest.size(); ++i) {
+    into->lowest[i] = std::min(into->lowest[i], range.lowest[i]);
+    into->highest[i] = std::max(into->highest[i], range.highest[i]);
+  }
+}
+
 ContactModel::ContactModel(const Scene& scene, const Body& body)
     : body_(&body),
       max_normal_force_(scene.fingers.max_normal_force),
@@ -49,6 +67,7 @@ ContactModel::ContactModel(const Scene& scene, const Body& body)
       mu_finger_(scene.friction.object_finger),
       weight_(scene.object.mass * scene.gravity),
       z_min_(scene.planner.z_min),
+      rules_(scene.planner.rules),
       footprint_inradius_(inradius(body.footprint())),
       ell_(body.footprint_radius()),
       corners_(disturbance_corners(body.footprint_radius())) {
@@ -72,7 +91,10 @@ void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& ste
   const Eigen::Vector3d com = body_->center_of_mass();
   const Eigen::Vector2d translation = world_to_object_direction(pose, step.head<2>());
   const double scale = translation.norm() + std::abs(step.z()) * ell_;
-  for (const auto& vertex : body_->footprint()) {
+  const auto& footprint = body_->footprint();
+  for (std::size_t j = 0; j < footprint.size(); ++j) {
+    const Eigen::Vector2d& vertex = footprint[j];
+    const int index = static_cast<int>(j);
     const Eigen::Vector3d lever = Eigen::Vector3d(vertex.x(), vertex.y(), 0.0) - com;
     const Eigen::Vector2d velocity =
         translation + step.z() * Eigen::Vector2d(-vertex.y(), vertex.x());
@@ -80,13 +102,13 @@ void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& ste
     if (speed > 1e-9 * scale && speed > 0.0) {
       const Eigen::Vector2d along = velocity / speed;
       out.push_back(
-          {unit_wrench(lever, {-mu_floor_ * along.x(), -mu_floor_ * along.y(), 1.0}), -1});
+          {unit_wrench(lever, {-mu_floor_ * along.x(), -mu_floor_ * along.y(), 1.0}), -1, index});
       continue;
     }
     // The rotation centre sits on this vertex: static friction anywhere in its cone.
     for (std::size_t l = 0; l < cone_cos_.size(); ++l) {
-      out.push_back(
-          {unit_wrench(lever, {mu_floor_ * cone_cos_[l], mu_floor_ * cone_sin_[l], 1.0}), -1});
+      out.push_back({unit_wrench(lever, {mu_floor_ * cone_cos_[l], mu_floor_ * cone_sin_[l], 1.0}),
+                     -1, index});
     }
   }
   for (std::size_t i = 0; i < fingers.size(); ++i) {
@@ -108,6 +130,20 @@ void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& ste
   }
 }
 
+std::vector<Eigen::Vector3d> ContactModel::strayed_steps(const Eigen::Vector3d& step) const {
+  std::vector<Eigen::Vector3d> steps;
+  const double tolerance = rules_.direction_tolerance_deg * kPi / 180.0;
+  if (tolerance <= 0.0) return steps;
+  const double m = std::tan(tolerance) * (step.head<2>().norm() + std::abs(step.z()) * ell_);
+  if (m <= 0.0) return steps;
+  for (const double sign : {1.0, -1.0}) {
+    steps.push_back(step + Eigen::Vector3d(sign * m, 0.0, 0.0));
+    steps.push_back(step + Eigen::Vector3d(0.0, sign * m, 0.0));
+    steps.push_back(step + Eigen::Vector3d(0.0, 0.0, sign * m / ell_));
+  }
+  return steps;
+}
+
 bool ContactModel::on_top_face(const FingerLocation& finger) const {
   return body_->face(finger.face).normal.z() >= 0.5;
 }
@@ -120,6 +156,7 @@ bool ContactModel::opposed(const FingerLocation& a, const FingerLocation& b) con
 std::vector<double> ContactModel::planning_command_ceilings(
     std::span<const FingerLocation> fingers) const {
   std::vector<double> ceilings(fingers.size(), max_normal_force_);
+  if (!rules_.pinch_ceilings) return ceilings;
   for (std::size_t i = 0; i < fingers.size(); ++i) {
     const double height = body_->location_point(fingers[i]).z();
     for (std::size_t j = 0; j < fingers.size(); ++j) {

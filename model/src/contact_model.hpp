@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -21,15 +22,21 @@ inline constexpr int kCorners = 16;
 
 // A contact force generator: a direction at a point, owned by a floor vertex or a finger.
 struct Generator {
-  Wrench wrench;  // force and moment about the centre of mass of a unit multiplier
-  int finger;     // -1 for floor contacts
+  Wrench wrench;    // force and moment about the centre of mass of a unit multiplier
+  int finger;       // -1 for floor contacts
+  int vertex = -1;  // the footprint vertex of a floor contact, -1 for fingers
 };
+
+// Widens `into` by `range`: the smaller margin, each finger's lower lowest and higher highest
+// (no ranges once either has no equilibrium). An empty `into` becomes `range`.
+void merge_force_ranges(std::optional<ForceRange>& into, const ForceRange& range);
 
 class ContactModel {
  public:
   ContactModel(const Scene& scene, const Body& body);
 
   const Body& body() const { return *body_; }
+  const StepRules& rules() const { return rules_; }
   double max_normal_force() const { return max_normal_force_; }
   // The disturbance corners (+-1, +-1, +-1, 0, 0, +-ell): forces and yaw moment only.
   const std::array<Wrench, kCorners>& corners() const { return corners_; }
@@ -48,6 +55,11 @@ class ContactModel {
   void build_generators(const Pose& pose, const Eigen::Vector3d& step,
                         std::span<const FingerLocation> fingers, std::vector<Generator>& out,
                         FingerFriction friction = FingerFriction::kCone) const;
+
+  // Step directions within the rules' direction tolerance of `step` (world frame): `step` plus
+  // m e for e = +-x, +-y and +-1/ell in the rotation, where m = tan(tolerance) times the step's
+  // speed at the footprint rim (|translation| + |rotation| ell). Empty when the tolerance is 0.
+  std::vector<Eigen::Vector3d> strayed_steps(const Eigen::Vector3d& step) const;
 
   std::vector<std::vector<ControlMode>> admissible_modes(
       std::span<const FingerLocation> fingers) const;
@@ -84,6 +96,7 @@ class ContactModel {
   double mu_finger_;
   double weight_;  // m g
   double z_min_;
+  StepRules rules_;
   double footprint_inradius_;
   double ell_;
   std::array<Wrench, kCorners> corners_;

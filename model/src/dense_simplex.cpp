@@ -70,6 +70,12 @@ void DenseSimplex::set_objective(int column, double coefficient) {
   if (phase_ == kPhaseTwo) enter_phase_two();
 }
 
+void DenseSimplex::set_objective(std::span<const double> coefficients) {
+  assert(static_cast<int>(coefficients.size()) == columns_);
+  std::copy(coefficients.begin(), coefficients.end(), cost_.begin());
+  if (phase_ == kPhaseTwo) enter_phase_two();
+}
+
 double DenseSimplex::nonbasic_value(int column) const {
   const auto j = static_cast<std::size_t>(column);
   return at_upper_[j] ? upper_[j] : lower_[j];

@@ -47,6 +47,8 @@ class DenseSimplex {
   // follow its move to the new bound.
   void set_bounds(int column, double lower, double upper);
   void set_objective(int column, double coefficient);
+  // Replaces the whole structural objective at once (one reduced-cost update in phase 2).
+  void set_objective(std::span<const double> coefficients);
 
   // Phase 1 from the artificial basis. kOptimal: a feasible basis is loaded. kInfeasible: the
   // phase-1 state is kept, so infeasibility() and row_dual() describe the certificate.

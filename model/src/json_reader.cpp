@@ -25,6 +25,10 @@ void JsonNode::fail(std::string_view expected) const {
 }
 
 void JsonNode::require_object(std::initializer_list<std::string_view> allowed) const {
+  require_object(std::span<const std::string_view>(allowed.begin(), allowed.size()));
+}
+
+void JsonNode::require_object(std::span<const std::string_view> allowed) const {
   if (!value_->is_object()) fail("an object");
   for (const auto& [name, unused] : value_->items()) {
     bool known = false;

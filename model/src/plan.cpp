@@ -26,6 +26,7 @@ json finger_to_json(const PlannedFinger& finger) {
   } else {
     out["normal_force"] = nullptr;
   }
+  if (finger.force_range) out["force_range"] = {(*finger.force_range)[0], (*finger.force_range)[1]};
   return out;
 }
 
@@ -40,6 +41,7 @@ json waypoint_to_json(const Waypoint& waypoint) {
   } else {
     out["z"] = nullptr;
   }
+  if (waypoint.force_margin) out["force_margin"] = *waypoint.force_margin;
   return out;
 }
 
@@ -56,7 +58,7 @@ double read_face_coordinate(const JsonNode& node, const Face& face, int axis) {
 }
 
 PlannedFinger read_finger(const JsonNode& node, const Body& body) {
-  node.require_object({"face", "u", "v", "mode", "normal_force"});
+  node.require_object({"face", "u", "v", "mode", "normal_force", "force_range"});
   PlannedFinger finger;
   finger.location.face = static_cast<int>(node.child("face").integer(0, body.face_count() - 1));
   const Face& face = body.face(finger.location.face);
@@ -70,11 +72,16 @@ PlannedFinger read_finger(const JsonNode& node, const Body& body) {
   } else if (!force.raw().is_null()) {
     force.fail("null for a position-controlled finger");
   }
+  if (auto range = node.optional_child("force_range")) {
+    const auto bounds = range->numbers(2);
+    if (bounds[0] > bounds[1]) range->fail("[lowest, highest] with lowest <= highest");
+    finger.force_range = std::array<double, 2>{bounds[0], bounds[1]};
+  }
   return finger;
 }
 
 Waypoint read_waypoint(const JsonNode& node, const Body& body, const Scene& scene) {
-  node.require_object({"action", "pose", "fingers", "z"});
+  node.require_object({"action", "pose", "fingers", "z", "force_margin"});
   Waypoint waypoint;
   const std::string action = node.child("action").one_of({"start", "move", "regrasp"});
   waypoint.action = action == "start"  ? WaypointAction::kStart
@@ -99,12 +106,28 @@ Waypoint read_waypoint(const JsonNode& node, const Body& body, const Scene& scen
   }
   const JsonNode z = node.child("z");
   if (!z.raw().is_null()) waypoint.z = z.number();
+  if (auto margin = node.optional_child("force_margin")) waypoint.force_margin = margin->number();
   return waypoint;
+}
+
+StepOutcomeCounts read_step_outcomes(const JsonNode& node) {
+  std::array<std::string_view, kStepOutcomeCount> names;
+  for (int i = 0; i < kStepOutcomeCount; ++i) {
+    names[static_cast<std::size_t>(i)] = to_string(static_cast<StepOutcome>(i));
+  }
+  node.require_object(names);
+  StepOutcomeCounts counts;
+  for (int i = 0; i < kStepOutcomeCount; ++i) {
+    const auto outcome = static_cast<StepOutcome>(i);
+    if (auto v = node.optional_child(to_string(outcome)))
+      counts[outcome] = v->integer(0, INT64_MAX);
+  }
+  return counts;
 }
 
 PlanStats read_stats(const JsonNode& node) {
   node.require_object({"cpu_time_s", "regrasps", "candidates_per_face", "samples", "iterations",
-                       "tree_nodes", "step_checks", "lp_solves"});
+                       "tree_nodes", "step_checks", "lp_solves", "step_outcomes"});
   PlanStats stats;
   stats.cpu_time_s = node.child("cpu_time_s").non_negative();
   stats.regrasps = static_cast<int>(node.child("regrasps").integer(0, INT32_MAX));
@@ -114,10 +137,22 @@ PlanStats read_stats(const JsonNode& node) {
   stats.tree_nodes = node.child("tree_nodes").integer(0, INT64_MAX);
   stats.step_checks = node.child("step_checks").integer(0, INT64_MAX);
   stats.lp_solves = node.child("lp_solves").integer(0, INT64_MAX);
+  if (auto outcomes = node.optional_child("step_outcomes")) {
+    stats.step_outcomes = read_step_outcomes(*outcomes);
+  }
   return stats;
 }
 
 }  // namespace
+
+nlohmann::json step_outcomes_to_json(const StepOutcomeCounts& counts) {
+  json out = json::object();
+  for (int i = 0; i < kStepOutcomeCount; ++i) {
+    const auto outcome = static_cast<StepOutcome>(i);
+    out[std::string(to_string(outcome))] = counts[outcome];
+  }
+  return out;
+}
 
 const char* to_string(WaypointAction action) {
   switch (action) {
@@ -148,7 +183,8 @@ json plan_to_json(const Plan& plan) {
                   {"iterations", plan.stats.iterations},
                   {"tree_nodes", plan.stats.tree_nodes},
                   {"step_checks", plan.stats.step_checks},
-                  {"lp_solves", plan.stats.lp_solves}};
+                  {"lp_solves", plan.stats.lp_solves},
+                  {"step_outcomes", step_outcomes_to_json(plan.stats.step_outcomes)}};
   out["path"] = path;
   return out;
 }

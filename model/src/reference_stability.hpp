@@ -39,8 +39,24 @@ class ReferenceStabilityEvaluator {
                                        std::span<const FingerLocation> fingers,
                                        std::span<const FingerControl> controls);
 
+  // The same contract as StabilityEvaluator::force_range, formulated on its own: the floor
+  // loads are a + b x + c y of the vertex position, with a, b, c the LP's variables.
+  ForceRange force_range(const Pose& pose, const Eigen::Vector3d& step,
+                         std::span<const FingerLocation> fingers,
+                         std::span<const FingerControl> controls);
+
   const ContactModel& model() const { return model_; }
-  std::int64_t lp_solves() const { return corner_lp_.solves() + coupled_lp_.solves(); }
+
+ private:
+  // force_range() at one step direction.
+  ForceRange force_range_at(const Pose& pose, const Eigen::Vector3d& step,
+                            std::span<const FingerLocation> fingers,
+                            std::span<const FingerControl> controls);
+
+ public:
+  std::int64_t lp_solves() const {
+    return corner_lp_.solves() + coupled_lp_.solves() + range_lp_.solves();
+  }
 
  private:
   // Columns of the coupled LP: [r, N_cmd per force finger, (p, q) per force finger when a
@@ -77,6 +93,7 @@ class ReferenceStabilityEvaluator {
   ContactModel model_;
   LinearProgram corner_lp_;
   LinearProgram coupled_lp_;
+  LinearProgram range_lp_;
   std::vector<Generator> generators_;  // scratch, rebuilt per query
 };
 

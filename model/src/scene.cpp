@@ -135,10 +135,26 @@ Obstacle read_obstacle(const JsonNode& node) {
   return obstacle;
 }
 
+StepRules read_step_rules(const JsonNode& node) {
+  StepRules rules;
+  node.require_object({"pinch_ceilings", "horizontal_finger_friction", "determinate_forces",
+                       "direction_tolerance_deg"});
+  if (auto v = node.optional_child("pinch_ceilings")) rules.pinch_ceilings = v->boolean();
+  if (auto v = node.optional_child("horizontal_finger_friction")) {
+    rules.horizontal_finger_friction = v->boolean();
+  }
+  if (auto v = node.optional_child("determinate_forces")) rules.determinate_forces = v->boolean();
+  if (auto v = node.optional_child("direction_tolerance_deg")) {
+    rules.direction_tolerance_deg = v->in_range(0.0, 45.0);
+  }
+  return rules;
+}
+
 PlannerParams read_planner(const JsonNode& node) {
   PlannerParams planner;
   node.require_object({"z_min", "weights", "step", "p_regrasp", "goal_bias", "R_f", "M_f",
-                       "initial_candidates", "max_iterations", "time_limit_s", "seed", "profile"});
+                       "initial_candidates", "max_iterations", "time_limit_s", "seed", "profile",
+                       "step_rules"});
   if (auto v = node.optional_child("z_min")) planner.z_min = v->non_negative();
   if (auto v = node.optional_child("weights")) {
     v->require_array_size(3);
@@ -162,6 +178,7 @@ PlannerParams read_planner(const JsonNode& node) {
   if (auto v = node.optional_child("time_limit_s")) planner.time_limit_s = v->positive();
   if (auto v = node.optional_child("seed")) planner.seed = v->unsigned_integer();
   if (auto v = node.optional_child("profile")) planner.profile = v->one_of({"paper", "fast"});
+  if (auto v = node.optional_child("step_rules")) planner.rules = read_step_rules(*v);
   return planner;
 }
 
@@ -415,7 +432,12 @@ json scene_to_json(const Scene& scene) {
         {"max_iterations", p.max_iterations},
         {"time_limit_s", p.time_limit_s},
         {"seed", p.seed},
-        {"profile", p.profile}}},
+        {"profile", p.profile},
+        {"step_rules",
+         {{"pinch_ceilings", p.rules.pinch_ceilings},
+          {"horizontal_finger_friction", p.rules.horizontal_finger_friction},
+          {"determinate_forces", p.rules.determinate_forces},
+          {"direction_tolerance_deg", p.rules.direction_tolerance_deg}}}}},
   };
 }
 

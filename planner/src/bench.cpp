@@ -103,6 +103,7 @@ BenchSummary summarize(const std::vector<TrialResult>& trials) {
     summary.mean_tree_nodes += static_cast<double>(trial.stats.tree_nodes);
     summary.mean_step_checks += static_cast<double>(trial.stats.step_checks);
     summary.mean_lp_solves += static_cast<double>(trial.stats.lp_solves);
+    summary.step_outcomes += trial.stats.step_outcomes;
   }
   if (summary.reached > 0) {
     const double n = summary.reached;
@@ -181,6 +182,21 @@ std::string format_bench_table(const Scene& scene, const std::string& label,
                 s.trials, s.reached, s.invalid_plans, s.mean_step_checks, s.mean_lp_solves,
                 s.median_plan_to_check_ratio, s.mean_plan_to_check_ratio);
   out += line;
+  out += format_step_outcomes(s.step_outcomes) + "\n";
+  return out;
+}
+
+std::string format_step_outcomes(const StepOutcomeCounts& counts) {
+  const std::int64_t total = counts.total();
+  std::string out = "step checks by outcome:";
+  char part[96];
+  for (int i = 0; i < kStepOutcomeCount; ++i) {
+    const auto outcome = static_cast<StepOutcome>(i);
+    const double share = total == 0 ? 0.0 : 100.0 * static_cast<double>(counts[outcome]) / total;
+    std::snprintf(part, sizeof part, "%s %s %.1f%%", i == 0 ? "" : ",",
+                  std::string(to_string(outcome)).c_str(), share);
+    out += part;
+  }
   return out;
 }
 
@@ -200,6 +216,7 @@ nlohmann::json bench_to_json(const std::string& label, const BenchSummary& s,
                     {"tree_nodes", t.stats.tree_nodes},
                     {"step_checks", t.stats.step_checks},
                     {"lp_solves", t.stats.lp_solves},
+                    {"step_outcomes", step_outcomes_to_json(t.stats.step_outcomes)},
                     {"path_waypoints", t.path_waypoints},
                     {"plan_valid", t.plan_valid},
                     {"check_reason", t.check_reason},
@@ -221,7 +238,8 @@ nlohmann::json bench_to_json(const std::string& label, const BenchSummary& s,
             {"mean_samples", s.mean_samples},
             {"mean_tree_nodes", s.mean_tree_nodes},
             {"mean_plan_to_check_ratio", s.mean_plan_to_check_ratio},
-            {"median_plan_to_check_ratio", s.median_plan_to_check_ratio}}},
+            {"median_plan_to_check_ratio", s.median_plan_to_check_ratio},
+            {"step_outcomes", step_outcomes_to_json(s.step_outcomes)}}},
           {"trials", rows}};
 }
 

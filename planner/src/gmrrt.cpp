@@ -358,14 +358,12 @@ std::vector<Waypoint> Gmrrt::read_path(int goal_node) const {
                       with_controls(node.fingers, default_controls(node.fingers)), std::nullopt});
       continue;
     }
-    for (const MoveStep& step : node.steps) {
-      path.push_back(
-          {WaypointAction::kMove, step.pose, with_controls(node.fingers, step.controls), step.z});
-    }
+    for (const MoveStep& step : node.steps) path.push_back(move_waypoint(node.fingers, step));
   }
   for (std::size_t i = path.size(); i-- > 1;) {
     if (path[i - 1].action != WaypointAction::kMove && path[i].action == WaypointAction::kMove) {
       path[i - 1].fingers = path[i].fingers;
+      for (PlannedFinger& finger : path[i - 1].fingers) finger.force_range.reset();
     }
   }
   return path;
@@ -389,6 +387,7 @@ Plan Gmrrt::finish(bool reached, std::string reason) {
   plan.stats.tree_nodes = static_cast<std::int64_t>(tree_.size());
   plan.stats.step_checks = mover_.step_checks();
   plan.stats.lp_solves = stability_.lp_solves();
+  plan.stats.step_outcomes = mover_.step_outcomes();
   return plan;
 }
 

@@ -9,6 +9,17 @@ double pose_distance(const Eigen::Vector3d& weights, const Pose& a, const Pose& 
   return std::sqrt(weights.dot(delta.cwiseProduct(delta)));
 }
 
+Waypoint move_waypoint(std::span<const FingerLocation> fingers, const MoveStep& step) {
+  Waypoint waypoint{WaypointAction::kMove, step.pose, {}, step.z};
+  for (std::size_t i = 0; i < fingers.size(); ++i) {
+    PlannedFinger finger{fingers[i], step.controls[i]};
+    if (step.forces) finger.force_range = {step.forces->lowest[i], step.forces->highest[i]};
+    waypoint.fingers.push_back(finger);
+  }
+  if (step.forces) waypoint.force_margin = step.forces->margin;
+  return waypoint;
+}
+
 const char* to_string(MoveStop stop) {
   switch (stop) {
     case MoveStop::kReached:
@@ -39,24 +50,27 @@ MoveResult MoveChecker::check(const Pose& from, const Pose& to,
   Pose current = from;
   std::vector<FingerControl> controls(previous.begin(), previous.end());
   for (int i = 1; i <= result.steps_planned; ++i) {
-    ++step_checks_;
     const Pose next = i == result.steps_planned ? to : pose_plus(from, step * i);
     if (!collision_->object_free(next)) {
+      ++outcomes_[StepOutcome::kObjectCollision];
       result.stop = MoveStop::kObjectCollision;
       return result;
     }
     if (!collision_->fingers_free(next, fingers)) {
+      ++outcomes_[StepOutcome::kFingerCollision];
       result.stop = MoveStop::kFingerCollision;
       return result;
     }
     StabilityResult stability =
         stability_->evaluate_step(current, step, fingers, params.z_min, controls);
-    if (stability.z < params.z_min) {
+    ++outcomes_[stability.outcome];
+    if (stability.outcome != StepOutcome::kAccepted) {
       result.stop = MoveStop::kUnstable;
       return result;
     }
     controls = stability.controls;
-    result.steps.push_back({next, std::move(stability.controls), stability.z});
+    result.steps.push_back(
+        {next, std::move(stability.controls), stability.z, std::move(stability.forces)});
     current = next;
   }
   return result;

@@ -48,6 +48,8 @@ class Checker {
   std::string check_configuration(const Waypoint& waypoint) const;
   std::string check_controls(const Waypoint& waypoint) const;
   std::string check_move(const Waypoint& previous, const Waypoint& waypoint);
+  std::string check_rules(const Waypoint& previous, const Waypoint& waypoint,
+                          const Eigen::Vector3d& step);
   std::string check_regrasp(const Waypoint& previous, const Waypoint& waypoint) const;
 
   const Plan& plan_;
@@ -115,6 +117,42 @@ std::string Checker::check_move(const Waypoint& previous, const Waypoint& waypoi
     std::ostringstream text;
     text << "the plan says z = " << (waypoint.z ? std::to_string(*waypoint.z) : "null")
          << " but the step's z is " << z;
+    return text.str();
+  }
+  return check_rules(previous, waypoint, step);
+}
+
+std::string Checker::check_rules(const Waypoint& previous, const Waypoint& waypoint,
+                                 const Eigen::Vector3d& step) {
+  std::optional<ForceRange> range;
+  const StepOutcome outcome =
+      stability_.check_rules(previous.pose, step, locations_of(waypoint), controls_of(waypoint),
+                             scene_.planner.z_min, range);
+  switch (outcome) {
+    case StepOutcome::kAccepted:
+      break;
+    case StepOutcome::kPinchCeiling:
+      return "a pinch command is above its ceiling (planner.step_rules.pinch_ceilings)";
+    case StepOutcome::kVerticalFriction:
+      return "the step needs vertical fingertip friction "
+             "(planner.step_rules.horizontal_finger_friction)";
+    case StepOutcome::kIndeterminate: {
+      std::ostringstream text;
+      text << "force margin " << range->margin << " is below z_min = " << scene_.planner.z_min
+           << ": a position finger's force is left free to reach zero or its limit "
+              "(planner.step_rules.determinate_forces)";
+      return text.str();
+    }
+    default:
+      return std::string("the step fails ") + std::string(to_string(outcome));
+  }
+  if (!range) return {};
+  if (!waypoint.force_margin || std::abs(*waypoint.force_margin - range->margin) >
+                                    kZTolerance * std::max(1.0, std::abs(range->margin))) {
+    std::ostringstream text;
+    text << "the plan says force_margin = "
+         << (waypoint.force_margin ? std::to_string(*waypoint.force_margin) : "null")
+         << " but the step's is " << range->margin;
     return text.str();
   }
   return {};

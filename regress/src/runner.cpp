@@ -64,6 +64,11 @@ void record_validation(const validate::Validation& validation, RunResult& result
   result.metrics = validation.metrics;
   std::istringstream lines(validate::describe_failures(validation));
   for (std::string line; std::getline(lines, line);) result.failed_checks.push_back(line);
+  if (validation.diagnosis) {
+    result.first_failure = validation.diagnosis->check;
+    result.failure_class = validate::to_string(validation.diagnosis->classification);
+    result.failure_evidence = validation.diagnosis->evidence;
+  }
 }
 
 std::string relative_to(const fs::path& path, const fs::path& out) {

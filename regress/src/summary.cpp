@@ -78,6 +78,11 @@ std::vector<std::string> failure_causes(const std::vector<const RunResult*>& run
     if (!run->planned) ++counts["no plan (" + run->plan_reason + ")"];
     if (!run->plan_valid) ++counts["plan fails check-plan"];
     if (!run->error.empty()) ++counts["replay error"];
+    if (!run->first_failure.empty()) {
+      // The check that failed first, with its diagnosis: what a person fixes first.
+      ++counts[run->failure_class + ": " + run->first_failure];
+      continue;
+    }
     std::set<std::string> names;  // a check counts once per run
     for (const std::string& line : run->failed_checks) names.insert(line.substr(0, line.find(' ')));
     for (const std::string& name : names) ++counts[name];
@@ -166,6 +171,9 @@ nlohmann::json run_to_json(const RunResult& run) {
           {"validation_passed", run.validation_passed},
           {"metrics", run.metrics},
           {"failed_checks", run.failed_checks},
+          {"first_failure", run.first_failure},
+          {"failure_class", run.failure_class},
+          {"failure_evidence", run.failure_evidence},
           {"error", run.error},
           {"wall_time_s", run.wall_time_s},
           {"folder", run.folder},
@@ -174,9 +182,27 @@ nlohmann::json run_to_json(const RunResult& run) {
 }
 
 RunResult parse_run(const JsonNode& node) {
-  node.require_object({"index", "case", "seed", "planned", "plan_reason", "cpu_time_s", "regrasps",
-                       "waypoints", "plan_valid", "check_reason", "validated", "validation_passed",
-                       "metrics", "failed_checks", "error", "wall_time_s", "folder", "report",
+  node.require_object({"index",
+                       "case",
+                       "seed",
+                       "planned",
+                       "plan_reason",
+                       "cpu_time_s",
+                       "regrasps",
+                       "waypoints",
+                       "plan_valid",
+                       "check_reason",
+                       "validated",
+                       "validation_passed",
+                       "metrics",
+                       "failed_checks",
+                       "first_failure",
+                       "failure_class",
+                       "failure_evidence",
+                       "error",
+                       "wall_time_s",
+                       "folder",
+                       "report",
                        "snapshot"});
   RunResult run;
   run.index = static_cast<int>(node.child("index").integer(0, INT32_MAX));
@@ -200,6 +226,9 @@ RunResult parse_run(const JsonNode& node) {
   for (std::size_t i = 0; i < failed.array_size(); ++i) {
     run.failed_checks.push_back(failed.element(i).string());
   }
+  if (auto v = node.optional_child("first_failure")) run.first_failure = v->string();
+  if (auto v = node.optional_child("failure_class")) run.failure_class = v->string();
+  if (auto v = node.optional_child("failure_evidence")) run.failure_evidence = v->string();
   run.error = node.child("error").string();
   run.wall_time_s = node.child("wall_time_s").non_negative();
   run.folder = node.child("folder").string();

@@ -248,10 +248,110 @@ TEST_F(Analytic, StepsNeedingVerticalFingerFrictionAreRejected) {
   EXPECT_GE(evaluator_.evaluate_step(Pose{}, push, low, 0.5).z, 0.5);
 }
 
+// Two pushers side by side on -x push +x: the yaw balance splits the floor friction
+// mu m g = 4.9 evenly, however the free forces are resolved.
+TEST_F(Analytic, TwoPushersShareTheFloorFrictionEvenly) {
+  Scene planar = scene_;
+  planar.planner.rules.direction_tolerance_deg = 0.0;
+  StabilityEvaluator evaluator(planar, body_);
+  const std::vector<FingerLocation> pushers{{1, -1.5, -3}, {1, 1.5, -3}};
+  const std::vector<FingerControl> controls(2, FingerControl{});
+  const ForceRange range = evaluator.force_range(Pose{}, {1, 0, 0}, pushers, controls);
+  ASSERT_TRUE(range.equilibrium);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(range.lowest[i], 2.45, 1e-6);
+    EXPECT_NEAR(range.highest[i], 2.45, 1e-6);
+  }
+  EXPECT_NEAR(range.margin, 2.45, 1e-6);
+}
+
+// A top finger pressing with 50 N while a side finger pushes: the floor friction grows to
+// mu (m g + 50) = 29.9 and the top finger's cone could carry much of it, so how much the pusher
+// carries is left to chance, up to more than its 50 N limit: the rule refuses the step at 50 N
+// and the step check takes a lighter press that leaves the pusher a determinate share.
+TEST_F(Analytic, PressingHardFromAboveLeavesThePushToChance) {
+  Scene planar = scene_;
+  planar.planner.rules.direction_tolerance_deg = 0.0;  // the planned direction alone
+  StabilityEvaluator evaluator(planar, body_);
+  const std::vector<FingerLocation> fingers{{4, 0, 0}, {1, 0, -3}};
+  const std::vector<FingerControl> hard{{ControlMode::kForce, 50.0}, {}};
+  const ForceRange range = evaluator.force_range(Pose{}, {1, 0, 0}, fingers, hard);
+  ASSERT_TRUE(range.equilibrium);
+  EXPECT_LT(range.lowest[1], 29.9);
+  EXPECT_GT(range.highest[1], 50.0);
+  EXPECT_LT(range.margin, 0.0);
+  ReferenceStabilityEvaluator reference(planar, body_);
+  const ForceRange glpk = reference.force_range(Pose{}, {1, 0, 0}, fingers, hard);
+  EXPECT_NEAR(glpk.lowest[1], range.lowest[1], 1e-6);
+  EXPECT_NEAR(glpk.highest[1], range.highest[1], 1e-6);
+  const StabilityResult step = evaluator.evaluate_step(Pose{}, {1, 0, 0}, fingers, 0.5);
+  ASSERT_EQ(step.outcome, StepOutcome::kAccepted);
+  EXPECT_LT(step.controls[0].normal_force, 50.0);
+  ASSERT_TRUE(step.forces.has_value());
+  EXPECT_GE(step.forces->margin, 0.5);
+  EXPECT_NEAR(evaluator.evaluate_fixed(Pose{}, {1, 0, 0}, fingers, step.controls), step.z, 1e-9);
+}
+
+// Strayed directions widen the range: the pushers of a straight push must also hold when the
+// box turns or drifts a little.
+TEST_F(Analytic, StrayedDirectionsWidenTheRange) {
+  const std::vector<FingerLocation> pushers{{1, -1.5, -3}, {1, 1.5, -3}};
+  const std::vector<FingerControl> controls(2, FingerControl{});
+  const ForceRange wide = evaluator_.force_range(Pose{}, {1, 0, 0}, pushers, controls);
+  ASSERT_TRUE(wide.equilibrium);
+  EXPECT_LT(wide.lowest[0], 2.45 - 0.1);
+  EXPECT_GT(wide.highest[0], 2.45 + 0.1);
+  EXPECT_GT(wide.margin, 0.5);
+}
+
+// A single pusher off the centre line must turn the box, which floor friction resists; when
+// its push passes the centre of friction no equilibrium exists at all, and the check says so.
+TEST_F(Analytic, ForceRangeReportsAMissingEquilibrium) {
+  const std::vector<FingerLocation> pusher{{1, 1.5, -3}};
+  const ForceRange range =
+      evaluator_.force_range(Pose{}, {1, 0, 0}, pusher, std::vector<FingerControl>(1));
+  EXPECT_FALSE(range.equilibrium);
+  EXPECT_LT(range.margin, 0.0);
+}
+
+// The step check names the first rule a step fails.
+TEST_F(Analytic, StepCheckReportsWhyItTurnsStepsDown) {
+  const std::vector<FingerLocation> pushers{{1, -1.5, -3}, {1, 1.5, -3}};
+  const StabilityResult accepted = evaluator_.evaluate_step(Pose{}, {1, 0, 0}, pushers, 0.5);
+  EXPECT_EQ(accepted.outcome, StepOutcome::kAccepted);
+  ASSERT_TRUE(accepted.forces.has_value());
+  EXPECT_GT(accepted.forces->margin, 0.5);
+  EXPECT_LT(accepted.forces->margin, 2.45);
+  // SPEC's row "one pusher cannot resist a moment": z = 0 < z_min.
+  const std::vector<FingerLocation> one{{1, 0, -3}};
+  EXPECT_EQ(evaluator_.evaluate_step(Pose{}, {1, 0, 0}, one, 0.5).outcome, StepOutcome::kBelowZMin);
+  // Pushing high tips the box: no equilibrium.
+  const std::vector<FingerLocation> high{{1, -1.5, 3}, {1, 1.5, 3}};
+  EXPECT_EQ(evaluator_.evaluate_step(Pose{}, {1, 0, 0}, high, 0.5).outcome,
+            StepOutcome::kNoEquilibrium);
+  // The high pinch of the vertical-friction rule.
+  const std::vector<FingerLocation> pinch{{0, 0, 2}, {1, 0, 2}};
+  EXPECT_EQ(evaluator_.evaluate_step(Pose{}, {1, 0, 0}, pinch, 0.5).outcome,
+            StepOutcome::kVerticalFriction);
+}
+
+// Each rule can be switched off; the step check then accepts what only that rule refused.
+TEST_F(Analytic, StepRulesCanBeSwitchedOff) {
+  Scene relaxed = scene_;
+  relaxed.planner.rules.horizontal_finger_friction = false;
+  StabilityEvaluator evaluator(relaxed, body_);
+  const std::vector<FingerLocation> pinch{{0, 0, 2}, {1, 0, 2}};
+  const StabilityResult result = evaluator.evaluate_step(Pose{}, {1, 0, 0}, pinch, 0.5);
+  EXPECT_NE(result.outcome, StepOutcome::kVerticalFriction);
+}
+
 // A top finger is in no pinch: its command may reach Nmax (SPEC reference row 5).
 TEST_F(Analytic, TopFingerCommandsMayReachNmax) {
+  Scene without_spread = scene_;  // the determinate-forces rule would lighten the press
+  without_spread.planner.rules.determinate_forces = false;
+  StabilityEvaluator evaluator(without_spread, body_);
   const std::vector<FingerLocation> top_and_back{{4, 0, 0}, {1, 0, -3}};
-  const StabilityResult planned = evaluator_.evaluate_step(Pose{}, {1, 0, 0}, top_and_back, 0.5);
+  const StabilityResult planned = evaluator.evaluate_step(Pose{}, {1, 0, 0}, top_and_back, 0.5);
   EXPECT_NEAR(planned.z, 19.615, 1e-3);
   EXPECT_NEAR(planned.controls[0].normal_force, 50.0, 1e-6);
 }
@@ -269,6 +369,16 @@ constexpr double kAgreement = 1e-6;  // relative agreement on z
 bool same_z(double fast, double reference) {
   if (fast < 0.0 || reference < 0.0) return fast == reference;  // both infeasible
   return std::abs(fast - reference) <= kAgreement * std::max(1.0, std::abs(reference));
+}
+
+// Forces agree to a millionth of the finger limit. Where an internal force is unbounded the
+// fast path stops at its multiplier bound and GLPK reports infinity: both are far outside
+// [-limit, 10 limit] and agree.
+bool same_force(double fast, double reference, const Scene& scene) {
+  const double limit = scene.fingers.max_normal_force;
+  if (fast < -limit && reference < -limit) return true;
+  if (fast > 10 * limit && reference > 10 * limit) return true;
+  return std::abs(fast - reference) <= 1e-6 * std::max(1.0, limit);
 }
 
 std::string describe(const Pose& pose, const Eigen::Vector3d& step,
@@ -438,8 +548,17 @@ TEST_P(CrossCheck, FastPathMatchesGlpk) {
   const Body body(scene.object);
   StabilityEvaluator fast(scene, body);
   ReferenceStabilityEvaluator reference(scene, body);
+  // The closest-commands search on its own: the determinate-forces rule may lighten commands
+  // that the two solvers chose differently where the optimum is not unique.
+  Scene unlightened = scene;
+  unlightened.planner.rules.determinate_forces = false;
+  StabilityEvaluator fast_closest(unlightened, body);
+  ReferenceStabilityEvaluator reference_closest(unlightened, body);
   RandomCases random(scene, body, 1000 + static_cast<std::uint64_t>(GetParam()));
+  // Its own stream, so the force-range cases leave the other checks' cases as they were.
+  RandomCases range_random(scene, body, 5000 + static_cast<std::uint64_t>(GetParam()));
   Disagreements disagreements;
+  int conservative_misses = 0;
   const int cases = cases_per_scene();
   for (int n = 0; n < cases; ++n) {
     const Pose pose = random.pose();
@@ -464,6 +583,40 @@ TEST_P(CrossCheck, FastPathMatchesGlpk) {
     disagreements.check(same_z(fixed_fast, fixed_reference),
                         text("fixed", fixed_controls) + " fast " + std::to_string(fixed_fast) +
                             " glpk " + std::to_string(fixed_reference));
+
+    // The force range at the same fixed controls: a second formulation (floor loads as a + b x
+    // + c y) must find the same equilibria and bounds.
+    // (Admissible modes, as the planner uses them. A margin far below zero is an unbounded
+    // internal force, which both refuse: their equilibrium flags may then differ at a strayed
+    // direction where GLPK's unbounded LP reports no feasible point.)
+    const auto admissible = fast.admissible_modes(fingers);
+    const auto range_controls = range_random.controls_for(
+        admissible[static_cast<std::size_t>(range_random.pick(admissible.size()))]);
+    const ForceRange range_fast = fast.force_range(pose, step, fingers, range_controls);
+    no_fallback("force range");
+    const ForceRange range_reference = reference.force_range(pose, step, fingers, range_controls);
+    const double limit = scene.fingers.max_normal_force;
+    const bool both_unbounded = range_fast.margin < -limit && range_reference.margin < -limit;
+    disagreements.check(range_fast.equilibrium == range_reference.equilibrium || both_unbounded,
+                        text("force range equilibrium", range_controls) + " fast margin " +
+                            std::to_string(range_fast.margin) + " glpk " +
+                            std::to_string(range_reference.margin));
+    if (range_fast.equilibrium && range_reference.equilibrium && !both_unbounded) {
+      disagreements.check(same_force(range_fast.margin, range_reference.margin, scene),
+                          text("force margin", range_controls) + " fast " +
+                              std::to_string(range_fast.margin) + " glpk " +
+                              std::to_string(range_reference.margin));
+      for (std::size_t i = 0; i < fingers.size(); ++i) {
+        disagreements.check(
+            same_force(range_fast.lowest[i], range_reference.lowest[i], scene) &&
+                same_force(range_fast.highest[i], range_reference.highest[i], scene),
+            text("force range", range_controls) + " finger " + std::to_string(i) + " fast [" +
+                std::to_string(range_fast.lowest[i]) + ", " +
+                std::to_string(range_fast.highest[i]) + "] glpk [" +
+                std::to_string(range_reference.lowest[i]) + ", " +
+                std::to_string(range_reference.highest[i]) + "]");
+      }
+    }
 
     const auto modes = random.any_modes(fingers.size());
     const StabilityResult modes_fast = fast.evaluate_modes(pose, step, fingers, modes);
@@ -515,11 +668,12 @@ TEST_P(CrossCheck, FastPathMatchesGlpk) {
     const bool accepted = step_fast.z >= z_min;
     const bool reference_accepted = step_reference.z >= z_min;
     // Where the optimum's commands are not unique the two may pick different ones, and the
-    // vertical-friction rule may then hold at one and not the other: that is no disagreement
-    // when GLPK confirms the rule at both choices.
+    // vertical-friction or determinate-forces rule may then hold at one and not the other: that
+    // is no disagreement when GLPK confirms the rules at both choices.
     const auto rule_holds = [&](const StabilityResult& result) {
       return result.controls.size() == fingers.size() &&
-             reference.holds_without_vertical_friction(pose, step, fingers, result.controls);
+             reference.holds_without_vertical_friction(pose, step, fingers, result.controls) &&
+             reference.force_range(pose, step, fingers, result.controls).margin >= z_min;
     };
     const bool explained_by_rule =
         accepted != reference_accepted &&
@@ -527,20 +681,33 @@ TEST_P(CrossCheck, FastPathMatchesGlpk) {
                reference.evaluate_fixed(pose, step, fingers, step_reference.controls)) &&
         rule_holds(accepted ? step_fast : step_reference) &&
         !rule_holds(accepted ? step_reference : step_fast);
-    disagreements.check(accepted == reference_accepted || explained_by_rule,
+    // The lighter commands the determinate-forces rule tries start from the solvers' choices,
+    // which differ where the optimum is not unique: the fast path may then miss a step GLPK
+    // finds (a conservative miss, counted and bounded below), but never accepts a step whose
+    // controls GLPK refuses (checked under "step holds" below).
+    const bool conservative_miss = !accepted && reference_accepted && !explained_by_rule;
+    if (conservative_miss) ++conservative_misses;
+    disagreements.check(accepted == reference_accepted || explained_by_rule || conservative_miss,
                         text("step decision", previous) + " z_min " + std::to_string(z_min) +
                             " fast " + std::to_string(step_fast.z) + " glpk " +
                             std::to_string(step_reference.z));
-    if (accepted) {
+    if (accepted && step.norm() > 0.0) {  // a zero step is no step the planner checks
       disagreements.check(rule_holds(step_fast),
-                          text("step holds without vertical friction", step_fast.controls));
+                          text("step holds without vertical friction and with determinate forces",
+                               step_fast.controls));
       const double again = reference.evaluate_fixed(pose, step, fingers, step_fast.controls);
       disagreements.check(same_z(again, step_fast.z) && again >= z_min - 1e-9,
                           text("step commands reproduce z", step_fast.controls) + " glpk " +
                               std::to_string(again) + " fast " + std::to_string(step_fast.z));
     }
-    if (accepted && step_reference.z >= z_min && !previous.empty() &&
-        step_fast.controls.size() == previous.size()) {
+    const StabilityResult closest_fast =
+        fast_closest.evaluate_step(pose, step, fingers, z_min, previous);
+    const StabilityResult closest_reference =
+        reference_closest.evaluate_step(pose, step, fingers, z_min, previous);
+    if (closest_fast.z >= z_min && closest_reference.z >= z_min && !previous.empty() &&
+        closest_fast.controls.size() == previous.size()) {
+      const StabilityResult& step_fast = closest_fast;
+      const StabilityResult& step_reference = closest_reference;
       // The closest commands: at least as close to the previous ones as the reference's.
       const double fast_distance = command_distance(step_fast.controls, previous);
       const double reference_distance = command_distance(step_reference.controls, previous);
@@ -558,6 +725,7 @@ TEST_P(CrossCheck, FastPathMatchesGlpk) {
     }
   }
   EXPECT_EQ(disagreements.count(), 0) << "of " << disagreements.checks() << " checks";
+  EXPECT_LE(conservative_misses, cases / 50) << "steps GLPK accepts and the fast path misses";
   EXPECT_EQ(fast.reference_fallbacks(), 0);
   RecordProperty("checks", disagreements.checks());
 }

@@ -40,6 +40,28 @@ TEST(PlanFiles, RoundTrip) {
   EXPECT_EQ(again.path[1].fingers, plan.path[1].fingers);
 }
 
+TEST(PlanFiles, ForceRangesMarginsAndStepOutcomesRoundTrip) {
+  Plan plan = sample_plan();
+  plan.path[1].force_margin = 2.5;
+  plan.path[1].fingers[1].force_range = std::array<double, 2>{3.0, 7.5};
+  plan.stats.step_outcomes[StepOutcome::kAccepted] = 40;
+  plan.stats.step_outcomes[StepOutcome::kIndeterminate] = 3;
+  const nlohmann::json once = plan_to_json(plan);
+  EXPECT_EQ(once["path"][1]["force_margin"], 2.5);
+  EXPECT_EQ(once["path"][1]["fingers"][1]["force_range"], nlohmann::json({3.0, 7.5}));
+  EXPECT_EQ(once["stats"]["step_outcomes"]["indeterminate_forces"], 3);
+  const Plan again = parse_plan(once, "plan.json");
+  EXPECT_EQ(again.path[1].force_margin, 2.5);
+  EXPECT_EQ(again.path[1].fingers[1].force_range, plan.path[1].fingers[1].force_range);
+  EXPECT_EQ(again.stats.step_outcomes, plan.stats.step_outcomes);
+  nlohmann::json reversed = once;
+  reversed["path"][1]["fingers"][1]["force_range"] = {7.5, 3.0};
+  EXPECT_THROW(parse_plan(reversed, "plan.json"), InputError);
+  nlohmann::json unknown = once;
+  unknown["stats"]["step_outcomes"]["sideways"] = 1;
+  EXPECT_THROW(parse_plan(unknown, "plan.json"), InputError);
+}
+
 TEST(PlanFiles, OtherFormatsAndVersionsAreRefused) {
   nlohmann::json document = plan_to_json(sample_plan());
   document["format"] = "something-else";

@@ -89,7 +89,33 @@ TEST(Planner, ReturnedPlansPassTheChecker) {
     EXPECT_GT(plan.stats.step_checks, 0);
     EXPECT_GT(plan.stats.lp_solves, 0);
     EXPECT_GE(plan.stats.samples, plan.stats.iterations);
+    // Every step check is counted under one outcome; every move records its force margin.
+    EXPECT_EQ(plan.stats.step_outcomes.total(), plan.stats.step_checks);
+    EXPECT_GT(plan.stats.step_outcomes[StepOutcome::kAccepted], 0);
+    for (const Waypoint& waypoint : plan.path) {
+      if (waypoint.action != WaypointAction::kMove) continue;
+      ASSERT_TRUE(waypoint.force_margin.has_value());
+      EXPECT_GE(*waypoint.force_margin, scene.planner.z_min);
+    }
   }
+}
+
+TEST(PlanChecker, RefusesAForgedForceMargin) {
+  const Scene scene = testing::short_problem();
+  PlannerOptions options;
+  options.seed = 2;
+  Plan plan = plan_manipulation(scene, options);
+  ASSERT_TRUE(plan.reached);
+  ASSERT_TRUE(check_plan(plan).valid);
+  for (Waypoint& waypoint : plan.path) {
+    if (waypoint.action == WaypointAction::kMove) {
+      *waypoint.force_margin += 1.0;
+      break;
+    }
+  }
+  const PlanCheck check = check_plan(plan);
+  EXPECT_FALSE(check.valid);
+  EXPECT_NE(check.reason.find("force_margin"), std::string::npos) << check.reason;
 }
 
 TEST(Planner, BudgetsEndTheRunAndSayWhich) {

@@ -16,16 +16,10 @@ Plan two_waypoint_plan() {
   Plan plan;
   plan.scene.obstacles.push_back({.center = {60.0, 60.0}, .size = {10.0, 4.0, 6.0}, .yaw = 0.5});
   const std::vector<PlannedFinger> fingers{
-      {.location = {.face = 1, .u = 0.0, .v = 0.0},
-       .control = {.mode = ControlMode::kPosition, .normal_force = 0.0}},
-      {.location = {.face = 0, .u = 0.0, .v = 0.0},
-       .control = {.mode = ControlMode::kForce, .normal_force = 5.0}}};
-  plan.path.push_back({.action = WaypointAction::kStart,
-                       .pose = {20.0, 30.0, 0.0},
-                       .fingers = fingers,
-                       .z = std::nullopt});
-  plan.path.push_back(
-      {.action = WaypointAction::kMove, .pose = {40.0, 30.0, 0.0}, .fingers = fingers, .z = 1.0});
+      {{.face = 1, .u = 0.0, .v = 0.0}, {.mode = ControlMode::kPosition, .normal_force = 0.0}},
+      {{.face = 0, .u = 0.0, .v = 0.0}, {.mode = ControlMode::kForce, .normal_force = 5.0}}};
+  plan.path.emplace_back(WaypointAction::kStart, Pose{20.0, 30.0, 0.0}, fingers, std::nullopt);
+  plan.path.emplace_back(WaypointAction::kMove, Pose{40.0, 30.0, 0.0}, fingers, 1.0);
   return plan;
 }
 

@@ -104,7 +104,9 @@ TEST(HtmlReport, FailedChecksAreListedWithWhereTheyFailed) {
                                .threshold = 1.0,
                                .passed = false,
                                .segment = 1,
-                               .time = 3.21});
+                               .time = 3.21,
+                               .first_time = 3.0,
+                               .first_segment = 1});
   ReportContent content;
   content.validation = &validation;
   const std::string html = report_html(timeline, content);

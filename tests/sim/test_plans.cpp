@@ -66,6 +66,16 @@ void append_moves(Plan& plan, const std::vector<FingerLocation>& fingers,
     double z = 0.0;
     move.fingers = evaluate_step(evaluator, from, step, fingers, modes, fallback_force, z);
     move.z = z;
+    // What the planner records beside z, so check-plan and validation see a planner's plan.
+    std::vector<FingerControl> controls;
+    for (const PlannedFinger& finger : move.fingers) controls.push_back(finger.control);
+    const ForceRange range = evaluator.force_range(from, step, fingers, controls);
+    if (scene.planner.rules.determinate_forces && range.equilibrium) {
+      move.force_margin = range.margin;
+      for (std::size_t f = 0; f < move.fingers.size(); ++f) {
+        move.fingers[f].force_range = std::array<double, 2>{range.lowest[f], range.highest[f]};
+      }
+    }
     plan.path.push_back(move);
   }
 }
@@ -87,6 +97,7 @@ Plan straight_plan(const Scene& scene, const Pose& start, const Eigen::Vector3d&
   append_moves(plan, fingers, displacement, modes, fallback_force);
   // The start waypoint carries the fingers of the first step.
   plan.path.front().fingers = plan.path[1].fingers;
+  for (PlannedFinger& finger : plan.path.front().fingers) finger.force_range.reset();
   return plan;
 }
 
@@ -101,6 +112,7 @@ void append_regrasp_and_move(Plan& plan, const std::vector<FingerLocation>& fing
   plan.path.push_back(regrasp);
   append_moves(plan, fingers, displacement, modes, fallback_force);
   plan.path[first_move - 1].fingers = plan.path[first_move].fingers;
+  for (PlannedFinger& finger : plan.path[first_move - 1].fingers) finger.force_range.reset();
   plan.scene.goal = plan.path.back().pose;
   ++plan.stats.regrasps;
 }

@@ -215,6 +215,72 @@ TEST(Validate, BlowUpAndEarlyStopFail) {
   EXPECT_TRUE(has(failed_names(v), "final_position_error"));
 }
 
+// The diagnosis names the check that failed first, the fingers then, and a class.
+TEST(Diagnosis, ForceOutsideItsPredictedRangeIsAModelFailure) {
+  const Plan plan = pinch_plan();
+  ASSERT_TRUE(plan.path.back().fingers[1].force_range.has_value());
+  EXPECT_TRUE(validate_trace(plan, perfect_trace(plan)).passed);
+  EXPECT_FALSE(validate_trace(plan, perfect_trace(plan)).diagnosis.has_value());
+  const Trace good = perfect_trace(plan);
+  const auto& move = move_segment(good);
+  const double from = move.start_time + 1.5;
+  // The position finger unloads (physics picked another equilibrium), then loses contact.
+  const Validation v = validate_trace(plan, perfect_trace(plan, [&](TraceSample& s) {
+                                        if (s.time <= from) return;
+                                        s.fingers[1].normal_force = 0.0;
+                                        if (s.time > from + 0.5) s.fingers[1].contact_fraction = 0;
+                                      }));
+  ASSERT_FALSE(v.passed);
+  ASSERT_TRUE(v.diagnosis.has_value());
+  EXPECT_EQ(v.diagnosis->check, "contact_loss_s_finger_1");
+  EXPECT_EQ(v.diagnosis->segment, move.index);
+  EXPECT_EQ(v.diagnosis->segment_kind, "move");
+  EXPECT_EQ(v.diagnosis->classification, FailureClass::kModel);
+  EXPECT_NE(v.diagnosis->evidence.find("finger 1"), std::string::npos) << v.diagnosis->evidence;
+  ASSERT_EQ(v.diagnosis->fingers.size(), 2u);
+  EXPECT_FALSE(v.diagnosis->fingers[1].in_contact);
+  ASSERT_TRUE(v.diagnosis->fingers[1].predicted_range.has_value());
+  EXPECT_GT((*v.diagnosis->fingers[1].predicted_range)[0], 1.0);
+  // It survives the file.
+  const Validation again = parse_validation(validation_to_json(v), "validation.json");
+  ASSERT_TRUE(again.diagnosis.has_value());
+  EXPECT_EQ(again.diagnosis->evidence, v.diagnosis->evidence);
+  EXPECT_EQ(again.diagnosis->classification, FailureClass::kModel);
+}
+
+TEST(Diagnosis, AStrikeAtTheStartOfAMoveIsExecution) {
+  const Plan plan = pinch_plan();
+  const Trace good = perfect_trace(plan);
+  const auto& move = move_segment(good);
+  const Validation v =
+      validate_trace(plan, perfect_trace(plan, [&](TraceSample& s) {
+                       if (s.time > move.start_time && s.time < move.start_time + 0.2)
+                         s.fingers[1].normal_force = 400.0;
+                     }));
+  ASSERT_TRUE(v.diagnosis.has_value());
+  EXPECT_EQ(v.diagnosis->check, "max_position_finger_force");
+  EXPECT_EQ(v.diagnosis->classification, FailureClass::kExecution);
+}
+
+TEST(Diagnosis, ANearMissWithForcesAsPredictedIsAThreshold) {
+  const Plan plan = pinch_plan();
+  const double start = move_segment(perfect_trace(plan)).start_time;
+  // The object drifts sideways during the move, by `drift` at most.
+  const auto drifting = [&](double drift) {
+    return perfect_trace(plan, [=](TraceSample& s) {
+      s.simulated.x += drift * std::clamp((s.time - start) / 2.0, 0.0, 1.0);
+    });
+  };
+  const Validation v = validate_trace(plan, drifting(1.1));
+  ASSERT_TRUE(v.diagnosis.has_value());
+  EXPECT_EQ(v.diagnosis->check, "max_position_error");
+  EXPECT_EQ(v.diagnosis->classification, FailureClass::kThreshold);
+  // Far over the threshold it is the model's.
+  const Validation far = validate_trace(plan, drifting(3.0));
+  ASSERT_TRUE(far.diagnosis.has_value());
+  EXPECT_EQ(far.diagnosis->classification, FailureClass::kModel);
+}
+
 TEST(Validate, TraceOfAnotherPlanIsAnInputError) {
   const Plan plan = pinch_plan();
   const Plan longer =

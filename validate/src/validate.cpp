@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "graspless/model/atomic_file.hpp"
 #include "graspless/model/json_reader.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/sim/schedule.hpp"
+#include "graspless/validate/diagnosis.hpp"
 
 namespace graspless::validate {
 
@@ -25,13 +27,20 @@ namespace {
 
 constexpr double kDegrees = 180.0 / kPi;
 
-// The largest value seen and where it was seen.
+// The largest value seen and where it was seen, and where it first went over `limit`.
 struct Worst {
   double value = 0.0;
   int segment = 0;
   double time = 0.0;
+  double limit = std::numeric_limits<double>::infinity();
+  std::optional<double> first_time;
+  int first_segment = 0;
 
   void offer(double candidate, int at_segment, double at_time) {
+    if (!first_time && !(candidate <= limit)) {
+      first_time = at_time;
+      first_segment = at_segment;
+    }
     if (candidate > value) {
       value = candidate;
       segment = at_segment;
@@ -39,6 +48,13 @@ struct Worst {
     }
   }
 };
+
+// A Worst that also records where the value first went over `limit`.
+Worst watching(double limit) {
+  Worst worst;
+  worst.limit = limit;
+  return worst;
+}
 
 class Validator {
  public:
@@ -100,11 +116,20 @@ void Validator::add_check(const std::string& name, const Worst& worst, double th
   check.passed = std::isfinite(worst.value) && worst.value <= threshold;
   check.segment = worst.segment;
   check.time = worst.time;
+  if (!check.passed) {
+    // Where it first went over: the worst sample when the limit was not watched.
+    check.first_time = worst.first_time.value_or(worst.time);
+    check.first_segment = worst.first_time ? worst.first_segment : worst.segment;
+  }
   result_.checks.push_back(check);
 }
 
 void Validator::check_pose_tracking() {
-  Worst position, heading, tilt, roll, pitch, lift;
+  Worst position = watching(thresholds_.max_position_error);
+  Worst heading = watching(thresholds_.max_heading_error_deg);
+  Worst tilt = watching(thresholds_.max_tilt_deg);
+  Worst roll, pitch;
+  Worst lift = watching(thresholds_.max_lift);
   for (const TraceSample& s : trace_.samples) {
     const Pose planned = schedule_.planned_pose(s.time);
     const double dx = s.simulated.x - planned.x;
@@ -150,7 +175,9 @@ void Validator::check_fingers() {
   const double max_force = plan_.scene.fingers.max_normal_force;
   const double mu = plan_.scene.friction.object_finger;
   const double small_force = kSmallForceShare * max_force;
-  Worst slip, friction_use, position_force, force_finger_force;
+  Worst slip = watching(thresholds_.max_slip);
+  Worst friction_use, force_finger_force;
+  Worst position_force = watching(thresholds_.position_force_factor * max_force);
   for (const TraceSample& s : trace_.samples) {
     for (const FingerSample& f : s.fingers) {
       slip.offer(f.slip.norm(), s.segment, s.time);
@@ -197,6 +224,10 @@ void Validator::check_move_segments() {
         if (f.contact_fraction < 1.0 && !loss_started) {
           loss_started = true;
           loss.time = s.time;
+        }
+        if (!loss.first_time && loss.value > thresholds_.max_contact_loss_s) {
+          loss.first_time = s.time;
+          loss.first_segment = segment.index;
         }
         if (!force_controlled) continue;
         const double command = schedule_.finger_target(slot, s.time).normal_force;
@@ -254,6 +285,7 @@ Validation Validator::run() {
   check_move_segments();
   result_.passed = std::all_of(result_.checks.begin(), result_.checks.end(),
                                [](const Check& c) { return c.passed; });
+  if (!result_.passed) result_.diagnosis = diagnose(plan_, trace_, schedule_, result_.checks);
   return result_;
 }
 
@@ -273,6 +305,10 @@ Check check_from(const JsonNode& node) {
   check.passed = node.child("passed").boolean();
   check.segment = static_cast<int>(node.child("segment").integer(INT_MIN, INT_MAX));
   check.time = node.child("time").number();
+  if (auto first = node.optional_child("first_failure")) {
+    check.first_segment = static_cast<int>(first->child("segment").integer(INT_MIN, INT_MAX));
+    check.first_time = first->child("time").number();
+  }
   return check;
 }
 
@@ -302,8 +338,13 @@ json validation_to_json(const Validation& validation) {
                       {"passed", c.passed},
                       {"segment", c.segment},
                       {"time", c.time}});
+    if (c.first_time) {
+      checks.back()["first_failure"] = {{"segment", c.first_segment}, {"time", *c.first_time}};
+    }
   }
-  return {{"passed", validation.passed}, {"metrics", metrics}, {"checks", checks}};
+  json out = {{"passed", validation.passed}, {"metrics", metrics}, {"checks", checks}};
+  if (validation.diagnosis) out["diagnosis"] = diagnosis_to_json(*validation.diagnosis);
+  return out;
 }
 
 Validation parse_validation(const json& document, std::string_view source) {
@@ -318,6 +359,9 @@ Validation parse_validation(const json& document, std::string_view source) {
   const JsonNode checks = top.child("checks");
   for (std::size_t i = 0; i < checks.array_size(); ++i) {
     validation.checks.push_back(check_from(checks.element(i)));
+  }
+  if (auto diagnosis = top.optional_child("diagnosis")) {
+    validation.diagnosis = parse_diagnosis(*diagnosis);
   }
   return validation;
 }

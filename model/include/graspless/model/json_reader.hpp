@@ -4,6 +4,7 @@
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,6 +25,7 @@ class JsonNode {
 
   // Objects: the value is an object and holds no key outside `allowed`.
   void require_object(std::initializer_list<std::string_view> allowed) const;
+  void require_object(std::span<const std::string_view> allowed) const;
   bool has(std::string_view name) const;
   JsonNode child(std::string_view name) const;  // the key must be present
   std::optional<JsonNode> optional_child(std::string_view name) const;

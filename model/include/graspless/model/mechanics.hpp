@@ -9,6 +9,7 @@
 #include "graspless/model/body.hpp"
 #include "graspless/model/pose.hpp"
 #include "graspless/model/scene.hpp"
+#include "graspless/model/step_outcome.hpp"
 
 namespace graspless {
 
@@ -27,11 +28,28 @@ struct FingerControl {
 inline constexpr double kInfeasibleZ = -1.0;
 inline constexpr double kZCap = 1000.0;
 
+// Per finger, the normal force over every undisturbed equilibrium of a step at fixed controls
+// (for a force finger, its command), and how far inside (0, Nmax) the position fingers stay.
+struct ForceRange {
+  bool equilibrium = false;  // false: no undisturbed equilibrium at these controls
+  double margin = kInfeasibleZ;
+  std::vector<double> lowest;
+  std::vector<double> highest;
+};
+
 struct StabilityResult {
+  StabilityResult() = default;
+  StabilityResult(double z_value, std::vector<FingerControl> chosen)
+      : z(z_value), controls(std::move(chosen)) {}
+
   // Largest disturbance bound r (capped at kZCap); kInfeasibleZ when no equilibrium exists even
   // without disturbance.
   double z = kInfeasibleZ;
   std::vector<FingerControl> controls;  // one per finger, chosen modes and commands
+  // evaluate_step only: why it was turned down, and (accepted with the determinate-forces
+  // rule on) the force range at the returned controls.
+  StepOutcome outcome = StepOutcome::kAccepted;
+  std::optional<ForceRange> forces;
   bool feasible() const { return z >= 0.0; }
 };
 
@@ -73,6 +91,22 @@ class StabilityEvaluator {
   StabilityResult evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers, double z_min,
                                 std::span<const FingerControl> previous = {});
+
+  // The normal-force range of every finger over the undisturbed equilibria at fixed controls,
+  // with the floor and fingertip friction the planner's rules allow (what the determinate-forces
+  // rule bounds, and what check-plan recomputes).
+  ForceRange force_range(const Pose& pose, const Eigen::Vector3d& step,
+                         std::span<const FingerLocation> fingers,
+                         std::span<const FingerControl> controls);
+
+  // The planner's rules beyond z at fixed controls, as the scene turns them on: the pinch
+  // ceilings, the vertical-friction rule and the determinate-forces rule (margin >= z_min).
+  // kAccepted when all hold, else the first that does not; `range` receives the force range
+  // when the determinate-forces rule is on. What check-plan re-verifies.
+  StepOutcome check_rules(const Pose& pose, const Eigen::Vector3d& step,
+                          std::span<const FingerLocation> fingers,
+                          std::span<const FingerControl> controls, double z_min,
+                          std::optional<ForceRange>& range);
 
   // The admissible mode assignments of SPEC section 3 for a finger set.
   std::vector<std::vector<ControlMode>> admissible_modes(

@@ -1,15 +1,18 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "graspless/model/body.hpp"
 #include "graspless/model/mechanics.hpp"
 #include "graspless/model/scene.hpp"
+#include "graspless/model/step_outcome.hpp"
 
 namespace graspless {
 
@@ -17,18 +20,35 @@ enum class WaypointAction { kStart, kMove, kRegrasp };
 const char* to_string(WaypointAction action);
 
 struct PlannedFinger {
+  PlannedFinger() = default;
+  PlannedFinger(FingerLocation where, FingerControl how,
+                std::optional<std::array<double, 2>> range = std::nullopt)
+      : location(where), control(how), force_range(range) {}
+
   FingerLocation location;
   FingerControl control;
+  // For a move step checked with the determinate-forces rule: the lowest and highest normal
+  // force this finger can carry over the step's undisturbed equilibria (a force finger's is its
+  // command). What the replay's measured force is compared with; never sent to the replay.
+  std::optional<std::array<double, 2>> force_range;
 
   friend bool operator==(const PlannedFinger&, const PlannedFinger&) = default;
 };
 
 // For a move, `fingers` and `z` belong to the step from the previous waypoint to this one.
 struct Waypoint {
+  Waypoint() = default;
+  Waypoint(WaypointAction what, Pose where, std::vector<PlannedFinger> with,
+           std::optional<double> stability, std::optional<double> margin = std::nullopt)
+      : action(what), pose(where), fingers(std::move(with)), z(stability), force_margin(margin) {}
+
   WaypointAction action = WaypointAction::kStart;
   Pose pose;
   std::vector<PlannedFinger> fingers;
   std::optional<double> z;
+  // How far every position finger's force stays inside (0, max_normal_force) over those
+  // equilibria; null where the rule was off or for a start or regrasp.
+  std::optional<double> force_margin;
 };
 
 struct PlanStats {
@@ -40,6 +60,7 @@ struct PlanStats {
   std::int64_t tree_nodes = 0;
   std::int64_t step_checks = 0;
   std::int64_t lp_solves = 0;
+  StepOutcomeCounts step_outcomes;  // the step checks by how they ended
 };
 
 struct Plan {
@@ -53,6 +74,8 @@ struct Plan {
 };
 
 nlohmann::json plan_to_json(const Plan& plan);
+// {"accepted": n, "object_collision": n, ...}
+nlohmann::json step_outcomes_to_json(const StepOutcomeCounts& counts);
 Plan parse_plan(const nlohmann::json& json, std::string_view source);
 Plan load_plan(const std::filesystem::path& path);
 void save_plan(const Plan& plan, const std::filesystem::path& path);

@@ -52,6 +52,26 @@ struct Obstacle {
   double yaw = 0.0;
 };
 
+// The planner's step check beyond z. Each rule can be switched off to measure what it buys
+// (plans then pass check-plan but may fail in the replay); docs/mechanics.md explains them.
+struct StepRules {
+  // Commands of fingers in a pinch stay below ceilings the grip holds without vertical finger
+  // friction (ContactModel::planning_command_ceilings).
+  bool pinch_ceilings = true;
+  // The undisturbed equilibrium exists with only the horizontal part of the finger cones.
+  bool horizontal_finger_friction = true;
+  // Every position finger keeps pushing, and stays within its limit, over every resolution of
+  // the forces the rigid model leaves free (see force_spread.hpp).
+  bool determinate_forces = true;
+  // The executed motion strays from the planned one: the determinate-forces rule holds for
+  // every step direction within this angle of the planned one (at the footprint's rim), so a
+  // finger that keeps contact only along the exact planned motion is refused. 0: only the
+  // planned direction.
+  double direction_tolerance_deg = 10.0;
+
+  friend bool operator==(const StepRules&, const StepRules&) = default;
+};
+
 struct PlannerParams {
   double z_min = 0.5;
   Eigen::Vector3d weights{1.0, 1.0, (50.0 / kPi) * (50.0 / kPi)};
@@ -67,6 +87,7 @@ struct PlannerParams {
   // "fast" goes beyond the paper (pinch-biased fingers, goal connection, chosen regrasps);
   // "paper" is the algorithm exactly as published.
   std::string profile = "fast";
+  StepRules rules;
 };
 
 // An immutable, validated problem description. All defaults live in the member initialisers above.

@@ -64,6 +64,7 @@ struct BenchSummary {
   double mean_tree_nodes = 0.0;
   double mean_step_checks = 0.0;
   double mean_lp_solves = 0.0;
+  StepOutcomeCounts step_outcomes;  // summed over the reached trials
   // Mean over reached trials of planning CPU time / CPU time of checking the returned path.
   double mean_plan_to_check_ratio = 0.0;
   double median_plan_to_check_ratio = 0.0;
@@ -85,6 +86,8 @@ std::optional<PaperRow> paper_row_for(const Scene& scene);
 
 std::string format_bench_table(const Scene& scene, const std::string& label,
                                const BenchSummary& summary);
+// "step checks by outcome: accepted 41.2%, object_collision 3.0%, ...": each outcome's share.
+std::string format_step_outcomes(const StepOutcomeCounts& counts);
 nlohmann::json bench_to_json(const std::string& label, const BenchSummary& summary,
                              const std::vector<TrialResult>& trials);
 

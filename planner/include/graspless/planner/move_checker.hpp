@@ -1,12 +1,15 @@
 #pragma once
 
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "graspless/model/body.hpp"
 #include "graspless/model/collision.hpp"
 #include "graspless/model/mechanics.hpp"
+#include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
+#include "graspless/model/step_outcome.hpp"
 
 namespace graspless {
 
@@ -26,7 +29,11 @@ struct MoveStep {
   Pose pose;
   std::vector<FingerControl> controls;
   double z = 0.0;
+  std::optional<ForceRange> forces;  // with the determinate-forces rule
 };
+
+// The plan waypoint of one step, with the force ranges the step check found.
+Waypoint move_waypoint(std::span<const FingerLocation> fingers, const MoveStep& step);
 
 struct MoveResult {
   int steps_planned = 0;        // n = ceil(d / Delta)
@@ -50,13 +57,15 @@ class MoveChecker {
   MoveResult check(const Pose& from, const Pose& to, std::span<const FingerLocation> fingers,
                    std::span<const FingerControl> previous);
 
-  std::int64_t step_checks() const { return step_checks_; }
+  std::int64_t step_checks() const { return outcomes_.total(); }
+  // Every step check so far, by how it ended.
+  const StepOutcomeCounts& step_outcomes() const { return outcomes_; }
 
  private:
   const Scene* scene_;
   const CollisionChecker* collision_;
   StabilityEvaluator* stability_;
-  std::int64_t step_checks_ = 0;
+  StepOutcomeCounts outcomes_;
 };
 
 }  // namespace graspless

@@ -31,7 +31,12 @@ struct RunResult {
   bool validation_passed = false;
   std::map<std::string, double> metrics;   // validation metrics (SPEC 7 names)
   std::vector<std::string> failed_checks;  // one line per failed check, with where it failed
-  std::string error;                       // why the replay or validation could not run at all
+  // A failed validation's diagnosis: the check that failed first, its class (model, execution,
+  // threshold) and the evidence; empty otherwise.
+  std::string first_failure;
+  std::string failure_class;
+  std::string failure_evidence;
+  std::string error;  // why the replay or validation could not run at all
   double wall_time_s = 0.0;
   // Relative to the output folder; empty when not written.
   std::string folder;

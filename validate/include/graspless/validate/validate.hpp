@@ -10,6 +10,7 @@
 
 #include "graspless/model/plan.hpp"
 #include "graspless/sim/trace.hpp"
+#include "graspless/validate/diagnosis_types.hpp"
 
 namespace graspless::validate {
 
@@ -43,12 +44,16 @@ struct Check {
   bool passed = false;
   int segment = 0;  // where the value was reached (the worst sample)
   double time = 0.0;
+  // A failed check: where its value first went over the threshold.
+  std::optional<double> first_time;
+  int first_segment = 0;
 };
 
 struct Validation {
   bool passed = false;
   std::map<std::string, double> metrics;
   std::vector<Check> checks;
+  std::optional<Diagnosis> diagnosis;  // of a failed validation: what failed first, and why
 
   std::vector<Check> failed_checks() const;
 };

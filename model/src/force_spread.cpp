@@ -1,0 +1,124 @@
+#include "force_spread.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cassert>
+
+namespace graspless {
+namespace {
+
+// Multipliers are normal forces; none of a feasible equilibrium comes near this, and a bound
+// that is reached shows an unbounded internal force (reported as a margin far below zero).
+double multiplier_bound(const ContactModel& model) {
+  return 1e3 * (model.max_normal_force() + model.load()[2]);
+}
+
+// The floor-load patterns a compliant floor cannot produce: directions w over the support
+// vertices orthogonal to 1, x and y (loads linear in position are the only ones it makes).
+Eigen::MatrixXd non_linear_load_patterns(const std::vector<Eigen::Vector2d>& vertices) {
+  const auto n = static_cast<Eigen::Index>(vertices.size());
+  Eigen::MatrixXd linear(3, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    linear(0, j) = 1.0;
+    linear(1, j) = vertices[static_cast<std::size_t>(j)].x();
+    linear(2, j) = vertices[static_cast<std::size_t>(j)].y();
+  }
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(linear);
+  return lu.kernel();  // n x (n - rank); a zero column when the kernel is trivial
+}
+
+}  // namespace
+
+// Columns: the generators. Rows: the six equilibrium rows, one per force finger (its command),
+// then the floor-compliance rows.
+void ForceSpreadSolver::load(std::span<const Generator> generators,
+                             std::span<const FingerControl> controls, const SpreadModel& spread) {
+  columns_.assign(generators.begin(), generators.end());
+  const auto& vertices = model_->body().footprint();
+  const Eigen::MatrixXd patterns = spread.compliant_floor && vertices.size() > 3
+                                       ? non_linear_load_patterns(vertices)
+                                       : Eigen::MatrixXd(vertices.size(), 0);
+  std::vector<int> force_row(controls.size(), -1);
+  int row_count = kWrenchRows;
+  for (std::size_t i = 0; i < controls.size(); ++i) {
+    if (controls[i].mode == ControlMode::kForce) force_row[i] = row_count++;
+  }
+  const int pattern_row = row_count;
+  const int column_count = static_cast<int>(columns_.size());
+  simplex_.reset(pattern_row + static_cast<int>(patterns.cols()), column_count);
+  for (std::size_t i = 0; i < controls.size(); ++i) {
+    if (force_row[i] >= 0) simplex_.set_rhs(force_row[i], controls[i].normal_force);
+  }
+  const Wrench load = model_->load();
+  for (int row = 0; row < kWrenchRows; ++row) simplex_.set_rhs(row, load[row]);
+  const double bound = multiplier_bound(*model_);
+  for (int c = 0; c < column_count; ++c) {
+    const Generator& g = columns_[static_cast<std::size_t>(c)];
+    for (int row = 0; row < kWrenchRows; ++row) {
+      if (g.wrench[row] != 0.0) simplex_.set_coefficient(row, c, g.wrench[row]);
+    }
+    if (g.finger >= 0 && force_row[static_cast<std::size_t>(g.finger)] >= 0) {
+      simplex_.set_coefficient(force_row[static_cast<std::size_t>(g.finger)], c, 1.0);
+    }
+    // A floor generator's multiplier is its vertex's share of the normal load.
+    for (Eigen::Index p = 0; p < patterns.cols() && g.vertex >= 0; ++p) {
+      const double w = patterns(g.vertex, p);
+      if (w != 0.0) simplex_.set_coefficient(pattern_row + static_cast<int>(p), c, w);
+    }
+    simplex_.set_bounds(c, 0.0, bound);
+  }
+}
+
+bool ForceSpreadSolver::solve_bound(int finger, double sign, double& value) {
+  objective_.assign(columns_.size(), 0.0);
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    if (columns_[c].finger == finger) objective_[c] = sign;
+  }
+  simplex_.set_objective(objective_);
+  ++solves_;
+  if (simplex_.maximize() != DenseSimplex::Status::kOptimal) return false;
+  value = sign * simplex_.objective_value();
+  return true;
+}
+
+const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generators,
+                                            std::span<const FingerControl> controls,
+                                            const SpreadModel& spread, double stop_below) {
+  ForceSpread& s = spread_;
+  const std::size_t n = controls.size();
+  s.lowest.assign(n, 0.0);
+  s.highest.assign(n, 0.0);
+  s.margin = kZCap;
+  s.binding_finger = -1;
+  load(generators, controls, spread);
+  ++solves_;
+  const DenseSimplex::Status status = simplex_.find_feasible_basis();
+  if (status != DenseSimplex::Status::kOptimal) {
+    s.outcome = status == DenseSimplex::Status::kInfeasible ? ForceSpread::Outcome::kNoEquilibrium
+                                                            : ForceSpread::Outcome::kFailed;
+    s.margin = kInfeasibleZ;
+    return s;
+  }
+  s.outcome = ForceSpread::Outcome::kSolved;
+  const double limit = model_->max_normal_force();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (controls[i].mode == ControlMode::kForce) {
+      s.lowest[i] = s.highest[i] = controls[i].normal_force;
+      continue;
+    }
+    const int finger = static_cast<int>(i);
+    if (!solve_bound(finger, -1.0, s.lowest[i]) || !solve_bound(finger, 1.0, s.highest[i])) {
+      s.outcome = ForceSpread::Outcome::kFailed;
+      return s;
+    }
+    const double margin = std::min(s.lowest[i], limit - s.highest[i]);
+    if (margin < s.margin) {
+      s.margin = margin;
+      s.binding_finger = finger;
+    }
+    if (s.margin < stop_below) break;
+  }
+  return s;
+}
+
+}  // namespace graspless
