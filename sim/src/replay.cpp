@@ -59,6 +59,17 @@ struct Slot {
   int reference_segment = -1;
   FingerLocation reference_location;
   std::optional<Eigen::Vector2d> reference_uv;
+  // Guarded approach: where the finger stopped, and its shift from the planned contact in the
+  // planned object frame. Both hold while the finger stays at this location on the object.
+  struct Guard {
+    FingerLocation location;
+    Eigen::Vector3d stop_center;
+    Eigen::Vector3d shift;
+  };
+  std::optional<Guard> guard;
+  bool guarding = false;  // creeping onto the face, no contact yet
+  int contact_points = 0;
+  double contact_distance = 1e300;
   // Accumulated since the last sample.
   double normal_sum = 0.0;
   double tangential_sum = 0.0;
@@ -75,6 +86,12 @@ class Replayer {
 
  private:
   void prepare_tick(double t_next);
+  void guard_target(int slot, double t, const Pose& planned, const ObjectState& object,
+                    const Eigen::Vector3d& height);
+  void guarded_approach(int slot, double t, const Pose& planned, const ObjectState& object,
+                        const Eigen::Vector3d& height);
+  void stop_guard(int slot, double t, const Pose& planned, const Eigen::Vector3d& height,
+                  bool contact);
   void apply_forces();
   void measure_contacts();
   std::optional<std::string> blow_up_reason() const;
@@ -90,6 +107,7 @@ class Replayer {
   BulletWorld world_;
   ForceController controller_;
   std::vector<Slot> slots_;
+  std::vector<GuardedStop> guarded_stops_;
 };
 
 Replayer::Replayer(const Plan& plan, const ReplayOptions& options, const ProgressCallback& progress)
@@ -128,12 +146,91 @@ Eigen::Vector3d height_offset(const ObjectState& object, const Body& body) {
   return {0.0, 0.0, lowest};
 }
 
+// Sphere centre at the planned contact, at the planned pose, riding with the object's height.
+Eigen::Vector3d planned_contact_center(const Body& body, double radius, const Pose& planned,
+                                       const FingerLocation& location,
+                                       const Eigen::Vector3d& height) {
+  const Face& face = body.face(location.face);
+  return to_world(planned, body.location_point(location) + radius * face.normal) + height;
+}
+
+void Replayer::stop_guard(int s, double t, const Pose& planned, const Eigen::Vector3d& height,
+                          bool contact) {
+  Slot& slot = slots_[static_cast<std::size_t>(s)];
+  slot.guarding = false;
+  const FingerLocation& location = slot.target.finger->location;
+  const Eigen::Vector3d center = world_.finger_state(s).center;
+  const Eigen::Vector3d shift =
+      center - planned_contact_center(body_, plan_.scene.fingers.radius, planned, location, height);
+  const Eigen::Matrix3d rotation = pose_transform(planned).linear();
+  slot.guard = Slot::Guard{location, center, rotation.transpose() * shift};
+  const double remaining = shift.dot(rotation * body_.face(location.face).normal);
+  guarded_stops_.push_back({t, s, schedule_.segment_at(t), remaining, shift.norm(), contact});
+}
+
+// Creeps along the normal of the simulated face (blending over from the planned approach line on
+// the way down to the guard distance) and holds where it first touches.
+void Replayer::guarded_approach(int s, double t, const Pose& planned, const ObjectState& object,
+                                const Eigen::Vector3d& height) {
+  Slot& slot = slots_[static_cast<std::size_t>(s)];
+  if (slot.guard) {
+    slot.target.center = slot.guard->stop_center;
+    return;
+  }
+  slot.guarding = true;
+  const FingerLocation& location = slot.target.finger->location;
+  const Face& face = body_.face(location.face);
+  const double radius = plan_.scene.fingers.radius;
+  // Aimed a hair inside the face, so that touching, not the end of the approach, stops it.
+  const double gap = slot.target.gap - 2 * options_.guard_tolerance;
+  const Eigen::Vector3d on_object =
+      object.object_to_world * (body_.location_point(location) + (radius + gap) * face.normal);
+  const double guard = schedule_.guard_distance();
+  const double descent = options_.schedule.approach_gap - guard;
+  const double blend =
+      descent > 0.0
+          ? std::clamp((options_.schedule.approach_gap - slot.target.gap) / descent, 0.0, 1.0)
+          : 1.0;
+  slot.target.center += blend * (on_object - slot.target.center);
+  const FaceRelation relation =
+      relate_to_face(body_, location.face, radius, world_.finger_state(s), object);
+  const bool touching =
+      slot.contact_points > 0 && slot.contact_distance <= options_.guard_tolerance;
+  if (touching || relation.gap <= options_.guard_tolerance) {
+    stop_guard(s, t, planned, height, true);
+    slot.target.center = slot.guard->stop_center;
+  }
+}
+
+void Replayer::guard_target(int s, double t, const Pose& planned, const ObjectState& object,
+                            const Eigen::Vector3d& height) {
+  Slot& slot = slots_[static_cast<std::size_t>(s)];
+  const FingerTarget& target = slot.target;
+  const bool on_face = target.finger && (target.phase == FingerPhase::kApproach ||
+                                         target.phase == FingerPhase::kEngaged ||
+                                         target.phase == FingerPhase::kLift);
+  if (!on_face || (slot.guard && !(slot.guard->location == target.finger->location))) {
+    slot.guard.reset();
+    slot.guarding = false;
+  }
+  if (!on_face) return;
+  if (target.phase == FingerPhase::kApproach && !target.force_controlled()) {
+    guarded_approach(s, t, planned, object, height);
+    return;
+  }
+  if (slot.guarding) stop_guard(s, t, planned, height, false);  // the approach ran out of time
+  if (slot.guard) slot.target.center += pose_transform(planned).linear() * slot.guard->shift;
+}
+
 void Replayer::prepare_tick(double t_next) {
-  const Eigen::Vector3d offset = height_offset(world_.object_state(), body_);
+  const ObjectState object = world_.object_state();
+  const Eigen::Vector3d offset = height_offset(object, body_);
+  const Pose planned = schedule_.planned_pose(t_next);
   for (int s = 0; s < schedule_.slot_count(); ++s) {
     Slot& slot = slots_[static_cast<std::size_t>(s)];
     slot.target = schedule_.finger_target(s, t_next);
     slot.target.center += offset;
+    if (options_.guarded_approach) guard_target(s, t_next, planned, object, offset);
     const FingerBodyMode mode = body_mode_for(slot.target);
     const FingerBodyMode previous = world_.finger_mode(s);
     if (mode != previous) {
@@ -165,6 +262,8 @@ void Replayer::measure_contacts() {
     const FingerContact contact = world_.finger_contact(s);
     slot.in_contact = contact.points > 0 && contact.min_distance <= options_.contact_tolerance;
     slot.last_normal_force = contact.normal_force;
+    slot.contact_points = contact.points;
+    slot.contact_distance = contact.min_distance;
     slot.normal_sum += contact.normal_force;
     slot.tangential_sum += contact.tangential_force;
     slot.contact_ticks += slot.in_contact ? 1 : 0;
@@ -320,6 +419,7 @@ Trace Replayer::run() {
       break;
     }
   }
+  trace.guarded_stops = std::move(guarded_stops_);
   trace.completed = tick == total_ticks && !trace.blow_up;
   if (trace.completed) trace.stop_reason.clear();
   trace.stats.ticks = tick;

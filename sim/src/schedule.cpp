@@ -204,6 +204,7 @@ struct Schedule::Transition {
   // slot that ends unused waits there.
   std::vector<Eigen::Vector3d> travel_start;
   double unload_end = 0, lift_end = 0, travel_end = 0, approach_end = 0, press_end = 0, end = 0;
+  double guard_start = 0;  // where the approach turns into the guarded creep
 };
 
 Schedule::Schedule(const Plan& plan, const ScheduleOptions& options)
@@ -331,7 +332,9 @@ void Schedule::time_phases(Transition& tr, SegmentKind kind) const {
   tr.unload_end = force_before && !holding ? options_.unload_time : 0.0;
   tr.lift_end = tr.unload_end + (lift ? options_.lift_time : 0.0);
   tr.travel_end = tr.lift_end + travel;
-  tr.approach_end = tr.travel_end + (approach ? options_.approach_time : 0.0);
+  const double guard = guard_distance();
+  tr.guard_start = tr.travel_end + (approach ? options_.approach_time : 0.0);
+  tr.approach_end = tr.guard_start + (approach && guard > 0.0 ? guard / options_.guard_speed : 0.0);
   tr.press_end = tr.approach_end + (force_after && !holding ? options_.press_time : 0.0);
   tr.end = tr.press_end + (holding ? options_.final_hold_time : options_.hold_time);
 }
@@ -537,12 +540,25 @@ FingerTarget Schedule::transition_target(const Transition& tr, int slot, double 
     target.center = tr.travel_start[s] + f * (target.center - tr.travel_start[s]);
     return target;
   }
-  if (tau < tr.approach_end) {
-    return moving_target(tr.pose, *after, FingerPhase::kApproach,
-                         options_.approach_gap *
-                             (1.0 - progress(tau, tr.travel_end, tr.approach_end - tr.travel_end)));
-  }
+  if (tau < tr.approach_end)
+    return moving_target(tr.pose, *after, FingerPhase::kApproach, approach_gap(tr, tau));
   return engaged_target(tr.pose, *after, after->control.normal_force * press);
+}
+
+double Schedule::guard_distance() const {
+  if (!(options_.guard_speed > 0.0)) return 0.0;
+  return std::clamp(options_.guard_distance, 0.0, options_.approach_gap);
+}
+
+// Smoothly down to the guard distance, then at a constant creep to the face.
+double Schedule::approach_gap(const Transition& tr, double tau) const {
+  const double guard = guard_distance();
+  if (tau < tr.guard_start) {
+    return guard + (options_.approach_gap - guard) *
+                       (1.0 - progress(tau, tr.travel_end, tr.guard_start - tr.travel_end));
+  }
+  const double creep = tr.approach_end - tr.guard_start;
+  return creep > 0.0 ? guard * std::max(0.0, 1.0 - (tau - tr.guard_start) / creep) : 0.0;
 }
 
 FingerTarget Schedule::moving_target(const Pose& pose, const PlannedFinger& finger,

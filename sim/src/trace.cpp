@@ -68,13 +68,16 @@ json schedule_to_json(const ScheduleOptions& o) {
           {"approach_time", o.approach_time},
           {"press_time", o.press_time},
           {"hold_time", o.hold_time},
-          {"final_hold_time", o.final_hold_time}};
+          {"final_hold_time", o.final_hold_time},
+          {"guard_distance", o.guard_distance},
+          {"guard_speed", o.guard_speed}};
 }
 
 ScheduleOptions schedule_from(const JsonNode& node) {
   node.require_object({"speed", "ramp_time", "corner_angle_deg", "approach_gap", "lift_distance",
                        "unload_time", "lift_time", "travel_speed", "min_travel_time",
-                       "approach_time", "press_time", "hold_time", "final_hold_time"});
+                       "approach_time", "press_time", "hold_time", "final_hold_time",
+                       "guard_distance", "guard_speed"});
   auto number = [&](std::string_view key) { return node.child(key).number(); };
   ScheduleOptions o;
   o.speed = number("speed");
@@ -90,6 +93,11 @@ ScheduleOptions schedule_from(const JsonNode& node) {
   o.press_time = number("press_time");
   o.hold_time = number("hold_time");
   o.final_hold_time = number("final_hold_time");
+  // Traces recorded before guarded approaches existed approached in one go.
+  const auto guard = node.optional_child("guard_distance");
+  o.guard_distance = guard ? guard->number() : 0.0;
+  const auto guard_speed = node.optional_child("guard_speed");
+  o.guard_speed = guard_speed ? guard_speed->number() : 0.0;
   return o;
 }
 
@@ -196,6 +204,31 @@ BlowUp blow_up_from(const JsonNode& node) {
           node.child("reason").string()};
 }
 
+json guarded_stops_to_json(const std::vector<GuardedStop>& stops) {
+  json array = json::array();
+  for (const GuardedStop& stop : stops) {
+    array.push_back({{"time", stop.time},
+                     {"finger", stop.finger},
+                     {"segment", stop.segment},
+                     {"remaining_gap", compact(stop.remaining_gap)},
+                     {"offset", compact(stop.offset)},
+                     {"contact", stop.contact}});
+  }
+  return array;
+}
+
+std::vector<GuardedStop> guarded_stops_from(const JsonNode& node) {
+  std::vector<GuardedStop> stops;
+  for (std::size_t i = 0; i < node.array_size(); ++i) {
+    const JsonNode element = node.element(i);
+    element.require_object({"time", "finger", "segment", "remaining_gap", "offset", "contact"});
+    stops.push_back({element.child("time").number(), int_from(element.child("finger")),
+                     int_from(element.child("segment")), element.child("remaining_gap").number(),
+                     element.child("offset").number(), element.child("contact").boolean()});
+  }
+  return stops;
+}
+
 ReplayStats stats_from(const JsonNode& node) {
   node.require_object({"sim_time_s", "wall_time_s", "cpu_time_s", "ticks", "speed", "cpu_speed"});
   ReplayStats stats;
@@ -268,6 +301,7 @@ json trace_to_json(const Trace& trace) {
           {"completed", trace.completed},
           {"stop_reason", trace.stop_reason.empty() ? json(nullptr) : json(trace.stop_reason)},
           {"blow_up", std::move(blow_up)},
+          {"guarded_stops", guarded_stops_to_json(trace.guarded_stops)},
           {"stats",
            {{"sim_time_s", trace.stats.sim_time_s},
             {"wall_time_s", trace.stats.wall_time_s},
@@ -285,7 +319,8 @@ Trace parse_trace(const json& document, std::string_view source) {
   top.child("version").integer(kVersion, kVersion);
   top.require_object({"format", "version", "pose_layout", "time_step", "sample_rate",
                       "solver_iterations", "contact_tolerance", "schedule", "finger_count",
-                      "completed", "stop_reason", "blow_up", "stats", "segments", "samples"});
+                      "completed", "stop_reason", "blow_up", "guarded_stops", "stats", "segments",
+                      "samples"});
   Trace trace;
   trace.time_step = top.child("time_step").positive();
   trace.sample_rate = top.child("sample_rate").positive();
@@ -297,6 +332,9 @@ Trace parse_trace(const json& document, std::string_view source) {
   trace.stop_reason = string_or_null(top.child("stop_reason")).value_or("");
   if (const JsonNode blow_up = top.child("blow_up"); !blow_up.raw().is_null()) {
     trace.blow_up = blow_up_from(blow_up);
+  }
+  if (const auto stops = top.optional_child("guarded_stops")) {
+    trace.guarded_stops = guarded_stops_from(*stops);
   }
   trace.stats = stats_from(top.child("stats"));
   trace.segments = segments_from(top.child("segments"));

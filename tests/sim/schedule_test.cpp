@@ -150,7 +150,8 @@ TEST(Schedule, ForceCommandRampsAndUnloadsBeforeARegrasp) {
   EXPECT_NEAR(schedule.finger_target(0, settle.end_time - 1e-6).normal_force, command, 1e-9);
   // Halfway through the press the command is halfway up (smoothstep of one half).
   const ScheduleOptions& o = schedule.options();
-  const double press_middle = o.approach_time + o.press_time / 2;
+  const double creep = schedule.guard_distance() / o.guard_speed;
+  const double press_middle = o.approach_time + creep + o.press_time / 2;
   EXPECT_NEAR(schedule.finger_target(0, press_middle).normal_force, command / 2, 1e-6);
   const Segment& regrasp = schedule.segments()[2];
   EXPECT_NEAR(schedule.finger_target(0, regrasp.start_time + o.unload_time).normal_force, 0.0,
@@ -162,6 +163,32 @@ TEST(Schedule, ForceCommandRampsAndUnloadsBeforeARegrasp) {
     EXPECT_LT(std::abs(now - previous), 0.5);
     previous = now;
   }
+}
+
+// The approach comes down smoothly to the guard distance, then creeps onto the face at the guard
+// speed; without a guard distance it comes down in one go, as before guarded approaches.
+TEST(Schedule, ApproachEndsInASlowCreep) {
+  const Scene scene = reference_box_scene();
+  const Plan plan = straight_plan(scene, {20, 20, 0}, {1, 0, 0}, kLowPair);
+  const Schedule schedule(plan, {});
+  const ScheduleOptions& o = schedule.options();
+  ASSERT_GT(schedule.guard_distance(), 0.0);
+  const double creep_start = o.approach_time;
+  const double creep = schedule.guard_distance() / o.guard_speed;
+  EXPECT_NEAR(schedule.finger_target(0, creep_start).gap, schedule.guard_distance(), 1e-9);
+  for (double f : {0.25, 0.5, 0.75}) {
+    const FingerTarget target = schedule.finger_target(0, creep_start + f * creep);
+    EXPECT_EQ(target.phase, FingerPhase::kApproach);
+    EXPECT_NEAR(target.gap, (1 - f) * schedule.guard_distance(), 1e-9);
+    EXPECT_NEAR(target.velocity.norm(), o.guard_speed, 1e-6);
+  }
+  EXPECT_EQ(schedule.finger_target(0, creep_start + creep + 1e-6).phase, FingerPhase::kEngaged);
+
+  ScheduleOptions plain;
+  plain.guard_distance = 0.0;
+  const Schedule open_loop(plan, plain);
+  EXPECT_NEAR(open_loop.segments()[0].duration() + creep, schedule.segments()[0].duration(), 1e-9);
+  EXPECT_EQ(open_loop.finger_target(0, o.approach_time + 1e-6).phase, FingerPhase::kEngaged);
 }
 
 // A change of modes between moves (the planner may swap which finger of a pinch is force

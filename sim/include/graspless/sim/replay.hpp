@@ -48,6 +48,12 @@ struct ReplayOptions {
   // follow the plan while the object lags it by millimetres, so a strict zero would report those
   // hairline gaps as contact loss.
   double contact_tolerance = 0.01;
+  // Position-controlled fingers approach guarded (see ScheduleOptions::guard_distance): they
+  // creep along the normal of the face where the simulated object is, stop at first contact (a
+  // contact point or a gap below guard_tolerance) and from then on follow their planned path
+  // shifted by where they stopped. Off, they approach the planned face open-loop.
+  bool guarded_approach = true;
+  double guard_tolerance = 1e-4;
   ScheduleOptions schedule;
   ForceFingerGains gains;
   BlowUpLimits limits;

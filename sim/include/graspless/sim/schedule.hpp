@@ -29,9 +29,14 @@ struct ScheduleOptions {
   double lift_time = 0.3;
   double travel_speed = 5.0;  // length units per second while carried to the new location
   double min_travel_time = 0.3;
-  double approach_time = 0.5;
-  double press_time = 0.5;  // s to ramp force-controlled fingers up to their command
-  double hold_time = 0.3;   // s of rest after the fingers are placed
+  double approach_time = 0.5;  // s to come from approach_gap to guard_distance off the face
+  // The last guard_distance of an approach is a guarded move at guard_speed: the finger creeps
+  // onto the face of the object where it actually is and stops at first contact, so a slightly
+  // displaced object is touched, not hit. Zero for either gives the plain approach.
+  double guard_distance = 0.05;
+  double guard_speed = 0.1;  // length units per second
+  double press_time = 0.5;   // s to ramp force-controlled fingers up to their command
+  double hold_time = 0.3;    // s of rest after the fingers are placed
   double final_hold_time = 0.5;
 };
 
@@ -74,7 +79,8 @@ struct FingerTarget {
   // The finger the slot is working for: its old location while lifting, else the new one.
   std::optional<PlannedFinger> finger;
   // Where the centre should be (world): the planned contact point's sphere centre moved `gap` along
-  // the face normal, at the planned object pose; velocity is its time derivative.
+  // the face normal, at the planned object pose; velocity is its time derivative. While
+  // approaching, gap falls from approach_gap to guard_distance and then, at guard_speed, to zero.
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   double gap = 0.0;
@@ -100,6 +106,9 @@ class Schedule {
   double duration() const;
   int slot_count() const { return slot_count_; }
   const ScheduleOptions& options() const { return options_; }
+  // The guarded part of an approach: options().guard_distance, no more than approach_gap, and
+  // zero when there is no guarded part.
+  double guard_distance() const;
   // The ramp the moves use: options().ramp_time, or longer (see ScheduleOptions::ramp_time).
   double ramp_time() const { return ramp_time_; }
 
@@ -118,6 +127,7 @@ class Schedule {
 
   Pose move_pose(const Motion& motion, double local_time) const;
   FingerTarget transition_target(const Transition& transition, int slot, double local_time) const;
+  double approach_gap(const Transition& transition, double local_time) const;
   FingerTarget engaged_target(const Pose& pose, const PlannedFinger& finger, double force) const;
   FingerTarget moving_target(const Pose& pose, const PlannedFinger& finger, FingerPhase phase,
                              double gap) const;

@@ -57,6 +57,20 @@ struct BlowUp {
   std::string reason;
 };
 
+// Where a position-controlled finger's guarded approach stopped. `remaining_gap` is how far short
+// of the planned face it stopped, along the planned normal (how deep an open-loop approach would
+// have pushed in; negative when the object stood back); `offset` is the whole distance from the
+// planned contact. A sudden blow-up right after a stop with a large remaining gap is an execution
+// error, not a model error.
+struct GuardedStop {
+  double time = 0.0;
+  int finger = 0;
+  int segment = 0;
+  double remaining_gap = 0.0;
+  double offset = 0.0;
+  bool contact = true;  // false when the approach ran out of time before touching
+};
+
 struct ReplayStats {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
@@ -78,6 +92,7 @@ struct Trace {
   std::vector<Segment> segments;
   std::vector<TraceSample> samples;
   std::optional<BlowUp> blow_up;
+  std::vector<GuardedStop> guarded_stops;
   // False when the replay stopped early (a blow-up or the wall-clock limit).
   bool completed = false;
   std::string stop_reason;  // why it stopped early
