@@ -3,6 +3,7 @@ add_library(planner
   src/bench.cpp
   src/gmrrt.cpp
   src/move_checker.cpp
+  src/path_simplifier.cpp
   src/plan_checker.cpp
   src/random.cpp
 )

@@ -104,7 +104,9 @@ Waypoint read_waypoint(const JsonNode& node, const Body& body, const Scene& scen
 
 PlanStats read_stats(const JsonNode& node) {
   node.require_object({"cpu_time_s", "regrasps", "candidates_per_face", "samples", "iterations",
-                       "tree_nodes", "step_checks", "lp_solves"});
+                       "tree_nodes", "step_checks", "lp_solves", "search_path_length",
+                       "search_rotation", "path_regrasps", "path_length", "rotation",
+                       "simplify_cpu_s"});
   PlanStats stats;
   stats.cpu_time_s = node.child("cpu_time_s").non_negative();
   stats.regrasps = static_cast<int>(node.child("regrasps").integer(0, INT32_MAX));
@@ -114,6 +116,19 @@ PlanStats read_stats(const JsonNode& node) {
   stats.tree_nodes = node.child("tree_nodes").integer(0, INT64_MAX);
   stats.step_checks = node.child("step_checks").integer(0, INT64_MAX);
   stats.lp_solves = node.child("lp_solves").integer(0, INT64_MAX);
+  // Path measures came later: older plans do not have them.
+  const auto optional_length = [&](std::string_view key) {
+    const auto child = node.optional_child(key);
+    return child ? child->non_negative() : 0.0;
+  };
+  stats.search_path_length = optional_length("search_path_length");
+  stats.search_rotation = optional_length("search_rotation");
+  stats.path_length = optional_length("path_length");
+  stats.rotation = optional_length("rotation");
+  stats.simplify_cpu_s = optional_length("simplify_cpu_s");
+  const auto path_regrasps = node.optional_child("path_regrasps");
+  stats.path_regrasps =
+      path_regrasps ? static_cast<int>(path_regrasps->integer(0, INT32_MAX)) : stats.regrasps;
   return stats;
 }
 
@@ -148,7 +163,13 @@ json plan_to_json(const Plan& plan) {
                   {"iterations", plan.stats.iterations},
                   {"tree_nodes", plan.stats.tree_nodes},
                   {"step_checks", plan.stats.step_checks},
-                  {"lp_solves", plan.stats.lp_solves}};
+                  {"lp_solves", plan.stats.lp_solves},
+                  {"search_path_length", plan.stats.search_path_length},
+                  {"search_rotation", plan.stats.search_rotation},
+                  {"path_regrasps", plan.stats.path_regrasps},
+                  {"path_length", plan.stats.path_length},
+                  {"rotation", plan.stats.rotation},
+                  {"simplify_cpu_s", plan.stats.simplify_cpu_s}};
   out["path"] = path;
   return out;
 }

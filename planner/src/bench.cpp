@@ -10,6 +10,8 @@
 
 #include "graspless/model/thread_cpu_time.hpp"
 #include "graspless/planner/gmrrt.hpp"
+#include "graspless/planner/move_checker.hpp"
+#include "graspless/planner/path_simplifier.hpp"
 #include "graspless/planner/plan_checker.hpp"
 #include "graspless/planner/random.hpp"
 
@@ -31,6 +33,13 @@ TrialResult run_trial(const Scene& scene, const BenchOptions& options, int index
   result.reached = plan.reached;
   result.reason = plan.reason;
   result.stats = plan.stats;
+  if (plan.reached && plan.stats.path_length == 0.0 && plan.stats.search_path_length == 0.0) {
+    // A planner without a simplifier returns the path its search found.
+    const PathMeasure path = measure_path(plan.path, plan.scene.planner.weights);
+    result.stats.search_path_length = result.stats.path_length = path.length;
+    result.stats.search_rotation = result.stats.rotation = path.rotation;
+    result.stats.path_regrasps = path.regrasps;
+  }
   result.path_waypoints = static_cast<int>(plan.path.size());
   if (plan.reached) {
     const double check_start = thread_cpu_seconds();
@@ -52,6 +61,40 @@ double percentile(std::vector<double> values, double fraction) {
   const auto lower = static_cast<std::size_t>(std::floor(rank));
   const std::size_t upper = std::min(lower + 1, values.size() - 1);
   return values[lower] + (rank - static_cast<double>(lower)) * (values[upper] - values[lower]);
+}
+
+double mean(const std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+}
+
+void summarize_paths(const std::vector<TrialResult>& trials, BenchSummary& summary) {
+  std::vector<double> search_length, length, search_rotation, rotation, regrasps, simplify;
+  double search_cpu = 0.0;
+  for (const TrialResult& trial : trials) {
+    if (!trial.reached) continue;
+    const PlanStats& s = trial.stats;
+    search_length.push_back(s.search_path_length);
+    length.push_back(s.path_length);
+    search_rotation.push_back(s.search_rotation);
+    rotation.push_back(s.rotation);
+    regrasps.push_back(s.path_regrasps);
+    simplify.push_back(s.simplify_cpu_s);
+    search_cpu += s.cpu_time_s;
+    if (s.path_regrasps > s.regrasps) ++summary.more_regrasps;
+  }
+  summary.mean_search_length = mean(search_length);
+  summary.median_search_length = percentile(search_length, 0.5);
+  summary.mean_path_length = mean(length);
+  summary.median_path_length = percentile(length, 0.5);
+  summary.mean_search_rotation = mean(search_rotation);
+  summary.mean_rotation = mean(rotation);
+  summary.mean_path_regrasps = mean(regrasps);
+  summary.mean_simplify_cpu_s = mean(simplify);
+  summary.max_simplify_cpu_s =
+      simplify.empty() ? 0.0 : *std::max_element(simplify.begin(), simplify.end());
+  const double simplify_cpu = std::accumulate(simplify.begin(), simplify.end(), 0.0);
+  summary.simplify_share = search_cpu > 0.0 ? simplify_cpu / search_cpu : 0.0;
 }
 
 }  // namespace
@@ -113,6 +156,7 @@ BenchSummary summarize(const std::vector<TrialResult>& trials) {
     summary.mean_step_checks /= n;
     summary.mean_lp_solves /= n;
   }
+  summarize_paths(trials, summary);
   if (!ratios.empty()) {
     summary.mean_plan_to_check_ratio =
         std::accumulate(ratios.begin(), ratios.end(), 0.0) / static_cast<double>(ratios.size());
@@ -145,6 +189,29 @@ std::optional<PaperRow> paper_row_for(const Scene& scene) {
   }
   return std::nullopt;
 }
+
+namespace {
+
+std::string format_path_line(const Scene& scene, const BenchSummary& s) {
+  const double straight = pose_distance(scene.planner.weights, scene.start, scene.goal);
+  const auto ratio = [straight](double length) { return straight > 0.0 ? length / straight : 0.0; };
+  char line[640];
+  std::snprintf(
+      line, sizeof line,
+      "path length d (straight line %.2f): search mean %.2f, median %.2f (%.2fx); "
+      "simplified mean %.2f, median %.2f (%.2fx), median %.0f%% shorter; rotation "
+      "%.2f -> %.2f rad; regrasps %.2f -> %.2f (%d trials with more); simplification "
+      "CPU mean %.4fs, max %.4fs, %.1f%% of the search's\n",
+      straight, s.mean_search_length, s.median_search_length, ratio(s.median_search_length),
+      s.mean_path_length, s.median_path_length, ratio(s.median_path_length),
+      s.median_search_length > 0.0 ? 100.0 * (1.0 - s.median_path_length / s.median_search_length)
+                                   : 0.0,
+      s.mean_search_rotation, s.mean_rotation, s.mean_regrasps, s.mean_path_regrasps,
+      s.more_regrasps, s.mean_simplify_cpu_s, s.max_simplify_cpu_s, 100.0 * s.simplify_share);
+  return line;
+}
+
+}  // namespace
 
 std::string format_bench_table(const Scene& scene, const std::string& label,
                                const BenchSummary& s) {
@@ -181,6 +248,7 @@ std::string format_bench_table(const Scene& scene, const std::string& label,
                 s.trials, s.reached, s.invalid_plans, s.mean_step_checks, s.mean_lp_solves,
                 s.median_plan_to_check_ratio, s.mean_plan_to_check_ratio);
   out += line;
+  out += format_path_line(scene, s);
   return out;
 }
 
@@ -200,6 +268,12 @@ nlohmann::json bench_to_json(const std::string& label, const BenchSummary& s,
                     {"tree_nodes", t.stats.tree_nodes},
                     {"step_checks", t.stats.step_checks},
                     {"lp_solves", t.stats.lp_solves},
+                    {"search_path_length", t.stats.search_path_length},
+                    {"search_rotation", t.stats.search_rotation},
+                    {"path_regrasps", t.stats.path_regrasps},
+                    {"path_length", t.stats.path_length},
+                    {"rotation", t.stats.rotation},
+                    {"simplify_cpu_s", t.stats.simplify_cpu_s},
                     {"path_waypoints", t.path_waypoints},
                     {"plan_valid", t.plan_valid},
                     {"check_reason", t.check_reason},
@@ -221,7 +295,18 @@ nlohmann::json bench_to_json(const std::string& label, const BenchSummary& s,
             {"mean_samples", s.mean_samples},
             {"mean_tree_nodes", s.mean_tree_nodes},
             {"mean_plan_to_check_ratio", s.mean_plan_to_check_ratio},
-            {"median_plan_to_check_ratio", s.median_plan_to_check_ratio}}},
+            {"median_plan_to_check_ratio", s.median_plan_to_check_ratio},
+            {"mean_search_path_length", s.mean_search_length},
+            {"median_search_path_length", s.median_search_length},
+            {"mean_path_length", s.mean_path_length},
+            {"median_path_length", s.median_path_length},
+            {"mean_search_rotation", s.mean_search_rotation},
+            {"mean_rotation", s.mean_rotation},
+            {"mean_path_regrasps", s.mean_path_regrasps},
+            {"more_regrasps", s.more_regrasps},
+            {"mean_simplify_cpu_s", s.mean_simplify_cpu_s},
+            {"max_simplify_cpu_s", s.max_simplify_cpu_s},
+            {"simplify_share", s.simplify_share}}},
           {"trials", rows}};
 }
 

@@ -11,6 +11,7 @@
 #include "graspless/model/mechanics.hpp"
 #include "graspless/model/thread_cpu_time.hpp"
 #include "graspless/planner/move_checker.hpp"
+#include "graspless/planner/path_simplifier.hpp"
 #include "graspless/planner/random.hpp"
 
 namespace graspless {
@@ -25,6 +26,9 @@ constexpr double kProgressPeriodS = 0.25;
 constexpr double kFastPinchProbability = 0.8;  // RANDOM_FINGER draws an opposed pair
 constexpr double kFastGoalBias = 0.2;
 constexpr int kFastRegraspCandidates = 6;  // finger sets compared by their first step
+// Where a shortcut joins the path, its force commands may jump by this share of the force limit
+// (2.5 of the default 50) without the steps after the junction being checked again.
+constexpr double kSimplifyCommandShare = 0.05;
 
 struct Node {
   Pose pose;
@@ -103,6 +107,7 @@ class Gmrrt {
   double extend_by_regrasp(int near, const Pose& target);
   void report_progress(std::chrono::steady_clock::time_point start);
   Plan finish(bool reached, std::string reason);
+  void simplify(Plan& plan);
   std::vector<Waypoint> read_path(int goal_node) const;
   std::vector<FingerControl> default_controls(std::span<const FingerLocation> fingers) const;
 
@@ -379,9 +384,11 @@ Plan Gmrrt::finish(bool reached, std::string reason) {
   plan.profile = params_.profile;
   plan.scene = scene_;
   if (reached) plan.path = read_path(goal_node_);
-  for (const Waypoint& waypoint : plan.path) {
-    if (waypoint.action == WaypointAction::kRegrasp) ++plan.stats.regrasps;
-  }
+  // Table-1 statistics describe the search; simplification is measured on its own.
+  const PathMeasure search = measure_path(plan.path, params_.weights);
+  plan.stats.regrasps = search.regrasps;
+  plan.stats.search_path_length = search.length;
+  plan.stats.search_rotation = search.rotation;
   plan.stats.cpu_time_s = thread_cpu_seconds() - cpu_start_;
   plan.stats.candidates_per_face = candidates_.mean_per_face();
   plan.stats.samples = samples_;
@@ -389,7 +396,20 @@ Plan Gmrrt::finish(bool reached, std::string reason) {
   plan.stats.tree_nodes = static_cast<std::int64_t>(tree_.size());
   plan.stats.step_checks = mover_.step_checks();
   plan.stats.lp_solves = stability_.lp_solves();
+  if (reached) simplify(plan);
   return plan;
+}
+
+void Gmrrt::simplify(Plan& plan) {
+  const double cpu_start = thread_cpu_seconds();
+  SimplifyOptions options;
+  options.command_tolerance = kSimplifyCommandShare * scene_.fingers.max_normal_force;
+  plan.path = simplify_path(plan.path, mover_, collision_, random_, params_, options);
+  plan.stats.simplify_cpu_s = thread_cpu_seconds() - cpu_start;
+  const PathMeasure simplified = measure_path(plan.path, params_.weights);
+  plan.stats.path_regrasps = simplified.regrasps;
+  plan.stats.path_length = simplified.length;
+  plan.stats.rotation = simplified.rotation;
 }
 
 }  // namespace

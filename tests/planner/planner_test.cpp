@@ -13,10 +13,11 @@
 namespace graspless {
 namespace {
 
-// The one field of a plan file that measures the machine rather than the plan.
+// The fields of a plan file that measure the machine rather than the plan.
 std::string without_cpu_time(const Plan& plan) {
   nlohmann::json document = plan_to_json(plan);
   document["stats"].erase("cpu_time_s");
+  document["stats"].erase("simplify_cpu_s");
   return document.dump(1);
 }
 
@@ -157,6 +158,8 @@ TEST(Bench, ResultsDoNotDependOnJobs) {
     EXPECT_EQ(serial[i].stats.step_checks, parallel[i].stats.step_checks);
     EXPECT_EQ(serial[i].stats.lp_solves, parallel[i].stats.lp_solves);
     EXPECT_EQ(serial[i].path_waypoints, parallel[i].path_waypoints);
+    EXPECT_EQ(serial[i].stats.path_length, parallel[i].stats.path_length);
+    EXPECT_EQ(serial[i].stats.path_regrasps, parallel[i].stats.path_regrasps);
   }
 }
 

@@ -24,6 +24,7 @@ nlohmann::json trials_without_timing(const fs::path& path) {
   for (auto& trial : trials) {
     trial.erase("cpu_time_s");
     trial.erase("check_cpu_s");
+    trial.erase("simplify_cpu_s");
   }
   return trials;
 }

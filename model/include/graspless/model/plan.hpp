@@ -31,6 +31,8 @@ struct Waypoint {
   std::optional<double> z;
 };
 
+// Search statistics (the paper's Table 1 and more); cpu_time_s, step_checks and lp_solves cover the
+// search, not the simplification of its path.
 struct PlanStats {
   double cpu_time_s = 0.0;
   int regrasps = 0;
@@ -40,6 +42,13 @@ struct PlanStats {
   std::int64_t tree_nodes = 0;
   std::int64_t step_checks = 0;
   std::int64_t lp_solves = 0;
+  // The path as the search found it (regrasps above) and as returned after simplification.
+  double search_path_length = 0.0;  // sum of d over the moves
+  double search_rotation = 0.0;     // sum of |dtheta| over the moves, radians
+  int path_regrasps = 0;
+  double path_length = 0.0;
+  double rotation = 0.0;
+  double simplify_cpu_s = 0.0;
 };
 
 struct Plan {

@@ -67,6 +67,19 @@ struct BenchSummary {
   // Mean over reached trials of planning CPU time / CPU time of checking the returned path.
   double mean_plan_to_check_ratio = 0.0;
   double median_plan_to_check_ratio = 0.0;
+  // The returned paths, over the reached trials: as the search found them and simplified.
+  double mean_search_length = 0.0;
+  double median_search_length = 0.0;
+  double mean_path_length = 0.0;
+  double median_path_length = 0.0;
+  double mean_search_rotation = 0.0;
+  double mean_rotation = 0.0;
+  double mean_path_regrasps = 0.0;
+  int more_regrasps = 0;  // trials whose simplified path has more regrasps than the search's
+  double mean_simplify_cpu_s = 0.0;
+  double max_simplify_cpu_s = 0.0;
+  // Total simplification CPU time over total search CPU time.
+  double simplify_share = 0.0;
 };
 
 BenchSummary summarize(const std::vector<TrialResult>& trials);

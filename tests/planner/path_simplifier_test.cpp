@@ -1,0 +1,160 @@
+#include "graspless/planner/path_simplifier.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "graspless/model/body.hpp"
+#include "graspless/model/collision.hpp"
+#include "graspless/model/mechanics.hpp"
+#include "graspless/planner/gmrrt.hpp"
+#include "graspless/planner/plan_checker.hpp"
+#include "test_scenes.hpp"
+
+namespace graspless {
+namespace {
+
+// The tools a path simplifier works with, for one scene.
+struct Checkers {
+  explicit Checkers(const Scene& s)
+      : scene(s),
+        body(scene.object),
+        collision(scene, body),
+        stability(scene, body),
+        mover(scene, body, collision, stability) {}
+  Scene scene;
+  Body body;
+  CollisionChecker collision;
+  StabilityEvaluator stability;
+  MoveChecker mover;
+};
+
+std::vector<PlannedFinger> with_controls(std::span<const FingerLocation> fingers,
+                                         std::span<const FingerControl> controls) {
+  std::vector<PlannedFinger> planned;
+  for (std::size_t i = 0; i < fingers.size(); ++i) planned.push_back({fingers[i], controls[i]});
+  return planned;
+}
+
+// Appends a checked straight move (it must be connectable all the way).
+void append_move(std::vector<Waypoint>& path, Checkers& checkers, const Pose& to,
+                 const std::vector<FingerLocation>& fingers) {
+  std::vector<FingerControl> previous;
+  if (path.back().action == WaypointAction::kMove) {
+    for (const PlannedFinger& finger : path.back().fingers) previous.push_back(finger.control);
+  }
+  const MoveResult move = checkers.mover.check(path.back().pose, to, fingers, previous);
+  ASSERT_EQ(move.stop, MoveStop::kReached);
+  if (path.back().action != WaypointAction::kMove) {
+    path.back().fingers = with_controls(fingers, move.steps.front().controls);
+  }
+  for (const MoveStep& step : move.steps) {
+    path.push_back(
+        {WaypointAction::kMove, step.pose, with_controls(fingers, step.controls), step.z});
+  }
+}
+
+Plan plan_of(const Scene& scene, std::vector<Waypoint> path) {
+  Plan plan;
+  plan.reached = true;
+  plan.scene = scene;
+  plan.scene.start = path.front().pose;
+  plan.scene.goal = path.back().pose;
+  plan.path = std::move(path);
+  return plan;
+}
+
+// A pinch across the +y and -y faces carries the box anywhere in free space.
+const std::vector<FingerLocation> kPinch{{2, 0, -2}, {3, 0, -2}};
+const std::vector<FingerLocation> kOtherPinch{{2, 1, -2}, {3, 1, -2}};
+
+TEST(PathSimplifier, ShortcutsADetourToTheStraightMove) {
+  Scene scene;
+  Checkers checkers(scene);
+  std::vector<Waypoint> path{{WaypointAction::kStart, {20, 20, 0}, {}, std::nullopt}};
+  append_move(path, checkers, {26, 26, 0.3}, kPinch);
+  append_move(path, checkers, {32, 20, 0.0}, kPinch);
+  append_move(path, checkers, {38, 26, -0.2}, kPinch);
+  const Eigen::Vector3d& weights = scene.planner.weights;
+  const PathMeasure before = measure_path(path, weights);
+  Random random(5);
+  const std::vector<Waypoint> simplified =
+      simplify_path(path, checkers.mover, checkers.collision, random, scene.planner);
+  const PathMeasure after = measure_path(simplified, weights);
+  const double straight = pose_distance(weights, path.front().pose, path.back().pose);
+  EXPECT_LT(after.length, 0.8 * before.length);
+  EXPECT_LT(after.length, 1.1 * straight);
+  EXPECT_LE(after.rotation, before.rotation);
+  EXPECT_EQ(after.regrasps, 0);
+  EXPECT_EQ(simplified.back().pose, path.back().pose);
+  const PlanCheck check = check_plan(plan_of(scene, simplified));
+  EXPECT_TRUE(check.valid) << check.waypoint << ": " << check.reason;
+}
+
+// A post the straight move would hit, so the corner stays; the fingers before the regrasp can
+// carry the move after it.
+TEST(PathSimplifier, DropsARegraspOneFingerSetCanCover) {
+  Scene scene;
+  scene.obstacles.push_back({{26, 20}, {2, 2, 10}, 0.0});
+  Checkers checkers(scene);
+  std::vector<Waypoint> path{{WaypointAction::kStart, {20, 20, 0}, {}, std::nullopt}};
+  append_move(path, checkers, {26, 30, 0}, kPinch);
+  path.push_back({WaypointAction::kRegrasp, path.back().pose, {}, std::nullopt});
+  append_move(path, checkers, {32, 20, 0}, kOtherPinch);
+  ASSERT_EQ(measure_path(path, scene.planner.weights).regrasps, 1);
+  Random random(1);
+  SimplifyReport report;
+  const std::vector<Waypoint> simplified =
+      simplify_path(path, checkers.mover, checkers.collision, random, scene.planner, {}, &report);
+  EXPECT_EQ(measure_path(simplified, scene.planner.weights).regrasps, 0);
+  EXPECT_EQ(report.regrasps_removed, 1);
+  EXPECT_GT(report.step_checks, 0);
+  const PlanCheck check = check_plan(plan_of(scene, simplified));
+  EXPECT_TRUE(check.valid) << check.waypoint << ": " << check.reason;
+}
+
+// An obstacle the straight move would cross: the shortcut is refused and the path stays valid.
+TEST(PathSimplifier, KeepsMovesAroundAnObstacle) {
+  Scene scene;
+  scene.obstacles.push_back({{30, 20}, {4, 4, 10}, 0.0});
+  Checkers checkers(scene);
+  std::vector<Waypoint> path{{WaypointAction::kStart, {20, 20, 0}, {}, std::nullopt}};
+  append_move(path, checkers, {30, 30, 0}, kPinch);
+  append_move(path, checkers, {40, 20, 0}, kPinch);
+  Random random(3);
+  const std::vector<Waypoint> simplified =
+      simplify_path(path, checkers.mover, checkers.collision, random, scene.planner);
+  const PlanCheck check = check_plan(plan_of(scene, simplified));
+  EXPECT_TRUE(check.valid) << check.waypoint << ": " << check.reason;
+  const double straight = pose_distance(scene.planner.weights, path.front().pose, path.back().pose);
+  EXPECT_GT(measure_path(simplified, scene.planner.weights).length, straight + 1.0);
+}
+
+TEST(PathSimplifier, PlannedPathsStayValidNoLongerAndNoMoreRegrasps) {
+  for (const char* profile : {"paper", "fast"}) {
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      PlannerOptions options;
+      options.seed = seed;
+      options.profile = profile;
+      const Plan plan = plan_manipulation(testing::short_problem(), options);
+      ASSERT_TRUE(plan.reached) << profile << " seed " << seed;
+      const std::string where = std::string(profile) + " seed " + std::to_string(seed);
+      const PlanCheck check = check_plan(plan);
+      EXPECT_TRUE(check.valid) << where << " waypoint " << check.waypoint << ": " << check.reason;
+      const PlanStats& s = plan.stats;
+      EXPECT_LE(s.path_length, s.search_path_length + 1e-9) << where;
+      EXPECT_LE(s.path_regrasps, s.regrasps) << where;
+      const PathMeasure measured = measure_path(plan.path, plan.scene.planner.weights);
+      EXPECT_NEAR(measured.length, s.path_length, 1e-9) << where;
+      EXPECT_NEAR(measured.rotation, s.rotation, 1e-9) << where;
+      EXPECT_EQ(measured.regrasps, s.path_regrasps) << where;
+      EXPECT_GE(s.simplify_cpu_s, 0.0);
+      const double straight =
+          pose_distance(plan.scene.planner.weights, plan.scene.start, plan.scene.goal);
+      EXPECT_GE(s.path_length, straight - 1e-9) << where;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace graspless
