@@ -154,11 +154,14 @@ TEST(Validate, ContactLossIsCountedPerFingerAndMove) {
   const Plan plan = pinch_plan();
   const Trace good = perfect_trace(plan);
   const auto& move = move_segment(good);
-  const double from = move.start_time + 0.5;
-  const Validation v = validate_trace(plan, perfect_trace(plan, [&](TraceSample& s) {
-                                        if (s.time > from && s.time <= from + 0.1 + 1e-9)
-                                          s.fingers[1].contact_fraction = 0.0;
-                                      }));
+  // On the sample grid, with the window's ends half a sample off it (sample times are rounded).
+  const double period = 1.0 / good.sample_rate;
+  const double from = std::round((move.start_time + 0.5) / period) * period;
+  const Validation v =
+      validate_trace(plan, perfect_trace(plan, [&](TraceSample& s) {
+                       if (s.time > from + period / 2 && s.time < from + 0.1 + period / 2)
+                         s.fingers[1].contact_fraction = 0.0;
+                     }));
   const Check* loss = find_check(v, "contact_loss_s_finger_1");
   ASSERT_TRUE(loss);
   EXPECT_FALSE(loss->passed);
