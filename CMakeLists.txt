@@ -1,5 +1,22 @@
 cmake_minimum_required(VERSION 3.22)
-project(graspless VERSION 0.1.0 LANGUAGES CXX)
+project(graspless VERSION 0.2.0 LANGUAGES CXX)
+
+# The git revision `graspless --version` reports and files record, read once at configure time.
+set(GRASPLESS_GIT_REVISION "unknown")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} RESULT_VARIABLE git_result
+    OUTPUT_VARIABLE git_revision OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(git_result EQUAL 0 AND NOT git_revision STREQUAL "")
+    set(GRASPLESS_GIT_REVISION "${git_revision}")
+    execute_process(COMMAND ${GIT_EXECUTABLE} diff-index --quiet HEAD --
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} RESULT_VARIABLE git_dirty ERROR_QUIET)
+    if(NOT git_dirty EQUAL 0)
+      string(APPEND GRASPLESS_GIT_REVISION "-dirty")
+    endif()
+  endif()
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -17,6 +17,8 @@ set_target_properties(GLPK::GLPK PROPERTIES IMPORTED_LOCATION "${GLPK_LIBRARY}"
   INTERFACE_INCLUDE_DIRECTORIES "${GLPK_INCLUDE_DIR}")
 
 find_package(PNG REQUIRED)
+# SHA-256 digests of plans and traces (libcrypto only).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 if(GRASPLESS_BUILD_TESTS)
   find_package(GTest REQUIRED)

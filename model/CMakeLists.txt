@@ -1,3 +1,7 @@
+# The version and the git revision, fixed when CMake configures (version.hpp says what they are).
+configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
+set(GRASPLESS_VERSION_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+
 # Scene model, object geometry, collision and the quasi-static mechanics (stability LP).
 add_library(model
   src/atomic_file.cpp
@@ -8,6 +12,7 @@ add_library(model
   src/contact_model.cpp
   src/corner_solver.cpp
   src/dense_simplex.cpp
+  src/digest.cpp
   src/glpk_lp.cpp
   src/json_reader.cpp
   src/mechanics.cpp
@@ -15,10 +20,12 @@ add_library(model
   src/pose.cpp
   src/reference_stability.cpp
   src/scene.cpp
+  src/worker_pool.cpp
+  ${GRASPLESS_VERSION_SOURCE}
 )
 add_library(graspless::model ALIAS model)
 target_include_directories(model PUBLIC include PRIVATE src)
 target_compile_features(model PUBLIC cxx_std_20)
 target_link_libraries(model
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE graspless_build_flags fcl GLPK::GLPK)
+  PRIVATE graspless_build_flags fcl GLPK::GLPK OpenSSL::Crypto Threads::Threads)

@@ -25,7 +25,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   std::string hidden_name(1, '.');
   hidden_name.append(path.filename().string()).append(".XXXXXX");
   std::string temporary = (directory / hidden_name).string();
-  const int fd = ::mkstemp(temporary.data());
+  const int fd = ::mkostemp(temporary.data(), O_CLOEXEC);
   if (fd < 0) throw_io_error("cannot create a temporary file for", path);
   const char* data = contents.data();
   std::size_t remaining = contents.size();
@@ -50,6 +50,13 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     ::unlink(temporary.c_str());
     throw_io_error("cannot rename the temporary file onto", path);
   }
+  // The rename lives in the directory: until the directory is on disk, a crash can bring back the
+  // old file (or none) even though the new contents were flushed.
+  const int directory_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (directory_fd < 0) throw_io_error("cannot open the directory of", path);
+  const int synced = ::fsync(directory_fd);
+  ::close(directory_fd);
+  if (synced != 0 && errno != EINVAL) throw_io_error("cannot flush the directory of", path);
 }
 
 }  // namespace graspless

@@ -7,14 +7,19 @@
 #include <sstream>
 
 #include "graspless/model/atomic_file.hpp"
+#include "graspless/model/digest.hpp"
 #include "graspless/model/json_reader.hpp"
+#include "graspless/model/version.hpp"
 
 namespace graspless {
 namespace {
 
 using nlohmann::json;
 
-constexpr int kPlanVersion = 1;
+// Version 2 added "digest" and "graspless_version"; version 1 files are still read (their digest
+// is computed from their content).
+constexpr int kPlanVersion = 2;
+constexpr int kOldestPlanVersion = 1;
 
 json finger_to_json(const PlannedFinger& finger) {
   json out = {{"face", finger.location.face},
@@ -104,7 +109,7 @@ Waypoint read_waypoint(const JsonNode& node, const Body& body, const Scene& scen
 
 PlanStats read_stats(const JsonNode& node) {
   node.require_object({"cpu_time_s", "regrasps", "candidates_per_face", "samples", "iterations",
-                       "tree_nodes", "step_checks", "lp_solves"});
+                       "tree_nodes", "step_checks", "lp_solves", "candidate_cap_reached"});
   PlanStats stats;
   stats.cpu_time_s = node.child("cpu_time_s").non_negative();
   stats.regrasps = static_cast<int>(node.child("regrasps").integer(0, INT32_MAX));
@@ -114,6 +119,9 @@ PlanStats read_stats(const JsonNode& node) {
   stats.tree_nodes = node.child("tree_nodes").integer(0, INT64_MAX);
   stats.step_checks = node.child("step_checks").integer(0, INT64_MAX);
   stats.lp_solves = node.child("lp_solves").integer(0, INT64_MAX);
+  // Absent from version 1 files, which had no cap.
+  if (auto v = node.optional_child("candidate_cap_reached"))
+    stats.candidate_cap_reached = v->boolean();
   return stats;
 }
 
@@ -131,11 +139,22 @@ const char* to_string(WaypointAction action) {
   return "?";
 }
 
+std::string plan_digest(const Plan& plan) {
+  json path = json::array();
+  for (const auto& waypoint : plan.path) path.push_back(waypoint_to_json(waypoint));
+  // nlohmann's objects keep their keys sorted and print doubles in their shortest round-trip
+  // form, so dump() is canonical.
+  const json content = {{"scene", scene_to_json(plan.scene)}, {"path", std::move(path)}};
+  return sha256_digest(content.dump());
+}
+
 json plan_to_json(const Plan& plan) {
   json path = json::array();
   for (const auto& waypoint : plan.path) path.push_back(waypoint_to_json(waypoint));
   json out = {{"format", "graspless-plan"},
               {"version", kPlanVersion},
+              {"graspless_version", version_string()},
+              {"digest", plan_digest(plan)},
               {"status", plan.reached ? "reached" : "failed"}};
   if (!plan.reached) out["reason"] = plan.reason;
   out["seed"] = plan.seed;
@@ -148,7 +167,8 @@ json plan_to_json(const Plan& plan) {
                   {"iterations", plan.stats.iterations},
                   {"tree_nodes", plan.stats.tree_nodes},
                   {"step_checks", plan.stats.step_checks},
-                  {"lp_solves", plan.stats.lp_solves}};
+                  {"lp_solves", plan.stats.lp_solves},
+                  {"candidate_cap_reached", plan.stats.candidate_cap_reached}};
   out["path"] = path;
   return out;
 }
@@ -161,10 +181,19 @@ Plan parse_plan(const json& document, std::string_view source_view) {
   if (!format.raw().is_string() || format.raw().get<std::string>() != "graspless-plan") {
     format.fail("\"graspless-plan\" (this is not a graspless plan file)");
   }
-  root.child("version").integer(kPlanVersion, kPlanVersion);
-  root.require_object(
-      {"format", "version", "status", "reason", "seed", "profile", "scene", "stats", "path"});
+  const auto version = root.child("version").integer(kOldestPlanVersion, kPlanVersion);
+  if (version >= 2) {
+    root.require_object({"format", "version", "graspless_version", "digest", "status", "reason",
+                         "seed", "profile", "scene", "stats", "path"});
+  } else {
+    root.require_object(
+        {"format", "version", "status", "reason", "seed", "profile", "scene", "stats", "path"});
+  }
   Plan plan;
+  if (version >= 2) {
+    plan.written_by = root.child("graspless_version").string();
+    plan.recorded_digest = root.child("digest").string();
+  }
   plan.reached = root.child("status").one_of({"reached", "failed"}) == "reached";
   if (!plan.reached) plan.reason = root.child("reason").string();
   plan.seed = root.child("seed").unsigned_integer();

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "graspless/model/body.hpp"
@@ -138,7 +139,8 @@ Obstacle read_obstacle(const JsonNode& node) {
 PlannerParams read_planner(const JsonNode& node) {
   PlannerParams planner;
   node.require_object({"z_min", "weights", "step", "p_regrasp", "goal_bias", "R_f", "M_f",
-                       "initial_candidates", "max_iterations", "time_limit_s", "seed", "profile"});
+                       "initial_candidates", "max_candidates_per_face", "max_iterations",
+                       "time_limit_s", "seed", "profile"});
   if (auto v = node.optional_child("z_min")) planner.z_min = v->non_negative();
   if (auto v = node.optional_child("weights")) {
     v->require_array_size(3);
@@ -155,6 +157,16 @@ PlannerParams read_planner(const JsonNode& node) {
     const auto side = static_cast<std::int64_t>(std::lround(std::sqrt(count)));
     if (side * side != count) v->fail("a perfect square (1, 4, 9, 16, ...)");
     planner.initial_candidates = static_cast<int>(count);
+  }
+  if (auto v = node.optional_child("max_candidates_per_face")) {
+    planner.max_candidates_per_face = static_cast<int>(v->integer(1, 1000000));
+  }
+  if (planner.max_candidates_per_face < planner.initial_candidates) {
+    node.child(node.has("max_candidates_per_face") ? "max_candidates_per_face"
+                                                   : "initial_candidates")
+        .fail("max_candidates_per_face >= initial_candidates (" +
+              std::to_string(planner.initial_candidates) +
+              " <= " + std::to_string(planner.max_candidates_per_face) + " does not hold)");
   }
   if (auto v = node.optional_child("max_iterations")) {
     planner.max_iterations = v->integer(1, INT64_MAX);
@@ -229,11 +241,20 @@ class KeyTrackingParser {
   bool start_object(std::size_t elements) {
     value();
     refuse_deep_nesting();
-    frames_.push_back({false, 0, {}});
+    frames_.push_back({false, 0, {}, {}});
     return dom_.start_object(elements);
   }
   bool key(json::string_t& name) {
-    frames_.back().key = name;
+    Frame& frame = frames_.back();
+    frame.key = name;
+    // nlohmann keeps the last of two equal keys; a file that says two things must not have one of
+    // them ignored silently.
+    if (!frame.keys_seen.insert(name).second) {
+      std::ostringstream message;
+      message << source_ << ": key '" << path()
+              << "' appears twice in one object (expected each key at most once)";
+      throw InputError(message.str());
+    }
     return dom_.key(name);
   }
   bool end_object() {
@@ -243,7 +264,7 @@ class KeyTrackingParser {
   bool start_array(std::size_t elements) {
     value();
     refuse_deep_nesting();
-    frames_.push_back({true, 0, {}});
+    frames_.push_back({true, 0, {}, {}});
     return dom_.start_array(elements);
   }
   bool end_array() {
@@ -270,6 +291,7 @@ class KeyTrackingParser {
     bool array;
     std::size_t elements_started;
     std::string key;
+    std::set<std::string, std::less<>> keys_seen;
   };
 
   // Graspless files nest a few levels deep. Far deeper documents would later overflow the stack
@@ -412,6 +434,7 @@ json scene_to_json(const Scene& scene) {
         {"R_f", p.R_f},
         {"M_f", p.M_f},
         {"initial_candidates", p.initial_candidates},
+        {"max_candidates_per_face", p.max_candidates_per_face},
         {"max_iterations", p.max_iterations},
         {"time_limit_s", p.time_limit_s},
         {"seed", p.seed},

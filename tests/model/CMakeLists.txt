@@ -1,5 +1,5 @@
 graspless_add_test(model_tests
-  SOURCES mechanics_test.cpp geometry_test.cpp scene_test.cpp plan_io_test.cpp
+  SOURCES mechanics_test.cpp geometry_test.cpp scene_test.cpp plan_io_test.cpp integrity_test.cpp
   LIBS model)
 target_include_directories(model_tests PRIVATE ${PROJECT_SOURCE_DIR}/model/src)
 target_link_libraries(model_tests PRIVATE GLPK::GLPK)

@@ -30,7 +30,8 @@ TEST(PlanFiles, RoundTrip) {
   const Plan plan = sample_plan();
   const nlohmann::json once = plan_to_json(plan);
   EXPECT_EQ(once["format"], "graspless-plan");
-  EXPECT_EQ(once["version"], 1);
+  EXPECT_EQ(once["version"], 2);
+  EXPECT_EQ(once["digest"], plan_digest(plan));
   EXPECT_EQ(once["status"], "reached");
   EXPECT_TRUE(once["path"][0]["z"].is_null());
   EXPECT_TRUE(once["path"][1]["fingers"][1]["normal_force"].is_null());
@@ -45,7 +46,7 @@ TEST(PlanFiles, OtherFormatsAndVersionsAreRefused) {
   document["format"] = "something-else";
   EXPECT_THROW(parse_plan(document, "x.json"), InputError);
   document = plan_to_json(sample_plan());
-  document["version"] = 2;
+  document["version"] = 3;
   EXPECT_THROW(parse_plan(document, "x.json"), InputError);
   document = plan_to_json(sample_plan());
   document["path"][1]["fingers"][0]["normal_force"] = nullptr;  // force finger needs a command

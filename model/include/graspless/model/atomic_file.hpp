@@ -5,8 +5,10 @@
 
 namespace graspless {
 
-// Writes `contents` to a temporary file beside `path`, flushes it and renames it over `path`, so an
-// interrupted run never leaves a partial file. Throws std::runtime_error on I/O failure.
+// Writes `contents` to a temporary file beside `path`, fsyncs it, renames it over `path` and fsyncs
+// the directory, so neither an interrupted run nor a crash leaves a partial file: readers see the
+// old file or the new one, whole. Throws std::runtime_error on I/O failure (a full disk included),
+// leaving the old file in place.
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
 
 }  // namespace graspless

@@ -40,6 +40,8 @@ struct PlanStats {
   std::int64_t tree_nodes = 0;
   std::int64_t step_checks = 0;
   std::int64_t lp_solves = 0;
+  // The candidate set reached planner.max_candidates_per_face and stopped growing.
+  bool candidate_cap_reached = false;
 };
 
 struct Plan {
@@ -50,7 +52,17 @@ struct Plan {
   Scene scene;
   PlanStats stats;
   std::vector<Waypoint> path;
+  // As read from a file: the digest it records (empty for files older than digests) and the
+  // graspless that wrote it. Writing a plan records fresh values instead.
+  std::string recorded_digest;
+  std::string written_by;
 };
+
+// The SHA-256 of the plan's canonical content ("sha256:<hex>"): the scene and the path (poses,
+// fingers, modes, commands, z) serialised with sorted keys and shortest round-trip numbers. It
+// leaves out the statistics, timings and the status, so two runs with the same seed and scene
+// have the same digest, and reading a file back gives the digest it was written with.
+std::string plan_digest(const Plan& plan);
 
 nlohmann::json plan_to_json(const Plan& plan);
 Plan parse_plan(const nlohmann::json& json, std::string_view source);

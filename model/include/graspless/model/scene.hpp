@@ -61,6 +61,11 @@ struct PlannerParams {
   double R_f = 0.8;
   int M_f = 10;
   int initial_candidates = 4;
+  // Candidate locations per face stop growing here: without a cap, a goal the planner cannot
+  // reach (walled in by obstacles) grows the set, and its memory, without bound. A count, not a
+  // memory size, so the plan stays the same on every machine. 2500 (50 x 50) is hundreds of
+  // times what solvable problems use and a few hundred kilobytes.
+  int max_candidates_per_face = 2500;
   std::int64_t max_iterations = 1000000;
   double time_limit_s = 60.0;
   std::uint64_t seed = 1;
