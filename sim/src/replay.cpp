@@ -335,8 +335,25 @@ Trace Replayer::run() {
 Trace replay_plan(const Plan& plan, const ReplayOptions& options,
                   const ProgressCallback& progress) {
   if (plan.path.empty()) throw InputError("plan: \"path\" is empty; nothing to replay");
+  // A force controller limited to max_normal_force would press with less than the command and
+  // replay some other plan; such a command is refused, never clamped.
+  const double max_force = plan.scene.fingers.max_normal_force;
+  for (std::size_t w = 0; w < plan.path.size(); ++w) {
+    for (std::size_t f = 0; f < plan.path[w].fingers.size(); ++f) {
+      const FingerControl& control = plan.path[w].fingers[f].control;
+      if (control.mode != ControlMode::kForce) continue;
+      if (!(control.normal_force >= 0.0 && control.normal_force <= max_force)) {
+        throw InputError("key 'path[" + std::to_string(w) + "].fingers[" + std::to_string(f) +
+                         "].normal_force': expected a command in [0, " + std::to_string(max_force) +
+                         "] (the scene's max_normal_force), got " +
+                         std::to_string(control.normal_force));
+      }
+    }
+  }
   Replayer replayer(plan, options, progress);
-  return replayer.run();
+  Trace trace = replayer.run();
+  trace.plan_digest = plan_digest(plan);
+  return trace;
 }
 
 }  // namespace graspless::sim

@@ -9,8 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "graspless/model/atomic_file.hpp"
+#include "graspless/model/digest.hpp"
 #include "graspless/model/json_reader.hpp"
 #include "graspless/model/scene.hpp"
+#include "graspless/model/version.hpp"
 
 namespace graspless::sim {
 
@@ -19,7 +21,9 @@ using nlohmann::json;
 namespace {
 
 constexpr const char* kFormat = "graspless-trace";
-constexpr int kVersion = 1;
+// Version 2 added "plan_digest", "unchecked" and "graspless_version". A version 1 trace cannot be
+// tied to its plan, so it is refused with the command that regenerates it.
+constexpr int kVersion = 2;
 
 // Nine significant digits keep the file a third of its full-precision size and are far below
 // what the physics resolves.
@@ -258,6 +262,9 @@ json trace_to_json(const Trace& trace) {
   }
   return {{"format", kFormat},
           {"version", kVersion},
+          {"graspless_version", version_string()},
+          {"plan_digest", trace.plan_digest},
+          {"unchecked", trace.unchecked},
           {"pose_layout", {"x", "y", "z", "roll", "pitch", "yaw"}},
           {"time_step", trace.time_step},
           {"sample_rate", trace.sample_rate},
@@ -282,11 +289,23 @@ json trace_to_json(const Trace& trace) {
 Trace parse_trace(const json& document, std::string_view source) {
   const JsonNode top(document, std::string(source), "");
   if (top.child("format").string() != kFormat) top.child("format").fail("\"graspless-trace\"");
-  top.child("version").integer(kVersion, kVersion);
-  top.require_object({"format", "version", "pose_layout", "time_step", "sample_rate",
-                      "solver_iterations", "contact_tolerance", "schedule", "finger_count",
-                      "completed", "stop_reason", "blow_up", "stats", "segments", "samples"});
+  const JsonNode version = top.child("version");
+  if (version.raw().is_number_integer() && version.raw().get<std::int64_t>() == 1) {
+    throw InputError(std::string(source) +
+                     ": key 'version': a version 1 trace records no plan digest, so it cannot "
+                     "be matched with its plan; regenerate it with `graspless replay PLAN -o "
+                     "TRACE` (expected version " +
+                     std::to_string(kVersion) + ")");
+  }
+  version.integer(kVersion, kVersion);
+  top.require_object({"format", "version", "graspless_version", "plan_digest", "unchecked",
+                      "pose_layout", "time_step", "sample_rate", "solver_iterations",
+                      "contact_tolerance", "schedule", "finger_count", "completed", "stop_reason",
+                      "blow_up", "stats", "segments", "samples"});
   Trace trace;
+  trace.written_by = top.child("graspless_version").string();
+  trace.plan_digest = top.child("plan_digest").string();
+  trace.unchecked = top.child("unchecked").boolean();
   trace.time_step = top.child("time_step").positive();
   trace.sample_rate = top.child("sample_rate").positive();
   trace.solver_iterations = int_from(top.child("solver_iterations"));
@@ -302,6 +321,13 @@ Trace parse_trace(const json& document, std::string_view source) {
   trace.segments = segments_from(top.child("segments"));
   trace.samples = samples_from(top.child("samples"), trace);
   return trace;
+}
+
+std::string trace_digest(const Trace& trace) {
+  json content = trace_to_json(trace);
+  content.erase("stats");
+  content.erase("graspless_version");
+  return sha256_digest(content.dump());
 }
 
 Trace load_trace(const std::filesystem::path& path) {

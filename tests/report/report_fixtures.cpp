@@ -22,6 +22,7 @@ Plan push_regrasp_push_plan() {
 
 sim::Trace synthetic_trace(const Plan& plan, double lag) {
   sim::Trace trace;
+  trace.plan_digest = plan_digest(plan);
   const sim::Schedule schedule(plan, trace.schedule);
   trace.segments = schedule.segments();
   trace.finger_count = schedule.slot_count();

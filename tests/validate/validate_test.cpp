@@ -35,6 +35,7 @@ Trace perfect_trace(const Plan& plan, const std::function<void(TraceSample&)>& e
   const sim::ScheduleOptions options;
   const Schedule schedule(plan, options);
   Trace trace;
+  trace.plan_digest = plan_digest(plan);
   trace.schedule = options;
   trace.finger_count = schedule.slot_count();
   trace.segments = schedule.segments();
@@ -242,7 +243,10 @@ TEST(ValidationFile, HasExactlyTheKeysOfSpec7AndRoundTrips) {
   const nlohmann::json j = validation_to_json(v);
   std::vector<std::string> keys;
   for (const auto& [key, value] : j.items()) keys.push_back(key);
-  EXPECT_EQ(keys, (std::vector<std::string>{"checks", "metrics", "passed"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"checks", "format", "graspless_version", "metrics",
+                                            "passed", "plan_digest", "trace_digest", "version"}));
+  EXPECT_EQ(j["plan_digest"], plan_digest(plan));
+  EXPECT_EQ(j["plan_digest"].get<std::string>().rfind("sha256:", 0), 0u);
   for (const auto& check : j["checks"]) {
     std::vector<std::string> check_keys;
     for (const auto& [key, value] : check.items()) check_keys.push_back(key);
@@ -272,6 +276,95 @@ TEST(ValidationFile, HasExactlyTheKeysOfSpec7AndRoundTrips) {
   }
 }
 
+// A trace is checked before it is compared: what it claims must be what a replay of this plan
+// can record.
+TEST(TraceChecks, TraceOfAPlanWithTheSameStructureIsRefusedNamingBothDigests) {
+  const Plan plan = pinch_plan();
+  Plan other = plan;
+  other.scene.friction.object_floor = 0.45;  // same segments and timing, another problem
+  const Trace trace = perfect_trace(plan);
+  try {
+    validate_trace(other, trace);
+    FAIL() << "a trace of another plan was accepted";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find(plan_digest(plan)), std::string::npos) << message;
+    EXPECT_NE(message.find(plan_digest(other)), std::string::npos) << message;
+  }
+}
+
+TEST(TraceChecks, NegativeForcesFail) {
+  const Plan plan = pinch_plan();
+  const Trace trace = perfect_trace(plan, [](TraceSample& s) {
+    if (s.time > 2.0 && s.time < 2.05) s.fingers[1].normal_force = -12.0;
+  });
+  const Validation v = validate_trace(plan, trace);
+  EXPECT_FALSE(v.passed);
+  EXPECT_EQ(failed_names(v), std::vector<std::string>{"max_negative_force"});
+  EXPECT_DOUBLE_EQ(v.metrics.at("max_negative_force"), 12.0);
+  EXPECT_GT(find_check(v, "max_negative_force")->time, 2.0);
+}
+
+TEST(TraceChecks, SwappedModesFail) {
+  const Plan plan = pinch_plan();
+  const Trace trace = perfect_trace(plan, [](TraceSample& s) {
+    for (FingerSample& f : s.fingers) {
+      if (!f.mode) continue;
+      f.mode = *f.mode == ControlMode::kForce ? ControlMode::kPosition : ControlMode::kForce;
+    }
+  });
+  const Validation v = validate_trace(plan, trace);
+  EXPECT_FALSE(v.passed);
+  EXPECT_TRUE(has(failed_names(v), "mode_mismatches"));
+  EXPECT_GT(v.metrics.at("mode_mismatches"), 100.0);
+}
+
+TEST(TraceChecks, ATraceCutShortIsIncompleteEvenWhenItClaimsToBeComplete) {
+  const Plan plan = pinch_plan();
+  Trace trace = perfect_trace(plan);
+  while (trace.samples.back().time > 0.09 + 1e-9) trace.samples.pop_back();
+  ASSERT_TRUE(trace.completed);
+  const Validation v = validate_trace(plan, trace);
+  EXPECT_FALSE(v.passed);
+  const auto failed = failed_names(v);
+  EXPECT_TRUE(has(failed, "trace_uncovered_s"));
+  EXPECT_TRUE(has(failed, "segments_without_samples"));
+  EXPECT_NEAR(v.metrics.at("trace_uncovered_s"), Schedule(plan, {}).duration() - 0.09, 1e-9);
+}
+
+TEST(TraceChecks, AReplayOfAnUncheckedPlanNeverPasses) {
+  const Plan plan = pinch_plan();
+  Trace trace = perfect_trace(plan);
+  trace.unchecked = true;
+  const Validation v = validate_trace(plan, trace);
+  EXPECT_EQ(failed_names(v), std::vector<std::string>{"plan_unchecked"});
+}
+
+TEST(TraceChecks, MalformedSamplesAreInputErrors) {
+  const Plan plan = pinch_plan();
+  Trace mislabelled = perfect_trace(plan);
+  mislabelled.samples[150].segment = (mislabelled.samples[150].segment + 1) % 3;
+  EXPECT_THROW(validate_trace(plan, mislabelled), InputError);
+
+  Trace gap = perfect_trace(plan);
+  gap.samples.erase(gap.samples.begin() + 100, gap.samples.begin() + 120);
+  EXPECT_THROW(validate_trace(plan, gap), InputError);
+
+  Trace late_start = perfect_trace(plan);
+  late_start.samples.erase(late_start.samples.begin());
+  EXPECT_THROW(validate_trace(plan, late_start), InputError);
+
+  Trace odd_rate = perfect_trace(plan);
+  odd_rate.sample_rate = 300.0;  // not a whole number of 1 ms steps
+  EXPECT_THROW(validate_trace(plan, odd_rate), InputError);
+
+  Trace beyond = perfect_trace(plan);
+  TraceSample extra = beyond.samples.back();
+  extra.time += 1.0;
+  beyond.samples.push_back(extra);
+  EXPECT_THROW(validate_trace(plan, beyond), InputError);
+}
+
 // The deliberately wrong plan of the cheap kind: a real replay checked against the same path
 // shifted by 2 units.
 TEST(Validate, ReplayAgainstAShiftedPathFails) {
@@ -282,7 +375,11 @@ TEST(Validate, ReplayAgainstAShiftedPathFails) {
   EXPECT_TRUE(good.passed) << describe_failures(good);
   Plan shifted = plan;
   for (Waypoint& w : shifted.path) w.pose.y += 2.0;
-  const Validation v = validate_trace(shifted, trace);
+  // The digest tells the two plans apart; relabelled, the comparison itself must fail.
+  EXPECT_THROW(validate_trace(shifted, trace), InputError);
+  Trace relabelled = trace;
+  relabelled.plan_digest = plan_digest(shifted);
+  const Validation v = validate_trace(shifted, relabelled);
   EXPECT_FALSE(v.passed);
   const auto failed = failed_names(v);
   EXPECT_TRUE(has(failed, "max_position_error"));

@@ -10,6 +10,7 @@
 #include "graspless/model/atomic_file.hpp"
 #include "graspless/model/json_reader.hpp"
 #include "graspless/model/scene.hpp"
+#include "graspless/model/version.hpp"
 #include "graspless/sim/schedule.hpp"
 
 namespace graspless::validate {
@@ -24,6 +25,10 @@ using sim::TraceSample;
 namespace {
 
 constexpr double kDegrees = 180.0 / kPi;
+
+constexpr const char* kValidationFormat = "graspless-validation";
+// Version 2 added "format", "version", "graspless_version" and the plan and trace digests.
+constexpr int kValidationVersion = 2;
 
 // The largest value seen and where it was seen.
 struct Worst {
@@ -49,6 +54,9 @@ class Validator {
 
  private:
   void require_matching_trace() const;
+  void require_well_formed_samples() const;
+  void check_trace_coverage();
+  void check_trace_physics();
   void check_pose_tracking();
   void check_final_pose();
   void check_fingers();
@@ -245,8 +253,102 @@ void Validator::check_replay_health() {
   add_check("replay_incomplete", incomplete, 0.0);
 }
 
+// The samples must be what a replay of this plan writes: one per sample period from time zero, each
+// labelled with the segment running at its time. Anything else is a malformed trace (edited, cut
+// and pasted, or from another program), and no verdict can be drawn from it.
+void Validator::require_well_formed_samples() const {
+  const std::string what = "trace: malformed samples: ";
+  const double period = sample_period();
+  const double ticks_per_sample = period / trace_.time_step;
+  if (std::abs(ticks_per_sample - std::round(ticks_per_sample)) > 1e-6 * ticks_per_sample ||
+      std::round(ticks_per_sample) < 1.0) {
+    throw InputError(what + "\"sample_rate\" " + std::to_string(trace_.sample_rate) +
+                     " is not a whole number of time steps of " + std::to_string(trace_.time_step) +
+                     " s");
+  }
+  const double tolerance = 1e-6 * std::max(1.0, schedule_.duration());
+  if (std::abs(trace_.samples.front().time) > tolerance) {
+    throw InputError(what + "the first sample is at t = " +
+                     std::to_string(trace_.samples.front().time) + " s, not at 0");
+  }
+  for (std::size_t i = 0; i < trace_.samples.size(); ++i) {
+    const TraceSample& s = trace_.samples[i];
+    const std::string where =
+        "samples[" + std::to_string(i) + "] (t = " + std::to_string(s.time) + " s): ";
+    if (s.time > schedule_.duration() + trace_.time_step + tolerance) {
+      throw InputError(what + where + "later than the end of the plan's replay at " +
+                       std::to_string(schedule_.duration()) + " s");
+    }
+    if (i > 0 && s.time - trace_.samples[i - 1].time > period + tolerance) {
+      throw InputError(what + where + "follows the previous sample after " +
+                       std::to_string(s.time - trace_.samples[i - 1].time) +
+                       " s, more than the sample period " + std::to_string(period) + " s");
+    }
+    if (s.segment != schedule_.segment_at(s.time)) {
+      throw InputError(what + where + "labelled segment " + std::to_string(s.segment) +
+                       ", but the plan runs segment " +
+                       std::to_string(schedule_.segment_at(s.time)) + " then");
+    }
+  }
+}
+
+// A trace that stops before the plan's replay ends (cut, or stopped early) has not shown that the
+// rest of the plan works: the uncovered time is a failed check.
+void Validator::check_trace_coverage() {
+  const TraceSample& last = trace_.samples.back();
+  Worst uncovered;
+  uncovered.offer(schedule_.duration() - last.time, last.segment, last.time);
+  uncovered.segment = last.segment;
+  uncovered.time = last.time;
+  int segments_without_samples = 0;
+  for (const Segment& segment : schedule_.segments()) {
+    if (segment.duration() <= 0.0) continue;
+    const bool sampled =
+        std::any_of(trace_.samples.begin(), trace_.samples.end(),
+                    [&](const TraceSample& s) { return s.segment == segment.index; });
+    if (!sampled) ++segments_without_samples;
+  }
+  result_.metrics["trace_uncovered_s"] = uncovered.value;
+  result_.metrics["segments_without_samples"] = segments_without_samples;
+  add_check("trace_uncovered_s", uncovered, sample_period());
+  Worst missing;
+  missing.offer(segments_without_samples, last.segment, last.time);
+  add_check("segments_without_samples", missing, 0.0);
+}
+
+// What no replay of the plan can record: contact forces below zero, or a finger working in another
+// control mode than the plan gives it.
+void Validator::check_trace_physics() {
+  Worst negative_force, wrong_mode;
+  int mismatches = 0;
+  for (const TraceSample& s : trace_.samples) {
+    for (std::size_t slot = 0; slot < s.fingers.size(); ++slot) {
+      const FingerSample& f = s.fingers[slot];
+      negative_force.offer(std::max(-f.normal_force, -f.tangential_force), s.segment, s.time);
+      if (f.commanded_force) negative_force.offer(-*f.commanded_force, s.segment, s.time);
+      const sim::FingerTarget target = schedule_.finger_target(static_cast<int>(slot), s.time);
+      std::optional<ControlMode> planned_mode;
+      if (target.finger) planned_mode = target.finger->control.mode;
+      // The value is the count; the place is the first mismatch's, the one a reader needs.
+      if (f.mode != planned_mode && ++mismatches == 1) wrong_mode.offer(1.0, s.segment, s.time);
+    }
+  }
+  result_.metrics["max_negative_force"] = negative_force.value;
+  result_.metrics["mode_mismatches"] = mismatches;
+  add_check("max_negative_force", negative_force, 0.0);
+  wrong_mode.value = mismatches;
+  add_check("mode_mismatches", wrong_mode, 0.0);
+  Worst unchecked;
+  if (trace_.unchecked) unchecked.offer(1.0, 0, 0.0);
+  result_.metrics["plan_unchecked"] = unchecked.value;
+  add_check("plan_unchecked", unchecked, 0.0);
+}
+
 Validation Validator::run() {
   require_matching_trace();
+  require_well_formed_samples();
+  check_trace_coverage();
+  check_trace_physics();
   check_replay_health();
   check_final_pose();
   check_pose_tracking();
@@ -286,9 +388,24 @@ std::vector<Check> Validation::failed_checks() const {
   return failed;
 }
 
+void require_trace_of_plan(const Plan& plan, const Trace& trace) {
+  const std::string digest = plan_digest(plan);
+  if (trace.plan_digest != digest) {
+    throw InputError(
+        "trace does not belong to the plan: the trace was replayed from the plan " +
+        (trace.plan_digest.empty() ? std::string("(none recorded)") : trace.plan_digest) +
+        ", this plan's digest is " + digest +
+        " (replay this plan with `graspless replay` to get its trace)");
+  }
+}
+
 Validation validate_trace(const Plan& plan, const Trace& trace, const Thresholds& thresholds) {
+  require_trace_of_plan(plan, trace);
   Validator validator(plan, trace, thresholds);
-  return validator.run();
+  Validation validation = validator.run();
+  validation.plan_digest = plan_digest(plan);
+  validation.trace_digest = sim::trace_digest(trace);
+  return validation;
 }
 
 json validation_to_json(const Validation& validation) {
@@ -303,12 +420,28 @@ json validation_to_json(const Validation& validation) {
                       {"segment", c.segment},
                       {"time", c.time}});
   }
-  return {{"passed", validation.passed}, {"metrics", metrics}, {"checks", checks}};
+  return {{"format", kValidationFormat},
+          {"version", kValidationVersion},
+          {"graspless_version", version_string()},
+          {"plan_digest", validation.plan_digest},
+          {"trace_digest", validation.trace_digest},
+          {"passed", validation.passed},
+          {"metrics", metrics},
+          {"checks", checks}};
 }
 
 Validation parse_validation(const json& document, std::string_view source) {
   const JsonNode top(document, std::string(source), "");
   Validation validation;
+  // Version 1 files have no "format" key (and no digests); they are still read.
+  if (top.has("format")) {
+    if (top.child("format").string() != kValidationFormat) {
+      top.child("format").fail("\"graspless-validation\"");
+    }
+    top.child("version").integer(kValidationVersion, kValidationVersion);
+    validation.plan_digest = top.child("plan_digest").string();
+    validation.trace_digest = top.child("trace_digest").string();
+  }
   validation.passed = top.child("passed").boolean();
   const JsonNode metrics = top.child("metrics");
   if (!metrics.raw().is_object()) metrics.fail("an object of name: number");

@@ -82,7 +82,16 @@ struct Trace {
   bool completed = false;
   std::string stop_reason;  // why it stopped early
   ReplayStats stats;
+  // The digest of the plan replayed (plan_digest()), which ties the trace to that plan.
+  std::string plan_digest;
+  // True when the plan was replayed without passing the plan check first (an experiment).
+  bool unchecked = false;
+  std::string written_by;  // as read from a file: the graspless that wrote it
 };
+
+// The SHA-256 of the trace's content ("sha256:<hex>"), without its timings and writer, so the
+// same replay gives the same digest on every run.
+std::string trace_digest(const Trace& trace);
 
 nlohmann::json trace_to_json(const Trace& trace);
 // Throws InputError naming `source`, the key and what would be accepted.

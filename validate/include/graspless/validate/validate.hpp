@@ -13,7 +13,7 @@
 
 namespace graspless::validate {
 
-// Pass thresholds of SPEC 7. All defaults live here. Angles in degrees, lengths in scene units,
+// Pass thresholds. All defaults live here. Angles in degrees, lengths in scene units,
 // forces relative as stated.
 struct Thresholds {
   double final_position_error = 0.5;
@@ -21,7 +21,7 @@ struct Thresholds {
   double max_position_error = 1.0;
   double max_heading_error_deg = 3.0;
   double max_tilt_deg = 1.0;
-  // SPEC 7 lists lift among the comparisons without a number; a tenth of a unit clears Bullet's
+  // Lift has no published threshold; a tenth of a unit clears Bullet's
   // contact jitter by orders of magnitude and catches any real lift-off.
   double max_lift = 0.1;
   double max_slip = 0.25;
@@ -47,19 +47,29 @@ struct Check {
 
 struct Validation {
   bool passed = false;
+  // Of the plan and the trace compared (plan_digest(), trace_digest()); empty in files written
+  // before digests were recorded.
+  std::string plan_digest;
+  std::string trace_digest;
   std::map<std::string, double> metrics;
   std::vector<Check> checks;
 
   std::vector<Check> failed_checks() const;
 };
 
-// Compares a trace with its plan at the same times (SPEC 7). The planned motion is rebuilt from
-// the plan with the trace's schedule options; a trace whose segments do not match the plan throws
-// InputError. A blow-up or an incomplete replay is a failed check.
+// Compares a trace with its plan at the same times. The planned motion is rebuilt from the plan
+// with the trace's schedule options. A trace of another plan (its plan digest differs, or its
+// segments do not match) or a malformed one (samples off the replay's clock or mislabelled)
+// throws InputError. A well-formed trace that is incomplete or physically impossible (negative
+// forces, modes other than the plan's), a blow-up, or a replay of an unchecked plan is a failed
+// check: neither is ever a pass.
 Validation validate_trace(const Plan& plan, const sim::Trace& trace,
                           const Thresholds& thresholds = {});
 
-// validation.json of SPEC 7.
+// Throws InputError, naming both digests, unless `trace` was replayed from `plan`.
+void require_trace_of_plan(const Plan& plan, const sim::Trace& trace);
+
+// validation.json: the verdict, the metrics, every check, and the digests compared.
 nlohmann::json validation_to_json(const Validation& validation);
 Validation parse_validation(const nlohmann::json& json, std::string_view source);
 Validation load_validation(const std::filesystem::path& path);
