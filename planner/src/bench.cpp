@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "graspless/model/thread_cpu_time.hpp"
+#include "graspless/model/worker_pool.hpp"
 #include "graspless/planner/gmrrt.hpp"
 #include "graspless/planner/plan_checker.hpp"
 #include "graspless/planner/random.hpp"
@@ -58,27 +59,20 @@ double percentile(std::vector<double> values, double fraction) {
 
 std::vector<TrialResult> run_bench(const Scene& scene, const BenchOptions& options) {
   std::vector<std::optional<TrialResult>> slots(static_cast<std::size_t>(options.trials));
-  std::atomic<int> next{0};
   std::mutex report_mutex;
   int finished = 0;
-  const auto worker = [&] {
-    while (true) {
-      if (options.cancel != nullptr && options.cancel->load()) return;
-      const int index = next.fetch_add(1);
-      if (index >= options.trials) return;
-      TrialResult result = run_trial(scene, options, index);
-      if (result.reason == "interrupted") return;
-      const std::lock_guard<std::mutex> lock(report_mutex);
-      slots[static_cast<std::size_t>(index)] = std::move(result);
-      ++finished;
-      if (options.on_trial) options.on_trial(finished, options.trials);
-    }
-  };
-  const int jobs = std::max(1, std::min(options.jobs, options.trials));
-  std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (auto& thread : threads) thread.join();
+  run_in_parallel(
+      options.trials, options.jobs,
+      [&](int index) {
+        TrialResult result = run_trial(scene, options, index);
+        if (result.reason == "interrupted") return false;
+        const std::lock_guard<std::mutex> lock(report_mutex);
+        slots[static_cast<std::size_t>(index)] = std::move(result);
+        ++finished;
+        if (options.on_trial) options.on_trial(finished, options.trials);
+        return true;
+      },
+      options.cancel);
   std::vector<TrialResult> results;
   for (auto& slot : slots) {
     if (slot) results.push_back(std::move(*slot));

@@ -97,6 +97,7 @@ class Gmrrt {
   std::optional<std::vector<FingerLocation>> best_regrasp_fingers(int near, const Pose& target);
   int nearest_neighbor(const Pose& target);
   void connect_to_goal(int node);
+  void grow_candidates();
   int add_move_node(int parent, MoveResult move);
   double extend(const Pose& target);
   double extend_by_move(int near, const Pose& target);
@@ -120,6 +121,7 @@ class Gmrrt {
   std::int64_t samples_ = 0;
   std::int64_t iterations_ = 0;
   int goal_node_ = -1;
+  bool candidate_cap_reached_ = false;
   bool fast_ = false;
   std::vector<int> opposite_face_;  // per face: a face whose normal opposes it, or -1
   double cpu_start_ = 0.0;
@@ -310,6 +312,11 @@ Plan Gmrrt::run() {
   auto initial = random_fingers(scene_.start, {});
   if (!initial) return finish(false, "no_usable_fingers");
   tree_.push_back({scene_.start, std::move(*initial), {}, -1, WaypointAction::kStart, {}});
+  // Already there: the plan is the start alone, not a tour that happens to come back.
+  if (pose_distance(params_.weights, scene_.start, scene_.goal) <= kGoalTolerance) {
+    goal_node_ = 0;
+    return finish(true, "");
+  }
   if (fast_) connect_to_goal(0);
   while (true) {
     if (goal_node_ >= 0) return finish(true, "");
@@ -323,7 +330,7 @@ Plan Gmrrt::run() {
     if (goal_node_ >= 0) return finish(true, "");
     average_.add(failure_rate);
     if (average_.count() > params_.M_f && average_.mean() > params_.R_f) {
-      candidates_.add_locations();
+      grow_candidates();
       average_.restart();
     }
     report_progress(start);
@@ -335,6 +342,17 @@ std::vector<FingerControl> Gmrrt::default_controls(std::span<const FingerLocatio
   std::vector<FingerControl> controls;
   for (ControlMode mode : assignments.front()) controls.push_back({mode, 0.0});
   return controls;
+}
+
+// Grows every face to the next square count unless that passes the scene's cap; then the set
+// stays as it is for the rest of the run.
+void Gmrrt::grow_candidates() {
+  const int side = static_cast<int>(std::lround(std::sqrt(candidates_.target_per_face())));
+  if ((side + 1) * (side + 1) > params_.max_candidates_per_face) {
+    candidate_cap_reached_ = true;
+    return;
+  }
+  candidates_.add_locations();
 }
 
 std::vector<Waypoint> Gmrrt::read_path(int goal_node) const {
@@ -389,6 +407,7 @@ Plan Gmrrt::finish(bool reached, std::string reason) {
   plan.stats.tree_nodes = static_cast<std::int64_t>(tree_.size());
   plan.stats.step_checks = mover_.step_checks();
   plan.stats.lp_solves = stability_.lp_solves();
+  plan.stats.candidate_cap_reached = candidate_cap_reached_;
   return plan;
 }
 

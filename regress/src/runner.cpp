@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "graspless/model/plan.hpp"
+#include "graspless/model/worker_pool.hpp"
 #include "graspless/planner/gmrrt.hpp"
 #include "graspless/planner/plan_checker.hpp"
 #include "graspless/report/bundle.hpp"
@@ -165,43 +166,27 @@ class RunExecutor {
 std::vector<RunResult> run_suite(const Suite& suite, const std::vector<RunSpec>& runs,
                                  const fs::path& out, const RunOptions& options) {
   std::vector<std::optional<RunResult>> slots(runs.size());
-  std::atomic<std::size_t> next{0};
   std::mutex render_mutex;
   std::mutex report_mutex;
   RunProgress progress;
   progress.total = static_cast<int>(runs.size());
-  // An I/O failure in a worker stops every worker and is rethrown once all have joined.
-  std::exception_ptr failure;
-  std::atomic<bool> failed{false};
   const RunExecutor executor(suite, out, options, render_mutex);
-  const auto worker = [&] {
-    while (!cancelled(options) && !failed.load()) {
-      const std::size_t slot = next.fetch_add(1);
-      if (slot >= runs.size()) return;
-      std::optional<RunResult> result;
-      try {
-        result = executor.run(runs[slot]);
-      } catch (...) {
+  // An I/O failure in a run stops the pool and comes back here as its exception.
+  run_in_parallel(
+      static_cast<int>(runs.size()), options.jobs,
+      [&](int index) {
+        const auto slot = static_cast<std::size_t>(index);
+        std::optional<RunResult> result = executor.run(runs[slot]);
+        if (!result) return false;
         const std::lock_guard<std::mutex> lock(report_mutex);
-        if (!failure) failure = std::current_exception();
-        failed.store(true);
-        return;
-      }
-      if (!result) return;
-      const std::lock_guard<std::mutex> lock(report_mutex);
-      slots[slot] = std::move(result);
-      ++progress.finished;
-      if (!slots[slot]->passed()) ++progress.failed;
-      progress.last = &*slots[slot];
-      if (options.on_run) options.on_run(progress);
-    }
-  };
-  const int jobs = std::clamp(options.jobs, 1, std::max(1, static_cast<int>(runs.size())));
-  std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (std::thread& thread : threads) thread.join();
-  if (failure) std::rethrow_exception(failure);
+        slots[slot] = std::move(result);
+        ++progress.finished;
+        if (!slots[slot]->passed()) ++progress.failed;
+        progress.last = &*slots[slot];
+        if (options.on_run) options.on_run(progress);
+        return true;
+      },
+      options.cancel);
   std::vector<RunResult> results;
   for (std::optional<RunResult>& slot : slots) {
     if (slot) results.push_back(std::move(*slot));
