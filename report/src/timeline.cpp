@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 
@@ -78,6 +79,25 @@ Eigen::Isometry3d pose6_transform(const sim::Pose6& pose) {
                    Eigen::AngleAxisd(pose.pitch, Eigen::Vector3d::UnitY()) *
                    Eigen::AngleAxisd(pose.roll, Eigen::Vector3d::UnitX()));
   return transform;
+}
+
+std::string video_length_problem(double motion_s, double playback_speed) {
+  char text[256];
+  if (!(playback_speed >= kMinPlaybackSpeed && playback_speed <= kMaxPlaybackSpeed)) {
+    std::snprintf(text, sizeof text,
+                  "playback speed %g is outside [%g, %g] seconds of motion per second of video",
+                  playback_speed, kMinPlaybackSpeed, kMaxPlaybackSpeed);
+    return text;
+  }
+  const double video_s = motion_s / playback_speed;
+  if (video_s > kMaxVideoSeconds) {
+    std::snprintf(text, sizeof text,
+                  "%.1f s of motion at playback speed %g makes a %.0f s video, longer than the "
+                  "%.0f s allowed; use a playback speed of at least %.3g",
+                  motion_s, playback_speed, video_s, kMaxVideoSeconds, motion_s / kMaxVideoSeconds);
+    return text;
+  }
+  return {};
 }
 
 int video_frame_count(double duration_s, int fps) {

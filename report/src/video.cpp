@@ -12,6 +12,11 @@ VideoOutcome write_video(const MotionTimeline& timeline, const std::filesystem::
                          const VideoSettings& settings, const FrameProgress& progress,
                          const std::atomic<bool>* cancel) {
   const auto started = std::chrono::steady_clock::now();
+  if (const std::string problem =
+          video_length_problem(timeline.duration(), settings.playback_speed);
+      !problem.empty()) {
+    throw std::invalid_argument(problem);
+  }
   // The encoder first: a missing ffmpeg is reported before any OpenGL work.
   render::VideoEncoder encoder(path, settings.width, settings.height,
                                render::VideoOptions{.frames_per_second = settings.frames_per_second,
@@ -21,9 +26,6 @@ VideoOutcome write_video(const MotionTimeline& timeline, const std::filesystem::
                                                  .height = settings.height,
                                                  .samples = settings.samples,
                                                  .top_inset = true});
-  if (!(settings.playback_speed > 0.0)) {
-    throw std::invalid_argument("video playback speed must be positive");
-  }
   const double video_duration = timeline.duration() / settings.playback_speed;
   const int total = video_frame_count(video_duration, settings.frames_per_second);
   VideoOutcome outcome;

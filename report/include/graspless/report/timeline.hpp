@@ -76,6 +76,18 @@ class MotionTimeline {
 // Object frame to world of a 6-D pose (ZYX Euler angles).
 Eigen::Isometry3d pose6_transform(const sim::Pose6& pose);
 
+// Bounds on a video, checked before its first frame is drawn. Speeds outside [1e-3, 1e3] seconds
+// of motion per second of video are no use to anyone watching (and the frame count of the slow
+// end overflows); half an hour of video at 30 fps is 54,000 frames, about an hour of software
+// rendering, the most a report should ever ask for.
+inline constexpr double kMinPlaybackSpeed = 1e-3;
+inline constexpr double kMaxPlaybackSpeed = 1e3;
+inline constexpr double kMaxVideoSeconds = 1800.0;
+
+// Empty when a video of `motion_s` seconds of motion played at `playback_speed` stays within those
+// bounds, else why not (with the speed that would fit).
+std::string video_length_problem(double motion_s, double playback_speed);
+
 // Frames of a video of `duration_s` seconds at `fps`: one at t = 0, 1/fps, ... and one more if the
 // last of those falls short of the end, so the final state is always shown.
 int video_frame_count(double duration_s, int fps);
