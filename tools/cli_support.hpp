@@ -5,13 +5,16 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace graspless::cli {
 
-// Exit codes of SPEC section 9 (plus 130/143 after SIGINT/SIGTERM).
+// Exit codes (plus 130/143 after SIGINT/SIGTERM).
 inline constexpr int kSuccess = 0;
 inline constexpr int kNegative = 1;  // no plan found, validation failed, regression
 inline constexpr int kBadInput = 2;
@@ -77,8 +80,57 @@ class ProgressLine {
 // Prints "graspless: <message>" on standard error.
 void print_error(const std::string& message);
 
-// Checks that an output file's directory exists (or creates it) before long work starts.
-void prepare_output_path(const std::filesystem::path& path, const std::string& option);
+// Checks an output file before any long work starts, so a run never ends in a file it cannot
+// write or in one it must not write. Throws InputError naming the option and the path when the
+// path exists and is not a regular file (a device, a directory, a pipe, or a symlink to one: the
+// write would replace the node, or could not happen), when it is one of `inputs` (compared by
+// device and inode, so other spellings and hard links count), or when its directory cannot be
+// created or written (tested by creating a file in it). A symlink to a regular file is followed:
+// its target is written and the link kept. Returns the path to write.
+std::filesystem::path prepare_output_path(const std::filesystem::path& path,
+                                          const std::string& option,
+                                          const std::vector<std::filesystem::path>& inputs = {});
+
+// Holds an output folder for one run (an exclusive flock on the folder itself, released when the
+// process ends however it ends), so two runs writing into one folder cannot leave a mix of files.
+class DirectoryLock {
+ public:
+  DirectoryLock() = default;
+  explicit DirectoryLock(int fd) : fd_(fd) {}
+  ~DirectoryLock();
+  DirectoryLock(DirectoryLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+  DirectoryLock& operator=(DirectoryLock&& other) noexcept;
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// The same for an output folder and the files a command writes into it: the folder may exist (it
+// must then be a directory) and is created when missing. Also refuses a folder another graspless
+// run is writing into; the returned lock keeps others out until it is destroyed.
+[[nodiscard]] DirectoryLock prepare_output_directory(
+    const std::filesystem::path& directory, const std::string& option,
+    const std::vector<std::filesystem::path>& inputs, const std::vector<std::string>& file_names);
+
+// One JSON output: a file written atomically, or standard output for "-".
+class OutputFile {
+ public:
+  OutputFile(const std::string& path, const std::string& option,
+             const std::vector<std::filesystem::path>& inputs = {});
+
+  bool to_stdout() const { return to_stdout_; }
+  // What to call it in messages.
+  std::string name() const { return to_stdout_ ? "standard output" : path_.string(); }
+  void write(std::string_view contents) const;
+  // Where the command's own summary lines go: standard error while the file takes standard output.
+  std::FILE* messages() const { return to_stdout_ ? stderr : stdout; }
+
+ private:
+  bool to_stdout_ = false;
+  std::filesystem::path path_;
+};
 
 void add_stability_command(CLI::App& app, Action& action);
 void add_plan_command(CLI::App& app, Action& action);

@@ -143,12 +143,16 @@ void add_bench_command(CLI::App& app, Action& action) {
       ->check(finite_positive_seconds());
   command->add_option("--json", args->json,
                       "Write every trial and the summary to this file (an array of them when "
-                      "several planners run)");
+                      "several planners run; - for standard output)");
   command->callback([args, &action] {
     action = [args] {
       const std::vector<PlannerChoice> choices = parse_planners(*args);
       const Scene scene = load_scene(args->scene);
-      if (args->json) prepare_output_path(*args->json, "--json");
+      std::optional<OutputFile> json_output;
+      if (args->json)
+        json_output.emplace(*args->json, "--json", std::vector<std::filesystem::path>{args->scene});
+      // The tables go where the JSON does not.
+      std::ostream& tables = json_output && json_output->to_stdout() ? std::cerr : std::cout;
       const InterruptGuard guard;
       ProgressLine progress;
       nlohmann::json runs = nlohmann::json::array();
@@ -168,8 +172,8 @@ void add_bench_command(CLI::App& app, Action& action) {
         progress.clear();
         const std::string label = problem_label(args->scene, choice);
         const BenchSummary summary = summarize(trials);
-        std::cout << "planner " << choice.spec << "\n"
-                  << format_bench_table(scene, label, summary) << std::flush;
+        tables << "planner " << choice.spec << "\n"
+               << format_bench_table(scene, label, summary) << std::flush;
         nlohmann::json run = bench_to_json(label, summary, trials);
         run["planner"] = choice.spec;
         runs.push_back(std::move(run));
@@ -180,10 +184,10 @@ void add_bench_command(CLI::App& app, Action& action) {
           break;
         }
       }
-      if (args->json) {
+      if (json_output) {
         const nlohmann::json& document = runs.size() == 1 ? runs.front() : runs;
-        write_file_atomically(*args->json, document.dump(1) + "\n");
-        std::printf("wrote %s\n", args->json->c_str());
+        json_output->write(document.dump(1) + "\n");
+        std::fprintf(json_output->messages(), "wrote %s\n", json_output->name().c_str());
       }
       if (guard.interrupted()) return guard.exit_code();
       return all_good ? kSuccess : kNegative;

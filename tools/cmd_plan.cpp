@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 #include "graspless/model/plan.hpp"
@@ -19,14 +20,16 @@ struct PlanArguments {
   std::optional<std::string> profile;
 };
 
-void print_plan_summary(const Plan& plan) {
+void print_plan_summary(std::FILE* stream, const Plan& plan) {
   const PlanStats& s = plan.stats;
   if (plan.reached) {
-    std::printf("reached the goal: %zu waypoints, %d regrasps\n", plan.path.size(), s.regrasps);
+    std::fprintf(stream, "reached the goal: %zu waypoints, %d regrasps\n", plan.path.size(),
+                 s.regrasps);
   } else {
-    std::printf("no plan found: %s\n", plan.reason.c_str());
+    std::fprintf(stream, "no plan found: %s\n", plan.reason.c_str());
   }
-  std::printf(
+  std::fprintf(
+      stream,
       "cpu %.3f s, iterations %lld, samples %lld, tree nodes %lld, candidates per face %.2f, "
       "step checks %lld, LP solves %lld (seed %llu, profile %s)\n",
       s.cpu_time_s, static_cast<long long>(s.iterations), static_cast<long long>(s.samples),
@@ -55,11 +58,15 @@ Plan plan_with_progress(const Scene& scene, PlannerOptions options, const Interr
 void add_plan_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
       "plan",
-      "Plan a graspless manipulation for a scene with GMRRT and write the plan (JSON). "
-      "Exit 0 when the goal was reached, 1 when not (the file then says why).");
+      "Plan a graspless manipulation for a scene with GMRRT and write the plan (JSON), with the "
+      "SHA-256 digest of its scene and path. A start equal to the goal is a plan without moves. "
+      "The candidate fingertip locations per face stop growing at the scene's "
+      "planner.max_candidates_per_face (default 2500); stats.candidate_cap_reached says when "
+      "that happened. Exit 0 when the goal was reached, 1 when not (the file then says why).");
   auto args = std::make_shared<PlanArguments>();
   command->add_option("scene", args->scene, "Scene file (JSON)")->required();
-  command->add_option("-o,--output", args->output, "Plan file to write")->required();
+  command->add_option("-o,--output", args->output, "Plan file to write (- for standard output)")
+      ->required();
   command->add_option("--seed", args->seed, "Random seed (default: the scene's planner.seed)")
       ->check(CLI::NonNegativeNumber);
   command
@@ -77,7 +84,7 @@ void add_plan_command(CLI::App& app, Action& action) {
   command->callback([args, &action] {
     action = [args] {
       const Scene scene = load_scene(args->scene);
-      prepare_output_path(args->output, "--output");
+      const OutputFile output(args->output, "--output", {args->scene});
       PlannerOptions options;
       options.seed = args->seed;
       options.time_limit_s = args->time_limit;
@@ -89,9 +96,9 @@ void add_plan_command(CLI::App& app, Action& action) {
         print_error("interrupted; no plan written");
         return guard.exit_code();
       }
-      save_plan(plan, args->output);
-      print_plan_summary(plan);
-      std::printf("wrote %s\n", args->output.c_str());
+      output.write(plan_to_json(plan).dump(1) + "\n");
+      print_plan_summary(output.messages(), plan);
+      std::fprintf(output.messages(), "wrote %s\n", output.name().c_str());
       return plan.reached ? kSuccess : kNegative;
     };
   });
@@ -108,6 +115,12 @@ void add_check_plan_command(CLI::App& app, Action& action) {
   command->callback([plan_path, &action] {
     action = [plan_path] {
       const Plan plan = load_plan(*plan_path);
+      if (!plan.recorded_digest.empty() && plan.recorded_digest != plan_digest(plan)) {
+        std::printf(
+            "note: the plan was edited after %s wrote it (recorded digest %s, content "
+            "digest %s)\n",
+            plan.written_by.c_str(), plan.recorded_digest.c_str(), plan_digest(plan).c_str());
+      }
       const PlanCheck check = check_plan(plan);
       if (!check.valid) {
         std::printf("invalid: waypoint %d: %s\n", check.waypoint, check.reason.c_str());

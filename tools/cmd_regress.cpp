@@ -103,7 +103,8 @@ int run_regress(const RegressArguments& args) {
     require_baseline(baseline_path(args.finish, describe_suite(suite)));
   }
   const fs::path out(args.out);
-  prepare_output_path(out / "summary.json", "--out");
+  const DirectoryLock lock = prepare_output_directory(out, "--out", {args.suite},
+                                                      {"summary.json", "summary.md", "index.html"});
   const std::vector<RunSpec> runs = select_shard(enumerate_runs(suite), shard);
   const InterruptGuard guard;
   ProgressLine progress;
@@ -130,8 +131,13 @@ int run_regress(const RegressArguments& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.interrupted = guard.interrupted();
   if (summary.interrupted) {
+    const std::size_t finished = summary.runs.size();
     publish(make_report(std::move(summary), nullptr, "interrupted"), out);
-    print_error("interrupted; the summary covers the runs that finished");
+    print_error("interrupted: stopped the runs in progress after " + std::to_string(finished) +
+                " of " + std::to_string(runs.size()) +
+                " finished; kept their folders and a summary of them in " + out.string() +
+                " (not compared with the baseline; a run stopped mid-way may have left its "
+                "plan.json, but it is not in the summary)");
     return guard.exit_code();
   }
   if (!shard.whole()) {
@@ -176,7 +182,11 @@ int run_merge(const MergeArguments& args) {
     shards.emplace_back(load_summary(fs::path(folder) / "summary.json"), folder);
   }
   const fs::path out(args.out);
-  prepare_output_path(out / "summary.json", "--out");
+  std::vector<fs::path> inputs;
+  for (const std::string& folder : args.folders)
+    inputs.push_back(fs::path(folder) / "summary.json");
+  const DirectoryLock lock =
+      prepare_output_directory(out, "--out", inputs, {"summary.json", "summary.md", "index.html"});
   RegressSummary merged = merge_summaries(shards, out);
   if (args.finish.update_baseline && (!merged.complete() || merged.interrupted)) {
     throw InputError(

@@ -8,6 +8,7 @@
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/report/bundle.hpp"
+#include "graspless/report/timeline.hpp"
 #include "graspless/sim/trace.hpp"
 #include "graspless/validate/validate.hpp"
 
@@ -63,10 +64,28 @@ int run_render(const RenderArguments& args) {
   const Plan plan = load_plan(args.plan);
   std::optional<sim::Trace> trace;
   if (args.trace) trace = sim::load_trace(*args.trace);
+  if (trace) {
+    try {
+      validate::require_trace_of_plan(plan, *trace);
+    } catch (const InputError& error) {
+      throw InputError(*args.trace + ": " + error.what());
+    }
+  }
   std::optional<validate::Validation> validation;
   if (args.validation) validation = validate::load_validation(*args.validation);
-  prepare_output_path(std::filesystem::path(args.out) / "report.html", "--out");
-  if (args.video) prepare_output_path(*args.video, "--video");
+  if (args.video) {
+    // Before any frame: a video of hours would only be noticed when it was too late.
+    const double motion_s = report::MotionTimeline(plan, trace ? &*trace : nullptr).duration();
+    if (const std::string problem = report::video_length_problem(motion_s, args.speed);
+        !problem.empty()) {
+      throw InputError("option --speed: " + problem);
+    }
+  }
+  std::vector<std::filesystem::path> inputs{args.plan};
+  if (args.trace) inputs.emplace_back(*args.trace);
+  if (args.validation) inputs.emplace_back(*args.validation);
+  const DirectoryLock lock = prepare_output_directory(args.out, "--out", inputs, {"report.html"});
+  if (args.video) prepare_output_path(*args.video, "--video", inputs);
 
   report::BundleOptions options;
   options.width = size.width;
@@ -118,7 +137,10 @@ void add_render_command(CLI::App& app, Action& action) {
   command->add_option("--video", args->video, "Also write an MP4 video to this file");
   command->add_option("--size", args->size, "Image and video size WIDTHxHEIGHT")
       ->capture_default_str();
-  command->add_option("--speed", args->speed, "Video playback speed (seconds of motion per second)")
+  command
+      ->add_option("--speed", args->speed,
+                   "Video playback speed (seconds of motion per second of video), in [0.001, "
+                   "1000]; the video may last at most 30 minutes")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   command->callback([args, &action] { action = [args] { return run_render(*args); }; });

@@ -1,11 +1,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/planner/gmrrt.hpp"
+#include "graspless/planner/plan_checker.hpp"
 #include "graspless/report/bundle.hpp"
 #include "graspless/sim/replay.hpp"
 #include "graspless/validate/validate.hpp"
@@ -34,32 +36,37 @@ sim::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard) {
   return trace;
 }
 
-void print_replay_summary(const sim::Trace& trace) {
-  std::printf("replayed %.2f s in %.2f s wall, %.2f s CPU (%.0fx real time per CPU second)%s\n",
-              trace.stats.sim_time_s, trace.stats.wall_time_s, trace.stats.cpu_time_s,
-              trace.stats.cpu_speed(),
-              trace.completed ? "" : (", stopped early: " + trace.stop_reason).c_str());
+void print_replay_summary(std::FILE* stream, const sim::Trace& trace) {
+  std::fprintf(stream,
+               "replayed %.2f s in %.2f s wall, %.2f s CPU (%.0fx real time per CPU second)%s\n",
+               trace.stats.sim_time_s, trace.stats.wall_time_s, trace.stats.cpu_time_s,
+               trace.stats.cpu_speed(),
+               trace.completed ? "" : (", stopped early: " + trace.stop_reason).c_str());
 }
 
-int report_validation(const validate::Validation& validation) {
+int report_validation(std::FILE* stream, const validate::Validation& validation) {
   const auto metric = [&](const char* name) {
     const auto found = validation.metrics.find(name);
     return found == validation.metrics.end() ? 0.0 : found->second;
   };
-  std::printf(
+  std::fprintf(
+      stream,
       "validation %s: final position error %.4f, final heading error %.3f deg, max position error "
       "%.4f, max heading error %.3f deg, max tilt %.3f deg, max slip %.4f\n",
       validation.passed ? "passed" : "FAILED", metric("final_position_error"),
       metric("final_heading_error_deg"), metric("max_position_error"),
       metric("max_heading_error_deg"), metric("max_tilt_deg"), metric("max_slip"));
-  if (!validation.passed) std::printf("%s", validate::describe_failures(validation).c_str());
+  if (!validation.passed) {
+    std::fprintf(stream, "%s", validate::describe_failures(validation).c_str());
+  }
   return validation.passed ? kSuccess : kNegative;
 }
 
 // The report folder: snapshots, replay.mp4 and report.html. A missing ffmpeg is a warning.
-void write_report(const Plan& plan, const sim::Trace& trace, const validate::Validation& validation,
-                  const std::filesystem::path& out, const std::string& scene_path,
-                  const InterruptGuard& guard) {
+// Returns how many snapshots were written (all of them unless interrupted).
+std::size_t write_report(const Plan& plan, const sim::Trace& trace,
+                         const validate::Validation& validation, const std::filesystem::path& out,
+                         const std::string& scene_path, const InterruptGuard& guard) {
   ProgressLine progress;
   report::BundleOptions options;
   options.video_path = "replay.mp4";
@@ -77,22 +84,66 @@ void write_report(const Plan& plan, const sim::Trace& trace, const validate::Val
       report::write_report_bundle(plan, &trace, &validation, out, options);
   progress.clear();
   for (const std::string& warning : result.warnings) print_error("warning: " + warning);
+  if (result.cancelled) return result.snapshots.size();
   std::printf("wrote %zu snapshots%s%s\n", result.snapshots.size(),
               result.video ? (", " + result.video->string()).c_str() : "",
               result.report ? (", " + result.report->string()).c_str() : "");
+  return result.snapshots.size();
+}
+
+// A plan the checker rejects is refused before replay: its replay would test something other
+// than a valid plan, and a passing replay of it would be a false green.
+void require_checked_plan(const Plan& plan, const std::string& path) {
+  const PlanCheck check = check_plan(plan);
+  if (!check.valid) {
+    throw InputError(path + ": check-plan rejects the plan: waypoint " +
+                     std::to_string(check.waypoint) + ": " + check.reason +
+                     " (replay --unchecked replays it anyway, for experiments)");
+  }
+}
+
+// replay_plan refuses what it cannot replay faithfully (a command outside the force range); the
+// message then names the file.
+sim::Trace replay_named(const Plan& plan, const std::string& path, const InterruptGuard& guard,
+                        bool unchecked) {
+  try {
+    sim::Trace trace = replay_with_progress(plan, guard);
+    trace.unchecked = unchecked;
+    return trace;
+  } catch (const InputError& error) {
+    throw InputError(path + ": " + error.what());
+  }
+}
+
+void print_early_stop(std::FILE* stream, const sim::Trace& trace) {
+  std::fprintf(stream, "the replay stopped early at t = %.3f s", trace.stats.sim_time_s);
+  if (trace.blow_up) {
+    std::fprintf(stream, " (segment %d): blow-up: %s\n", trace.blow_up->segment,
+                 trace.blow_up->reason.c_str());
+  } else {
+    std::fprintf(stream, ": %s\n", trace.stop_reason.c_str());
+  }
 }
 
 void add_replay_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
       "replay",
-      "Replay a plan in Bullet (real contacts and Coulomb friction) and write the trace.");
+      "Replay a plan in Bullet (real contacts and Coulomb friction) and write the trace. The plan "
+      "must pass check-plan first (exit 2 with its reason otherwise). Exit 0 when the replay ran "
+      "to the end, 1 when it stopped early (a blow-up; the trace is written and says why).");
   struct Arguments {
     std::string plan;
     std::string output;
+    bool unchecked = false;
   };
   auto args = std::make_shared<Arguments>();
   command->add_option("plan", args->plan, "Plan file (JSON)")->required();
-  command->add_option("-o,--output", args->output, "Trace file to write (JSON)")->required();
+  command
+      ->add_option("-o,--output", args->output, "Trace file to write (JSON; - for standard output)")
+      ->required();
+  command->add_flag("--unchecked", args->unchecked,
+                    "Replay a plan that check-plan rejects, for experiments; the trace records "
+                    "it, and its validation never passes");
   command->callback([args, &action] {
     action = [args] {
       const Plan plan = load_plan(args->plan);
@@ -102,13 +153,19 @@ void add_replay_command(CLI::App& app, Action& action) {
                          "got \"failed\" (" +
                          plan.reason + ")");
       }
-      prepare_output_path(args->output, "--output");
+      if (!args->unchecked) require_checked_plan(plan, args->plan);
+      const OutputFile output(args->output, "--output", {args->plan});
       const InterruptGuard guard;
       try {
-        const sim::Trace trace = replay_with_progress(plan, guard);
-        sim::save_trace(trace, args->output);
-        print_replay_summary(trace);
-        std::printf("wrote %s\n", args->output.c_str());
+        const sim::Trace trace = replay_named(plan, args->plan, guard, args->unchecked);
+        output.write(sim::trace_to_json(trace).dump() + "\n");
+        std::FILE* messages = output.messages();
+        print_replay_summary(messages, trace);
+        std::fprintf(messages, "wrote %s\n", output.name().c_str());
+        if (!trace.completed) {
+          print_early_stop(stderr, trace);
+          return kNegative;
+        }
       } catch (const ReplayInterrupted&) {
         print_error("interrupted; no trace written");
         return guard.exit_code();
@@ -121,8 +178,10 @@ void add_replay_command(CLI::App& app, Action& action) {
 void add_validate_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
       "validate",
-      "Compare a replay trace with its plan (SPEC section 7) and write validation.json. Exit 0 "
-      "when every check passes, 1 otherwise (each failed check is listed with where it failed).");
+      "Compare a replay trace with its plan and write validation.json. Exit 0 when every check "
+      "passes, 1 otherwise (each failed check is listed with where it failed: an incomplete or "
+      "physically impossible trace fails), 2 when the trace is malformed or was replayed from "
+      "another plan (their digests differ).");
   struct Arguments {
     std::string plan;
     std::string trace;
@@ -131,16 +190,25 @@ void add_validate_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<Arguments>();
   command->add_option("plan", args->plan, "Plan file (JSON)")->required();
   command->add_option("trace", args->trace, "Trace file from `graspless replay`")->required();
-  command->add_option("-o,--output", args->output, "Validation file to write (JSON)")->required();
+  command
+      ->add_option("-o,--output", args->output,
+                   "Validation file to write (JSON; - for standard output)")
+      ->required();
   command->callback([args, &action] {
     action = [args] {
       const Plan plan = load_plan(args->plan);
       const sim::Trace trace = sim::load_trace(args->trace);
-      prepare_output_path(args->output, "--output");
-      const validate::Validation validation = validate::validate_trace(plan, trace);
-      validate::save_validation(validation, args->output);
-      const int code = report_validation(validation);
-      std::printf("wrote %s\n", args->output.c_str());
+      const OutputFile output(args->output, "--output", {args->plan, args->trace});
+      const validate::Validation validation = [&] {
+        try {
+          return validate::validate_trace(plan, trace);
+        } catch (const InputError& error) {
+          throw InputError(args->trace + ": " + error.what());
+        }
+      }();
+      output.write(validate::validation_to_json(validation).dump(2) + "\n");
+      const int code = report_validation(output.messages(), validation);
+      std::fprintf(output.messages(), "wrote %s\n", output.name().c_str());
       return code;
     };
   });
@@ -175,7 +243,9 @@ void add_verify_command(CLI::App& app, Action& action) {
     action = [args] {
       const Scene scene = load_scene(args->scene);
       const std::filesystem::path out(args->out);
-      prepare_output_path(out / "plan.json", "--out");
+      const DirectoryLock lock = prepare_output_directory(
+          out, "--out", {args->scene},
+          {"plan.json", "trace.json", "validation.json", "report.html", "replay.mp4"});
       const InterruptGuard guard;
       PlannerOptions options;
       options.seed = args->seed;
@@ -194,16 +264,34 @@ void add_verify_command(CLI::App& app, Action& action) {
       }
       std::printf("planned: %zu waypoints, %d regrasps, %.3f s CPU\n", plan.path.size(),
                   plan.stats.regrasps, plan.stats.cpu_time_s);
+      // The planner's own plan is held to the check a plan from a file gets before replay: a
+      // replay that passes must mean a valid plan passed.
+      if (const PlanCheck check = check_plan(plan); !check.valid) {
+        throw std::runtime_error("the planned path fails check-plan at waypoint " +
+                                 std::to_string(check.waypoint) + ": " + check.reason +
+                                 " (plan.json kept for inspection)");
+      }
       try {
         const sim::Trace trace = replay_with_progress(plan, guard);
         sim::save_trace(trace, out / "trace.json");
-        print_replay_summary(trace);
+        print_replay_summary(stdout, trace);
+        if (!trace.completed) print_early_stop(stdout, trace);
         const validate::Validation validation = validate::validate_trace(plan, trace);
         validate::save_validation(validation, out / "validation.json");
-        const int code = report_validation(validation);
+        const int code = report_validation(stdout, validation);
         std::printf("wrote %s/{plan,trace,validation}.json\n", out.c_str());
-        write_report(plan, trace, validation, out, args->scene, guard);
-        if (guard.interrupted()) return guard.exit_code();
+        const std::size_t snapshots =
+            write_report(plan, trace, validation, out, args->scene, guard);
+        if (guard.interrupted()) {
+          print_error(
+              "interrupted while writing the report; kept plan.json, trace.json, "
+              "validation.json (validation " +
+              std::string(validation.passed ? "passed" : "FAILED") + ") and " +
+              std::to_string(snapshots) + " snapshots in " + out.string() +
+              "; the video and report.html are not "
+              "written (render can make them from the kept files)");
+          return guard.exit_code();
+        }
         return code;
       } catch (const ReplayInterrupted&) {
         print_error("interrupted while replaying; plan.json kept, no trace written");

@@ -7,6 +7,19 @@ graspless_add_test(cli_reliability_tests
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(cli_reliability_tests graspless)
 
+# No false green, no damaged file: plan checks before replay, trace checks and digests in validate,
+# safe output paths, strict parsing and bounded edge cases.
+graspless_add_test(integrity_cli_tests
+  SOURCES integrity_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(integrity_cli_tests graspless)
+
+# Faults from outside: full disk, ffmpeg killed, SIGKILL mid-write, two runs on one output.
+graspless_add_test(fault_injection_tests
+  SOURCES fault_injection_test.cpp
+  LIBS model nlohmann_json::nlohmann_json)
+add_dependencies(fault_injection_tests graspless)
+
 # The planner's wall-clock and iteration budgets on a problem without a solution.
 graspless_add_test(planner_budget_tests SOURCES budget_test.cpp LIBS planner)
 

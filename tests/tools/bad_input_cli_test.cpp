@@ -96,7 +96,7 @@ class BadInputCli : public ::testing::TestWithParam<Case> {
     other_format["format"] = "graspless-validation";
     write_file(dir_ / "other_format_plan.json", other_format.dump());
     json newer = plan;
-    newer["version"] = 2;
+    newer["version"] = 3;
     write_file(dir_ / "newer_plan.json", newer.dump());
     json unknown = plan;
     unknown["notes"] = "edited";
@@ -213,7 +213,7 @@ INSTANTIATE_TEST_SUITE_P(
              {"other_format_plan.json", "key 'format'", "\"graspless-plan\""}},
         Case{"NewerVersion",
              "check-plan {dir}/newer_plan.json",
-             {"newer_plan.json", "key 'version'", "[1, 1]", "got 2"}},
+             {"newer_plan.json", "key 'version'", "[1, 2]", "got 3"}},
         Case{"UnknownKey",
              "replay {dir}/unknown_key_plan.json -o {dir}/never.json",
              {"unknown_key_plan.json", "unknown key 'notes'"}},
@@ -245,7 +245,7 @@ INSTANTIATE_TEST_SUITE_P(
              {"plan.json", "key 'format'", "\"graspless-trace\""}},
         Case{"NewerVersion",
              "validate {dir}/plan.json {dir}/newer_trace.json -o {dir}/never.json",
-             {"newer_trace.json", "key 'version'", "[1, 1]"}},
+             {"newer_trace.json", "key 'version'", "[2, 2]"}},
         Case{"UnknownKey",
              "validate {dir}/plan.json {dir}/unknown_key_trace.json -o {dir}/never.json",
              {"unknown_key_trace.json", "unknown key 'samples[2].temperature'"}},
@@ -272,8 +272,8 @@ INSTANTIATE_TEST_SUITE_P(
     Arguments, BadInputCli,
     ::testing::Values(
         Case{"NoSubcommand", "", {"subcommand"}},
-        // CLI11 answers "A subcommand is required" without naming "fly" (main.cpp could do better).
-        Case{"UnknownSubcommand", "fly", {"subcommand"}},
+        Case{"UnknownSubcommand", "fly", {"unknown subcommand 'fly'", "plan", "verify"}},
+        Case{"MisspelledSubcommand", "plann {dir}/tiny.json", {"'plann'", "did you mean 'plan'?"}},
         Case{"UnknownOption", "plan {dir}/tiny.json -o {dir}/never.json --speed 3", {"--speed"}},
         Case{"MissingOutput", "plan {dir}/tiny.json", {"--output", "required"}},
         Case{"ExtraPositional", "check-plan {dir}/plan.json {dir}/plan.json", {"plan.json"}},
