@@ -175,5 +175,44 @@ TEST(Bench, ShortProblemSuccessRateOverSeeds) {
   EXPECT_LE(summary.p90_cpu_s, summary.max_cpu_s);
 }
 
+// Walled in tightly at the start, every extension fails and the failure rate keeps asking for
+// more candidates: without the cap they would grow for as long as the budget lasts.
+TEST(CandidateCap, StopsTheGrowthAndIsReported) {
+  Scene scene;
+  scene.start = {10.0, 10.0, 0.0};
+  scene.goal = {50.0, 50.0, 0.0};
+  scene.obstacles = {{{10.0, 14.8}, {12.0, 1.0, 10.0}, 0.0},
+                     {{10.0, 5.2}, {12.0, 1.0, 10.0}, 0.0},
+                     {{14.8, 10.0}, {1.0, 12.0, 10.0}, 0.0},
+                     {{5.2, 10.0}, {1.0, 12.0, 10.0}, 0.0}};
+  scene.planner.max_candidates_per_face = 16;
+  PlannerOptions options;
+  options.max_iterations = 400;
+  const Plan capped = plan_manipulation(scene, options);
+  EXPECT_FALSE(capped.reached);
+  EXPECT_TRUE(capped.stats.candidate_cap_reached);
+  EXPECT_DOUBLE_EQ(capped.stats.candidates_per_face, 16.0);
+  scene.planner.max_candidates_per_face = 2500;
+  const Plan free = plan_manipulation(scene, options);
+  EXPECT_FALSE(free.stats.candidate_cap_reached);
+  EXPECT_GT(free.stats.candidates_per_face, 16.0);
+}
+
+TEST(StartIsGoal, IsAPlanWithoutMovesAtOnce) {
+  Scene scene;
+  scene.start = {30.0, 40.0, 1.0};
+  scene.goal = scene.start;
+  for (const char* profile : {"fast", "paper"}) {
+    PlannerOptions options;
+    options.profile = profile;
+    const Plan plan = plan_manipulation(scene, options);
+    ASSERT_TRUE(plan.reached) << profile;
+    ASSERT_EQ(plan.path.size(), 1u) << profile;
+    EXPECT_EQ(plan.path[0].action, WaypointAction::kStart);
+    EXPECT_EQ(plan.stats.iterations, 0);
+    EXPECT_TRUE(check_plan(plan).valid) << check_plan(plan).reason;
+  }
+}
+
 }  // namespace
 }  // namespace graspless

@@ -241,4 +241,25 @@ TEST_F(Interrupt, VerifyWhileReplayingKeepsOnlyThePlan) {
   expect_only_complete_files(out());
 }
 
+// Once validation.json is written the report (snapshots, video) follows: a signal then must say
+// what was stopped and which files were kept, not end in silence.
+TEST_F(Interrupt, VerifyWhileReportingSaysWhatItKept) {
+  RunningCommand command({"verify", kScenes + "plan_a.json", "--out", out().string()}, log());
+  const auto deadline = Clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(out() / "validation.json") && !command.exited() && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_TRUE(fs::exists(out() / "validation.json")) << read_text(log());
+  ASSERT_FALSE(command.exited()) << read_text(log());
+  command.send(SIGTERM);
+  double waited_s = 0.0;
+  EXPECT_EQ(command.wait(kPromptExitS, waited_s), 143) << read_text(log());
+  const std::string output = read_text(log());
+  EXPECT_NE(output.find("interrupted while writing the report"), std::string::npos) << output;
+  EXPECT_NE(output.find("kept plan.json, trace.json, validation.json"), std::string::npos)
+      << output;
+  EXPECT_FALSE(fs::exists(out() / "report.html"));
+  expect_only_complete_files(out());
+}
+
 }  // namespace

@@ -92,7 +92,7 @@ struct Scene {
 Scene parse_scene(const nlohmann::json& json, std::string_view source);
 Scene load_scene(const std::filesystem::path& path);
 
-// The scene with every default filled in, in the file format of SPEC section 5.
+// The scene with every default filled in, in the scene file format.
 nlohmann::json scene_to_json(const Scene& scene);
 
 // Reads a JSON document, throwing InputError (with the path) when it cannot be read or parsed.

@@ -67,7 +67,7 @@ struct ReplayStats {
   double cpu_speed() const { return cpu_time_s > 0.0 ? sim_time_s / cpu_time_s : 0.0; }
 };
 
-// The recorded replay of one plan (SPEC 6).
+// The recorded replay of one plan.
 struct Trace {
   double time_step = 1e-3;
   double sample_rate = 100.0;
