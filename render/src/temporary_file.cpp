@@ -69,8 +69,25 @@ void TemporaryFile::close_stream() {
   }
 }
 
+namespace {
+
+// fsync of a file or directory by name. A file written by another process (ffmpeg's video) was
+// never flushed by us, and a rename is durable only once its directory is.
+bool sync_path(const std::filesystem::path& path, int flags) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | flags);
+  if (fd < 0) return false;
+  const bool synced = ::fsync(fd) == 0 || errno == EINVAL;
+  ::close(fd);
+  return synced;
+}
+
+}  // namespace
+
 void TemporaryFile::commit() {
   close_stream();
+  if (!sync_path(path_, 0)) {
+    throw std::runtime_error("cannot flush " + path_.string() + ": " + errno_text());
+  }
   std::error_code error;
   std::filesystem::rename(path_, target_, error);
   if (error) {
@@ -78,6 +95,12 @@ void TemporaryFile::commit() {
                              error.message());
   }
   committed_ = true;
+  const std::filesystem::path directory =
+      target_.has_parent_path() ? target_.parent_path() : std::filesystem::path(".");
+  if (!sync_path(directory, O_DIRECTORY)) {
+    throw std::runtime_error("cannot flush the directory of " + target_.string() + ": " +
+                             errno_text());
+  }
 }
 
 }  // namespace graspless::render

@@ -231,10 +231,10 @@ INSTANTIATE_TEST_SUITE_P(
                 {"key 'format'", "graspless-plan"}},
         BadPlan{"newer version",
                 json::json_pointer("/version"),
-                2,
-                {"key 'version'", "an integer in [1, 1]", "got 2"}},
+                3,
+                {"key 'version'", "an integer in [1, 2]", "got 3"}},
         BadPlan{
-            "version as text", json::json_pointer("/version"), "1", {"key 'version'", "[1, 1]"}},
+            "version as text", json::json_pointer("/version"), "2", {"key 'version'", "[1, 2]"}},
         BadPlan{"unknown key",
                 json::json_pointer("/comment"),
                 "hand-edited",

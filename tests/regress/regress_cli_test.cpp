@@ -178,6 +178,12 @@ TEST(RegressCommand, SigtermKeepsFinishedRunsAndExits143) {
   EXPECT_TRUE(summary["interrupted"].get<bool>());
   EXPECT_LT(summary["runs"].size(), 3U);
   EXPECT_FALSE(fs::exists(root / "baseline.json"));  // an interrupted run never rewrites it
+  // It says what it stopped and what it kept.
+  std::ifstream log_stream(root / "log.txt");
+  const std::string log((std::istreambuf_iterator<char>(log_stream)),
+                        std::istreambuf_iterator<char>());
+  EXPECT_NE(log.find("interrupted: stopped the runs in progress after"), std::string::npos) << log;
+  EXPECT_NE(log.find("kept their folders and a summary of them"), std::string::npos) << log;
 }
 
 }  // namespace
