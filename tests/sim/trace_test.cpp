@@ -52,6 +52,30 @@ std::filesystem::path temp_path(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("graspless_sim_test_" + name);
 }
 
+// validation.json names the trace by this digest, computed from the trace in memory (verify) or
+// read back from its file (validate): both must agree, whatever the timings say.
+TEST(Trace, DigestSurvivesTheFileAndIgnoresTimings) {
+  Trace trace = small_trace();
+  trace.plan_digest = "sha256:0123";
+  trace.unchecked = true;
+  const auto path = temp_path("digest_trace.json");
+  save_trace(trace, path);
+  const Trace loaded = load_trace(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(loaded.plan_digest, "sha256:0123");
+  EXPECT_TRUE(loaded.unchecked);
+  EXPECT_EQ(trace_digest(loaded), trace_digest(trace));
+  Trace slower = trace;
+  slower.stats.wall_time_s = 99.0;
+  EXPECT_EQ(trace_digest(slower), trace_digest(trace));
+  Trace pushed = trace;
+  pushed.samples[1].fingers[0].normal_force += 0.5;
+  EXPECT_NE(trace_digest(pushed), trace_digest(trace));
+  Trace other_plan = trace;
+  other_plan.plan_digest = "sha256:4567";
+  EXPECT_NE(trace_digest(other_plan), trace_digest(trace));
+}
+
 TEST(Trace, RoundTripsThroughItsFile) {
   const Trace trace = small_trace();
   const auto path = temp_path("trace.json");

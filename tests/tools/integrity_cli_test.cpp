@@ -124,6 +124,7 @@ TEST_F(IntegrityCli, ReplayRefusesEveryPlanCheckPlanRejectsWithItsReason) {
     write_file(file, edited.dump());
     const CommandResult checked = run_graspless("check-plan " + file);
     ASSERT_EQ(checked.exit_code, 1) << checked.output;
+    EXPECT_TRUE(contains(checked.output, "edited after")) << checked.output;
     const auto reason_at = checked.output.find("invalid: ");
     ASSERT_NE(reason_at, std::string::npos) << checked.output;
     std::string reason = checked.output.substr(reason_at + 9);
