@@ -302,7 +302,8 @@ void Validator::check_trace_coverage() {
   uncovered.time = last.time;
   int segments_without_samples = 0;
   for (const Segment& segment : schedule_.segments()) {
-    if (segment.duration() <= 0.0) continue;
+    // Only a segment at least a sample period long must hold a sample time.
+    if (segment.duration() < sample_period()) continue;
     const bool sampled =
         std::any_of(trace_.samples.begin(), trace_.samples.end(),
                     [&](const TraceSample& s) { return s.segment == segment.index; });
