@@ -70,6 +70,8 @@ struct PlanStats {
   double path_length = 0.0;
   double rotation = 0.0;
   double simplify_cpu_s = 0.0;
+  // The candidate set reached planner.max_candidates_per_face and stopped growing.
+  bool candidate_cap_reached = false;
 };
 
 struct Plan {
@@ -80,7 +82,17 @@ struct Plan {
   Scene scene;
   PlanStats stats;
   std::vector<Waypoint> path;
+  // As read from a file: the digest it records (empty for files older than digests) and the
+  // graspless that wrote it. Writing a plan records fresh values instead.
+  std::string recorded_digest;
+  std::string written_by;
 };
+
+// The SHA-256 of the plan's canonical content ("sha256:<hex>"): the scene and the path (poses,
+// fingers, modes, commands, z) serialised with sorted keys and shortest round-trip numbers. It
+// leaves out the statistics, timings and the status, so two runs with the same seed and scene
+// have the same digest, and reading a file back gives the digest it was written with.
+std::string plan_digest(const Plan& plan);
 
 nlohmann::json plan_to_json(const Plan& plan);
 // {"accepted": n, "object_collision": n, ...}

@@ -81,7 +81,7 @@ struct ReplayStats {
   double cpu_speed() const { return cpu_time_s > 0.0 ? sim_time_s / cpu_time_s : 0.0; }
 };
 
-// The recorded replay of one plan (SPEC 6).
+// The recorded replay of one plan.
 struct Trace {
   double time_step = 1e-3;
   double sample_rate = 100.0;
@@ -97,7 +97,16 @@ struct Trace {
   bool completed = false;
   std::string stop_reason;  // why it stopped early
   ReplayStats stats;
+  // The digest of the plan replayed (plan_digest()), which ties the trace to that plan.
+  std::string plan_digest;
+  // True when the plan was replayed without passing the plan check first (an experiment).
+  bool unchecked = false;
+  std::string written_by;  // as read from a file: the graspless that wrote it
 };
+
+// The SHA-256 of the trace's content ("sha256:<hex>"), without its timings and writer, so the
+// same replay gives the same digest on every run.
+std::string trace_digest(const Trace& trace);
 
 nlohmann::json trace_to_json(const Trace& trace);
 // Throws InputError naming `source`, the key and what would be accepted.
