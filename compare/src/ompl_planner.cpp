@@ -200,8 +200,7 @@ void OmplRun::append_motion(const ob::State* from, const ob::State* to,
   const MoveResult move =
       problem_.mover().check(start, ManipulationStateSpace::pose(to), fingers, previous);
   for (const MoveStep& step : move.steps) {
-    path.push_back(
-        {WaypointAction::kMove, step.pose, with_controls(fingers, step.controls), step.z});
+    path.push_back(move_waypoint(fingers, step));
   }
 }
 

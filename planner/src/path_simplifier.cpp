@@ -52,9 +52,10 @@ std::vector<PlannedFinger> planned(const Stride& stride, bool with_ranges) {
 }
 
 Stride stride_of(const Waypoint& move) {
-  Stride stride{move.pose, locations_of(move), controls_of(move), move.z.value_or(0.0), {},
-                move.force_margin};
-  for (const PlannedFinger& finger : move.fingers) stride.force_ranges.push_back(finger.force_range);
+  Stride stride{move.pose, locations_of(move), controls_of(move), move.z.value_or(0.0),
+                {},        move.force_margin};
+  for (const PlannedFinger& finger : move.fingers)
+    stride.force_ranges.push_back(finger.force_range);
   return stride;
 }
 

@@ -49,8 +49,7 @@ void append_move(std::vector<Waypoint>& path, Checkers& checkers, const Pose& to
     path.back().fingers = with_controls(fingers, move.steps.front().controls);
   }
   for (const MoveStep& step : move.steps) {
-    path.push_back(
-        {WaypointAction::kMove, step.pose, with_controls(fingers, step.controls), step.z});
+    path.push_back(move_waypoint(fingers, step));
   }
 }
 

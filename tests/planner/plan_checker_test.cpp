@@ -27,7 +27,7 @@ Plan pinch_drag_plan() {
   plan.path.push_back({WaypointAction::kStart, plan.scene.start,
                        planned(move.steps.front().controls), std::nullopt});
   for (const MoveStep& step : move.steps) {
-    plan.path.push_back({WaypointAction::kMove, step.pose, planned(step.controls), step.z});
+    plan.path.push_back(move_waypoint(pinch, step));
   }
   return plan;
 }

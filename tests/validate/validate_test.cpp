@@ -232,7 +232,10 @@ TEST(Diagnosis, ForceOutsideItsPredictedRangeIsAModelFailure) {
   const Validation v = validate_trace(plan, perfect_trace(plan, [&](TraceSample& s) {
                                         if (s.time <= from) return;
                                         s.fingers[1].normal_force = 0.0;
-                                        if (s.time > from + 0.5) s.fingers[1].contact_fraction = 0;
+                                        if (s.time > from + 0.5) {
+                                          s.fingers[1].contact_fraction = 0;
+                                          s.fingers[1].in_contact = false;
+                                        }
                                       }));
   ASSERT_FALSE(v.passed);
   ASSERT_TRUE(v.diagnosis.has_value());
@@ -312,15 +315,19 @@ TEST(ValidationFile, HasExactlyTheKeysOfSpec7AndRoundTrips) {
   const nlohmann::json j = validation_to_json(v);
   std::vector<std::string> keys;
   for (const auto& [key, value] : j.items()) keys.push_back(key);
-  EXPECT_EQ(keys, (std::vector<std::string>{"checks", "format", "graspless_version", "metrics",
-                                            "passed", "plan_digest", "trace_digest", "version"}));
+  // A failed validation carries its diagnosis.
+  EXPECT_EQ(keys, (std::vector<std::string>{"checks", "diagnosis", "format", "graspless_version",
+                                            "metrics", "passed", "plan_digest", "trace_digest",
+                                            "version"}));
   EXPECT_EQ(j["plan_digest"], plan_digest(plan));
   EXPECT_EQ(j["plan_digest"].get<std::string>().rfind("sha256:", 0), 0u);
   for (const auto& check : j["checks"]) {
     std::vector<std::string> check_keys;
     for (const auto& [key, value] : check.items()) check_keys.push_back(key);
-    EXPECT_EQ(check_keys, (std::vector<std::string>{"name", "passed", "segment", "threshold",
-                                                    "time", "value"}));
+    // A failed check also says where it first went over its threshold.
+    std::vector<std::string> expected{"name", "passed", "segment", "threshold", "time", "value"};
+    if (!check["passed"].get<bool>()) expected.insert(expected.begin(), "first_failure");
+    EXPECT_EQ(check_keys, expected);
   }
   EXPECT_TRUE(j["metrics"]["max_slip"].is_number());
 
