@@ -177,6 +177,37 @@ nlohmann::json step_outcomes_to_json(const StepOutcomeCounts& counts) {
   return out;
 }
 
+nlohmann::json plan_stats_to_json(const PlanStats& stats) {
+  return {{"cpu_time_s", stats.cpu_time_s},
+          {"regrasps", stats.regrasps},
+          {"candidates_per_face", stats.candidates_per_face},
+          {"samples", stats.samples},
+          {"iterations", stats.iterations},
+          {"tree_nodes", stats.tree_nodes},
+          {"step_checks", stats.step_checks},
+          {"lp_solves", stats.lp_solves},
+          {"step_outcomes", step_outcomes_to_json(stats.step_outcomes)},
+          {"search_path_length", stats.search_path_length},
+          {"search_rotation", stats.search_rotation},
+          {"path_regrasps", stats.path_regrasps},
+          {"path_length", stats.path_length},
+          {"rotation", stats.rotation},
+          {"simplify_cpu_s", stats.simplify_cpu_s},
+          {"candidate_cap_reached", stats.candidate_cap_reached}};
+}
+
+std::vector<FingerLocation> locations_of(const Waypoint& waypoint) {
+  std::vector<FingerLocation> locations;
+  for (const PlannedFinger& finger : waypoint.fingers) locations.push_back(finger.location);
+  return locations;
+}
+
+std::vector<FingerControl> controls_of(const Waypoint& waypoint) {
+  std::vector<FingerControl> controls;
+  for (const PlannedFinger& finger : waypoint.fingers) controls.push_back(finger.control);
+  return controls;
+}
+
 const char* to_string(WaypointAction action) {
   switch (action) {
     case WaypointAction::kStart:
@@ -210,22 +241,7 @@ json plan_to_json(const Plan& plan) {
   out["seed"] = plan.seed;
   out["profile"] = plan.profile;
   out["scene"] = scene_to_json(plan.scene);
-  out["stats"] = {{"cpu_time_s", plan.stats.cpu_time_s},
-                  {"regrasps", plan.stats.regrasps},
-                  {"candidates_per_face", plan.stats.candidates_per_face},
-                  {"samples", plan.stats.samples},
-                  {"iterations", plan.stats.iterations},
-                  {"tree_nodes", plan.stats.tree_nodes},
-                  {"step_checks", plan.stats.step_checks},
-                  {"lp_solves", plan.stats.lp_solves},
-                  {"step_outcomes", step_outcomes_to_json(plan.stats.step_outcomes)},
-                  {"search_path_length", plan.stats.search_path_length},
-                  {"search_rotation", plan.stats.search_rotation},
-                  {"path_regrasps", plan.stats.path_regrasps},
-                  {"path_length", plan.stats.path_length},
-                  {"rotation", plan.stats.rotation},
-                  {"simplify_cpu_s", plan.stats.simplify_cpu_s},
-                  {"candidate_cap_reached", plan.stats.candidate_cap_reached}};
+  out["stats"] = plan_stats_to_json(plan.stats);
   out["path"] = path;
   return out;
 }

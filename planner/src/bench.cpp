@@ -266,29 +266,16 @@ nlohmann::json bench_to_json(const std::string& label, const BenchSummary& s,
                              const std::vector<TrialResult>& trials) {
   nlohmann::json rows = nlohmann::json::array();
   for (const TrialResult& t : trials) {
-    rows.push_back({{"index", t.index},
-                    {"seed", t.seed},
-                    {"reached", t.reached},
-                    {"reason", t.reason},
-                    {"cpu_time_s", t.stats.cpu_time_s},
-                    {"regrasps", t.stats.regrasps},
-                    {"candidates_per_face", t.stats.candidates_per_face},
-                    {"samples", t.stats.samples},
-                    {"iterations", t.stats.iterations},
-                    {"tree_nodes", t.stats.tree_nodes},
-                    {"step_checks", t.stats.step_checks},
-                    {"lp_solves", t.stats.lp_solves},
-                    {"step_outcomes", step_outcomes_to_json(t.stats.step_outcomes)},
-                    {"search_path_length", t.stats.search_path_length},
-                    {"search_rotation", t.stats.search_rotation},
-                    {"path_regrasps", t.stats.path_regrasps},
-                    {"path_length", t.stats.path_length},
-                    {"rotation", t.stats.rotation},
-                    {"simplify_cpu_s", t.stats.simplify_cpu_s},
-                    {"path_waypoints", t.path_waypoints},
-                    {"plan_valid", t.plan_valid},
-                    {"check_reason", t.check_reason},
-                    {"check_cpu_s", t.check_cpu_s}});
+    nlohmann::json row = plan_stats_to_json(t.stats);
+    row.update({{"index", t.index},
+                {"seed", t.seed},
+                {"reached", t.reached},
+                {"reason", t.reason},
+                {"path_waypoints", t.path_waypoints},
+                {"plan_valid", t.plan_valid},
+                {"check_reason", t.check_reason},
+                {"check_cpu_s", t.check_cpu_s}});
+    rows.push_back(std::move(row));
   }
   return {{"problem", label},
           {"summary",

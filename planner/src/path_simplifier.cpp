@@ -29,18 +29,6 @@ struct Stride {
   std::optional<double> force_margin;
 };
 
-Fingers locations_of(const Waypoint& waypoint) {
-  Fingers locations;
-  for (const PlannedFinger& finger : waypoint.fingers) locations.push_back(finger.location);
-  return locations;
-}
-
-std::vector<FingerControl> controls_of(const Waypoint& waypoint) {
-  std::vector<FingerControl> controls;
-  for (const PlannedFinger& finger : waypoint.fingers) controls.push_back(finger.control);
-  return controls;
-}
-
 // The stride's fingers, with their force ranges when `with_ranges` (a move's, not a rest's).
 std::vector<PlannedFinger> planned(const Stride& stride, bool with_ranges) {
   std::vector<PlannedFinger> fingers;

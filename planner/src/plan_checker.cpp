@@ -15,18 +15,6 @@ constexpr double kPoseTolerance = 1e-9;
 // The planner and the checker solve the same LP, from different warm starts.
 constexpr double kZTolerance = 1e-6;
 
-std::vector<FingerLocation> locations_of(const Waypoint& waypoint) {
-  std::vector<FingerLocation> locations;
-  for (const auto& finger : waypoint.fingers) locations.push_back(finger.location);
-  return locations;
-}
-
-std::vector<FingerControl> controls_of(const Waypoint& waypoint) {
-  std::vector<FingerControl> controls;
-  for (const auto& finger : waypoint.fingers) controls.push_back(finger.control);
-  return controls;
-}
-
 std::string describe(const Pose& pose) {
   std::ostringstream text;
   text << "(" << pose.x << ", " << pose.y << ", " << pose.theta << ")";

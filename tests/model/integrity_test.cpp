@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "graspless/model/digest.hpp"
 #include "graspless/model/plan.hpp"
@@ -131,6 +133,9 @@ TEST(WorkerPool, AWorkersExceptionReachesTheCallerAndStopsNewWork) {
     run_in_parallel(1000, 3, [&](int i) {
       ++started;
       if (i == 5) throw std::runtime_error("trial 5 broke");
+      // Work that takes a while, so the other workers cannot finish everything before the
+      // failure stops them however the threads are scheduled.
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
       return true;
     });
     FAIL() << "the exception was lost";

@@ -86,6 +86,19 @@ double outside(double force, const std::array<double, 2>& range) {
   return std::max({0.0, range[0] - force, force - range[1]});
 }
 
+// Whether the planned motion between two samples runs at least half the cruise speed. While a
+// move speeds up from rest or slows to it, static floor friction leaves the finger forces free,
+// so they are not compared with the sliding prediction.
+bool cruising(const Plan& plan, const sim::Trace& trace, const TraceSample& a,
+              const TraceSample& b) {
+  const Eigen::Vector3d& w = plan.scene.planner.weights;
+  const double dx = b.planned.x - a.planned.x;
+  const double dy = b.planned.y - a.planned.y;
+  const double dtheta = wrap_angle(b.planned.yaw - a.planned.yaw);
+  const double d = std::sqrt(w.x() * dx * dx + w.y() * dy * dy + w.z() * dtheta * dtheta);
+  return d >= 0.5 * trace.schedule.speed * (b.time - a.time);
+}
+
 // The first sample of `segment` up to `until` where an engaged finger's force leaves its
 // predicted range by more than the tolerance.
 struct Departure {
@@ -99,9 +112,13 @@ std::optional<Departure> first_departure(const Plan& plan, const sim::Trace& tra
                                          const sim::Schedule& schedule, const sim::Segment& segment,
                                          double until) {
   const double tolerance = kRangeTolerance * plan.scene.fingers.max_normal_force;
+  const TraceSample* previous = nullptr;
   for (const TraceSample& s : trace.samples) {
-    if (s.segment != segment.index || s.time <= segment.start_time) continue;
+    const TraceSample* before = previous;
+    previous = &s;
+    if (s.segment != segment.index || s.time <= segment.start_time || !before) continue;
     if (s.time > until + 1e-9) break;
+    if (!cruising(plan, trace, *before, s)) continue;
     const int waypoint = waypoint_at(plan, segment, schedule.planned_pose(s.time));
     for (std::size_t slot = 0; slot < s.fingers.size(); ++slot) {
       const FingerSample& f = s.fingers[slot];

@@ -95,6 +95,11 @@ struct Plan {
 std::string plan_digest(const Plan& plan);
 
 nlohmann::json plan_to_json(const Plan& plan);
+// The "stats" object of a plan file.
+nlohmann::json plan_stats_to_json(const PlanStats& stats);
+// A waypoint's finger locations and controls, in finger order.
+std::vector<FingerLocation> locations_of(const Waypoint& waypoint);
+std::vector<FingerControl> controls_of(const Waypoint& waypoint);
 // {"accepted": n, "object_collision": n, ...}
 nlohmann::json step_outcomes_to_json(const StepOutcomeCounts& counts);
 Plan parse_plan(const nlohmann::json& json, std::string_view source);
