@@ -1,5 +1,5 @@
 # Snapshots, video and the HTML report of a plan and, when given, its replay and validation
-# (SPEC 8). Builds on the renderer; the report itself is plain HTML with inline SVG plots.
+# Reports. Builds on the renderer; the report itself is plain HTML with inline SVG plots.
 add_library(report
   src/bundle.cpp
   src/frame_painter.cpp

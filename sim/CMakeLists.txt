@@ -1,4 +1,4 @@
-# Replay of a plan in Bullet (SPEC 6): the world, the finger controllers, the schedule and the trace.
+# Replay of a plan in Bullet: the world, the finger controllers, the schedule and the trace.
 add_library(sim
   src/bullet_world.cpp
   src/contact_friction.cpp

@@ -102,7 +102,7 @@ void print_json(const StabilityResult& result, const std::optional<ForceRange>& 
 void add_stability_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
       "stability",
-      "Stability z of one quasi-static step (SPEC section 3): the largest disturbance the "
+      "Stability z of one quasi-static step (docs/mechanics.md): the largest disturbance the "
       "fingers, floor and friction can resist while the object moves from POSE along STEP.");
   struct Arguments {
     std::string scene;

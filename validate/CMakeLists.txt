@@ -1,4 +1,4 @@
-# Comparison of a replay trace with its plan (SPEC 7).
+# Comparison of a replay trace with its plan.
 add_library(validate
   src/diagnosis.cpp
   src/validate.cpp

@@ -148,7 +148,7 @@ bool ContactModel::on_top_face(const FingerLocation& finger) const {
   return body_->face(finger.face).normal.z() >= 0.5;
 }
 
-// SPEC section 3's pinch: inward normals that oppose.
+// the model's pinch: inward normals that oppose.
 bool ContactModel::opposed(const FingerLocation& a, const FingerLocation& b) const {
   return body_->face(a.face).normal.dot(body_->face(b.face).normal) <= -0.5;
 }

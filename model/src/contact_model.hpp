@@ -1,6 +1,6 @@
 #pragma once
 
-// The data of SPEC section 3 that every stability solver shares: the unit contact wrenches of
+// The data of docs/mechanics.md that every stability solver shares: the unit contact wrenches of
 // one step, the 16 disturbance corners, the load, and the control-mode rules.
 
 #include <Eigen/Core>
@@ -45,7 +45,7 @@ class ContactModel {
 
   // Which fingertip friction the generators allow.
   enum class FingerFriction {
-    kCone,        // SPEC section 3: the polyhedral cone
+    kCone,        // docs/mechanics.md: the polyhedral cone
     kHorizontal,  // only its horizontal part: a side-face finger gets -n +- mu t1
   };
 
@@ -66,7 +66,7 @@ class ContactModel {
   bool modes_admissible(std::span<const FingerLocation> fingers,
                         std::span<const ControlMode> modes) const;
 
-  // The largest command the planner gives each finger (SPEC section 3 allows [0, Nmax]). The
+  // The largest command the planner gives each finger (the model allows [0, Nmax]). The
   // LP may balance a pinch with vertical finger friction, an internal force no controller
   // commands and the replay does not reproduce; a finger in a pinch is therefore held where the
   // grip works without it:

@@ -33,7 +33,7 @@ struct CornerEvaluation {
   std::vector<double> infeasibility_slopes;
 };
 
-// The 16 corner LPs of SPEC section 3 for one step at fixed modes and commands:
+// The 16 corner LPs of docs/mechanics.md for one step at fixed modes and commands:
 //   max r  s.t.  sum_g x_g w_g + r d_k = load,  per finger i: sum_{g of i} x_g - s_i = rhs_i,
 //   0 <= r <= kZCap, x >= 0, with s_i in [0, Nmax] and rhs_i = 0 for a position finger and
 //   s_i = 0, rhs_i = N_i for a force finger.

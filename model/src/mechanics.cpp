@@ -12,7 +12,7 @@
 #include "force_spread.hpp"
 #include "reference_stability.hpp"
 
-// The fast path of SPEC section 3. The LPs are those of reference_stability.cpp (GLPK), solved
+// The fast path of docs/mechanics.md. The LPs are those of reference_stability.cpp (GLPK), solved
 // with the small dense simplex of dense_simplex.hpp: per corner when the commands are fixed
 // (corner_solver.hpp), and by cutting planes over the shared commands otherwise
 // (command_search.hpp). Whenever a solve fails the call is answered by the GLPK reference.
@@ -221,7 +221,7 @@ struct StabilityEvaluator::Impl {
     StabilityResult result;
   };
 
-  // `ceilings`: per finger, the largest command a search may choose (empty: SPEC's Nmax).
+  // `ceilings`: per finger, the largest command a search may choose (empty: the model's Nmax).
   ModeSelection select_modes(std::span<const FingerLocation> fingers, double z_needed,
                              std::span<const FingerControl> previous,
                              std::span<const double> ceilings);

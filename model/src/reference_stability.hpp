@@ -1,6 +1,6 @@
 #pragma once
 
-// The reference formulation of SPEC section 3 on GLPK: one LP per disturbance corner with the
+// The reference formulation of docs/mechanics.md on GLPK: one LP per disturbance corner with the
 // commands fixed, and one coupled LP over all 16 corners when force commands are free. It is
 // the cross-check of the fast path in mechanics.cpp (tests, benchmarks) and its fallback.
 // Same contract as the matching StabilityEvaluator methods. Not thread-safe; GLPK objects must

@@ -22,7 +22,7 @@ constexpr int kFingerDraws = 100;
 constexpr int kStateDraws = 100000;
 constexpr double kProgressPeriodS = 0.25;
 
-// The fast profile's knobs (SPEC section 4 allows profiles beyond the paper's).
+// The fast profile's knobs (the model allows profiles beyond the paper's).
 constexpr double kFastPinchProbability = 0.8;  // RANDOM_FINGER draws an opposed pair
 constexpr double kFastGoalBias = 0.2;
 constexpr int kFastRegraspCandidates = 6;  // finger sets compared by their first step

@@ -19,7 +19,7 @@ struct ThresholdKey {
   double validate::Thresholds::*member;
 };
 
-// Every pass threshold of SPEC 7 a suite may override, under its field name.
+// Every pass threshold of the project a suite may override, under its field name.
 constexpr ThresholdKey kThresholdKeys[] = {
     {"final_position_error", &validate::Thresholds::final_position_error},
     {"final_heading_error_deg", &validate::Thresholds::final_heading_error_deg},

@@ -52,7 +52,8 @@ Eigen::Isometry3d to_eigen(const btTransform& t) {
   return result;
 }
 
-// Frictionless-about-rolling, inelastic, never sleeping: the settings SPEC 6 asks of every body.
+// Frictionless-about-rolling, inelastic, never sleeping: the settings the replay asks of every
+// body.
 void configure_surface(btRigidBody& body, double friction) {
   body.setFriction(friction);
   body.setRollingFriction(0.0);

@@ -44,7 +44,7 @@ struct FingertipContact {
   double normal_force = 0.0;  // what the contact pressed with in the last step
 };
 
-// A fingertip is a point on the face (SPEC 2): its contact point is the centre less a radius
+// A fingertip is a point on the face: its contact point is the centre less a radius
 // along the normal, whatever the sphere's spin. The tie holds that point to the object's material
 // point it first touched; sliding moves the object's end of the tie.
 class FingerFriction {

@@ -19,7 +19,7 @@ struct FaceRelation {
 FaceRelation relate_to_face(const Body& body, int face, double radius, const FingerState& finger,
                             const ObjectState& object);
 
-// The hybrid position/force law of a force-controlled finger (SPEC 6). Along the face's current
+// The hybrid position/force law of a force-controlled finger. Along the face's current
 // inward normal it presses with the commanded force; in the two tangential directions a stiff PD
 // holds the planned path; gravity on the sphere is compensated. While approaching, the normal
 // direction instead tracks the planned gap to the simulated face, so the finger touches gently.

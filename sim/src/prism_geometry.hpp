@@ -12,7 +12,8 @@ namespace graspless::sim {
 // Mass properties and collision geometry of the object for Bullet, whose bodies have their origin
 // at the centre of mass and their axes along the principal axes of inertia.
 struct PrismGeometry {
-  // Pose of the Bullet body frame (centre of mass, principal axes) in the object frame of SPEC 2.
+  // Pose of the Bullet body frame (centre of mass, principal axes) in the object frame of the
+  // project.
   Eigen::Isometry3d body_in_object = Eigen::Isometry3d::Identity();
   Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();
   // Prisms only: hull vertices in the body frame, shrunk by `hull_margin` so that the margin Bullet

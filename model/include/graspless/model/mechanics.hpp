@@ -53,7 +53,7 @@ struct StabilityResult {
   bool feasible() const { return z >= 0.0; }
 };
 
-// The quasi-static mechanics of SPEC section 3: equilibrium of one step and the stability z.
+// The quasi-static mechanics of docs/mechanics.md: equilibrium of one step and the stability z.
 // Owns its LP solver; one evaluator per thread.
 class StabilityEvaluator {
  public:
@@ -72,7 +72,7 @@ class StabilityEvaluator {
                         std::span<const FingerLocation> fingers,
                         std::span<const FingerControl> controls);
 
-  // Modes from the rules of SPEC section 3, trying each admissible choice; keeps the largest z.
+  // Modes from the rules of docs/mechanics.md, trying each admissible choice; keeps the largest z.
   StabilityResult evaluate_auto(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers);
 
@@ -82,7 +82,7 @@ class StabilityEvaluator {
   // controls. When it is rejected, z < z_min is only an upper bound on the best stability (the
   // search stops once no controls can reach z_min) and the controls need not attain it.
   //
-  // Two of the planner's own rules make it stricter than z alone (z is still SPEC's, exact at
+  // Two of the planner's own rules make it stricter than z alone (z is still the model's, exact at
   // the returned controls): the commands of fingers in a pinch stay below ceilings (see
   // ContactModel::planning_command_ceilings), and a step whose equilibrium needs vertical
   // fingertip friction (fingers pulling the object up or pressing it down, an internal force no
@@ -108,7 +108,7 @@ class StabilityEvaluator {
                           std::span<const FingerControl> controls, double z_min,
                           std::optional<ForceRange>& range);
 
-  // The admissible mode assignments of SPEC section 3 for a finger set.
+  // The admissible mode assignments of docs/mechanics.md for a finger set.
   std::vector<std::vector<ControlMode>> admissible_modes(
       std::span<const FingerLocation> fingers) const;
   // Whether a mode assignment obeys the rules.

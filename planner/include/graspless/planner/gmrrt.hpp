@@ -32,8 +32,8 @@ struct PlannerOptions {
 // Profiles the planner knows; the scene parser accepts the same names.
 bool planner_profile_known(std::string_view profile);
 
-// GMRRT (paper section 4, with the readings of SPEC section 4). Not finding a plan is an expected
-// outcome: the returned plan then has reached == false and a reason ("time_limit",
+// GMRRT (paper section 4, with the readings of docs/mechanics.md). Not finding a plan is an
+// expected outcome: the returned plan then has reached == false and a reason ("time_limit",
 // "max_iterations" or "interrupted"). The returned plan's scene holds the effective parameters.
 Plan plan_manipulation(const Scene& scene, const PlannerOptions& options = {});
 

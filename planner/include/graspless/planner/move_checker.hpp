@@ -13,7 +13,7 @@
 
 namespace graspless {
 
-// The weighted pose distance d of SPEC section 4 (angle difference wrapped).
+// The weighted pose distance d of docs/mechanics.md (angle difference wrapped).
 double pose_distance(const Eigen::Vector3d& weights, const Pose& a, const Pose& b);
 
 enum class MoveStop {

@@ -20,9 +20,10 @@ enum class FingerBodyMode {
 };
 
 struct ObjectState {
-  Eigen::Isometry3d object_to_world = Eigen::Isometry3d::Identity();  // the object frame of SPEC 2
-  Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();           // world
-  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();          // of the centre of mass
+  Eigen::Isometry3d object_to_world =
+      Eigen::Isometry3d::Identity();                          // the object frame of the project
+  Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();   // world
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();  // of the centre of mass
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
 
   // Velocity of the object's material point that is at `world_point` now.
@@ -66,7 +67,7 @@ struct WorldSettings {
   double contact_friction_damping_ratio = 0.7;
 };
 
-// The whole Bullet world of one replay (SPEC 6): a static box ground whose top is z = 0, static
+// The whole Bullet world of one replay: a static box ground whose top is z = 0, static
 // obstacle boxes, the object and the finger spheres, in double precision. Bullet resolves the
 // normal contact forces; the friction of the object on the floor (mu_floor) and on the fingertips
 // (mu_finger) is a compliant Coulomb contact applied every step (src/contact_friction.hpp), so

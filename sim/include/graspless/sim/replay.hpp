@@ -6,7 +6,7 @@
 #include "graspless/sim/schedule.hpp"
 #include "graspless/sim/trace.hpp"
 
-// Replay of a plan in Bullet (SPEC 6).
+// Replay of a plan in Bullet.
 //
 // The timeline comes from Schedule: a settle (fingers approach and press on), one segment per run
 // of moves with the same fingers and modes (smooth start, cruise at `schedule.speed` d-units per
@@ -17,7 +17,7 @@
 // keeps its slot, whatever order the plan lists it in.
 namespace graspless::sim {
 
-// Gains of the hybrid position/force controller of a force-controlled finger (SPEC 6). Given as
+// Gains of the hybrid position/force controller of a force-controlled finger. Given as
 // bandwidths of the finger sphere alone, so they scale with its mass.
 struct ForceFingerGains {
   double tangential_bandwidth = 150.0;  // rad/s, stiff PD on the planned path along the face
@@ -71,7 +71,7 @@ struct ReplayProgress {
 
 using ProgressCallback = std::function<void(const ReplayProgress&)>;
 
-// Replays a plan in Bullet (SPEC 6) and records the trace. A blow-up stops the replay and is
+// Replays a plan in Bullet and records the trace. A blow-up stops the replay and is
 // recorded in the trace; a plan that cannot be replayed (e.g. an empty path) throws InputError.
 Trace replay_plan(const Plan& plan, const ReplayOptions& options = {},
                   const ProgressCallback& progress = {});

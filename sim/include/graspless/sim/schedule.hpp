@@ -90,7 +90,7 @@ struct FingerTarget {
   bool force_controlled() const { return finger && finger->control.mode == ControlMode::kForce; }
 };
 
-// The planned motion of a replay as a function of time (SPEC 6): the object pose and what every
+// The planned motion of a replay as a function of time: the object pose and what every
 // finger slot does. Pure kinematics, no physics; the replay and the validator share it.
 class Schedule {
  public:
@@ -162,7 +162,7 @@ class Schedule {
   double clock_ = 0.0;
 };
 
-// Smooth start, cruise and stop along a path of length `length` (SPEC 6: quasi-static speed).
+// Smooth start, cruise and stop along a path of length `length` (the replay: quasi-static speed).
 // The speed rises from 0 to `speed` over `ramp_time` with a smoothstep profile (continuous
 // acceleration), cruises and comes down the same way; a path too short to reach `speed` uses the
 // same peak acceleration and never cruises.
