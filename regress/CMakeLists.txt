@@ -1,4 +1,4 @@
-# The nightly physics regression suite (issue #6): suite files, the plan-replay-validate runs,
+# The nightly physics regression suite: suite files, the plan-replay-validate runs,
 # shards and their merge, the baseline comparison and the summary files.
 add_library(regress
   src/baseline.cpp

@@ -18,6 +18,7 @@
 
 #include "command_runner.hpp"
 #include "graspless/model/plan.hpp"
+#include "text_files.hpp"
 
 namespace {
 
@@ -26,18 +27,10 @@ using graspless::testing::CommandResult;
 using graspless::testing::run_graspless;
 using nlohmann::json;
 
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+using graspless::testing::read_text;
+using graspless::testing::write_file;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream stream(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>()};
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+using graspless::testing::contains;
 
 CommandResult run_shell(const std::string& command) {
   FILE* pipe = popen((command + " 2>&1").c_str(), "r");

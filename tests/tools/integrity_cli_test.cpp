@@ -14,6 +14,7 @@
 #include <string>
 
 #include "command_runner.hpp"
+#include "text_files.hpp"
 
 namespace {
 
@@ -22,14 +23,8 @@ using graspless::testing::CommandResult;
 using graspless::testing::run_graspless;
 using nlohmann::json;
 
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream stream(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>()};
-}
+using graspless::testing::read_text;
+using graspless::testing::write_file;
 
 json read_json(const fs::path& path) { return json::parse(read_text(path)); }
 
@@ -47,9 +42,7 @@ CommandResult run_stdout_only(const std::string& arguments) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+using graspless::testing::contains;
 
 class IntegrityCli : public ::testing::Test {
  public:
