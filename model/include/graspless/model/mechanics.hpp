@@ -82,12 +82,14 @@ class StabilityEvaluator {
   // controls. When it is rejected, z < z_min is only an upper bound on the best stability (the
   // search stops once no controls can reach z_min) and the controls need not attain it.
   //
-  // Two of the planner's own rules make it stricter than z alone (z is still the model's, exact at
-  // the returned controls): the commands of fingers in a pinch stay below ceilings (see
-  // ContactModel::planning_command_ceilings), and a step whose equilibrium needs vertical
-  // fingertip friction (fingers pulling the object up or pressing it down, an internal force no
-  // controller commands) is rejected with z = kInfeasibleZ: at the returned controls the
-  // undisturbed equilibrium must also exist with only the horizontal part of the finger cones.
+  // The planner's own rules (scene planner.step_rules, docs/mechanics.md) make it stricter than
+  // z alone (z is still the model's, exact at the returned controls): the commands of fingers in
+  // a pinch stay below ceilings (ContactModel::planning_command_ceilings); the undisturbed
+  // equilibrium must also exist with only the horizontal part of the finger cones; and over
+  // every equilibrium the model leaves open, at the planned and at strayed step directions,
+  // every position finger's force stays inside (0, Nmax) by z_min (lighter commands are tried
+  // before giving up). A step a rule refuses has z = kInfeasibleZ and `outcome` names the rule;
+  // an accepted one carries its force range in `forces`.
   StabilityResult evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers, double z_min,
                                 std::span<const FingerControl> previous = {});
