@@ -38,7 +38,7 @@ bool cancelled(const RunOptions& options) {
 Plan plan_case(const RegressCase& regress_case, std::uint64_t seed, const RunOptions& options) {
   PlannerOptions planner;
   planner.seed = seed;
-  planner.profile = regress_case.profile;
+  planner.profile.emplace(regress_case.profile);
   planner.max_iterations = regress_case.max_iterations;
   planner.time_limit_s = regress_case.time_limit_s;
   planner.cancel = options.cancel;
