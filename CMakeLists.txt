@@ -45,6 +45,12 @@ if(GRASPLESS_SANITIZE)
   target_compile_options(graspless_build_flags INTERFACE -fsanitize=address,undefined
     -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(graspless_build_flags INTERFACE -fsanitize=address,undefined)
+  # GCC's sanitizer instrumentation makes -Wmaybe-uninitialized fire falsely inside libstdc++
+  # (std::optional<std::string>, std::regex) wherever they are inlined; the Release build keeps
+  # the warning as an error, so the sanitizer build only drops it.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(graspless_build_flags INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 if(GRASPLESS_FUZZ)
   # Coverage instrumentation everywhere; only the fuzz targets link libFuzzer's main.
@@ -77,15 +83,4 @@ endif()
 if(GRASPLESS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-
-# GCC 12's sanitizer instrumentation makes -Wmaybe-uninitialized fire falsely inside libstdc++'s
-# std::regex; only the sources that use it lose the warning, and only in that build.
-if(GRASPLESS_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(tools/cmd_render.cpp DIRECTORY tools
-    PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-  if(GRASPLESS_BUILD_TESTS)
-    set_source_files_properties(tests/report/bundle_test.cpp DIRECTORY tests/report
-      PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-  endif()
 endif()

@@ -35,12 +35,6 @@ bool cancelled(const RunOptions& options) {
   return options.cancel != nullptr && options.cancel->load();
 }
 
-// GCC 12 with the sanitizers inlines this into the worker pool's lambda and reports the
-// optional profile string as maybe uninitialized, a known false positive of that compiler.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
 Plan plan_case(const RegressCase& regress_case, std::uint64_t seed, const RunOptions& options) {
   PlannerOptions planner{};
   planner.seed = seed;
@@ -50,9 +44,6 @@ Plan plan_case(const RegressCase& regress_case, std::uint64_t seed, const RunOpt
   planner.cancel = options.cancel;
   return plan_manipulation(regress_case.scene, planner);
 }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 void record_plan(const Plan& plan, RunResult& result) {
   result.planned = plan.reached;
