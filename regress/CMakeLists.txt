@@ -11,4 +11,4 @@ add_library(graspless::regress ALIAS regress)
 target_include_directories(regress PUBLIC include PRIVATE src)
 target_link_libraries(regress
   PUBLIC model validate
-  PRIVATE planner sim report nlohmann_json::nlohmann_json graspless_build_flags)
+  PRIVATE planner physics_check sim report nlohmann_json::nlohmann_json graspless_build_flags)

@@ -13,8 +13,9 @@ add_executable(graspless
   cmd_render.cpp
   cmd_stability.cpp
   cmd_verify.cpp
+  planning.cpp
 )
-target_link_libraries(graspless PRIVATE cli_arguments model planner sim validate report regress CLI11::CLI11 graspless_build_flags)
+target_link_libraries(graspless PRIVATE cli_arguments model planner sim validate physics_check report regress CLI11::CLI11 graspless_build_flags)
 if(TARGET ompl_compare)
   target_link_libraries(graspless PRIVATE ompl_compare)
 endif()

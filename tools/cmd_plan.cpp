@@ -7,6 +7,7 @@
 #include "graspless/model/scene.hpp"
 #include "graspless/planner/gmrrt.hpp"
 #include "graspless/planner/plan_checker.hpp"
+#include "planning.hpp"
 
 namespace graspless::cli {
 namespace {
@@ -18,6 +19,7 @@ struct PlanArguments {
   std::optional<double> time_limit;
   std::optional<std::int64_t> max_iterations;
   std::optional<std::string> profile;
+  PhysicsCheckArguments physics_check;
 };
 
 void print_plan_summary(std::FILE* stream, const Plan& plan) {
@@ -40,21 +42,6 @@ void print_plan_summary(std::FILE* stream, const Plan& plan) {
 
 }  // namespace
 
-// Shared with `verify`: plans with a progress line and an interrupt flag.
-Plan plan_with_progress(const Scene& scene, PlannerOptions options, const InterruptGuard& guard) {
-  ProgressLine progress;
-  options.cancel = &guard.flag();
-  options.on_progress = [&progress, &scene](const PlannerProgress& p) {
-    char line[160];
-    std::snprintf(line, sizeof line,
-                  "planning: %.1f/%.0f s, %lld iterations, %lld nodes, nearest d to goal %.2f",
-                  p.elapsed_s, scene.planner.time_limit_s, static_cast<long long>(p.iterations),
-                  static_cast<long long>(p.tree_nodes), p.best_distance);
-    progress.update(line);
-  };
-  return plan_manipulation(scene, options);
-}
-
 void add_plan_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
       "plan",
@@ -62,7 +49,9 @@ void add_plan_command(CLI::App& app, Action& action) {
       "SHA-256 digest of its scene and path. A start equal to the goal is a plan without moves. "
       "The candidate fingertip locations per face stop growing at the scene's "
       "planner.max_candidates_per_face (default 2500); stats.candidate_cap_reached says when "
-      "that happened. Exit 0 when the goal was reached, 1 when not (the file then says why).");
+      "that happened. With --physics-check the plan is returned only after its physics replay "
+      "passed validation. Exit 0 when the goal was reached, 1 when not (the file then says "
+      "why).");
   auto args = std::make_shared<PlanArguments>();
   command->add_option("scene", args->scene, "Scene file (JSON)")->required();
   command->add_option("-o,--output", args->output, "Plan file to write (- for standard output)")
@@ -81,6 +70,7 @@ void add_plan_command(CLI::App& app, Action& action) {
       ->add_option("--profile", args->profile,
                    "Planner profile: fast (the default) or paper (the published algorithm)")
       ->check(CLI::IsMember({"fast", "paper"}));
+  add_physics_check_options(*command, args->physics_check);
   command->callback([args, &action] {
     action = [args] {
       const Scene scene = load_scene(args->scene);
@@ -91,13 +81,22 @@ void add_plan_command(CLI::App& app, Action& action) {
       options.max_iterations = args->max_iterations;
       options.profile = args->profile;
       const InterruptGuard guard;
-      const Plan plan = plan_with_progress(scene, options, guard);
+      Plan plan;
+      try {
+        plan = args->physics_check.enabled
+                   ? physics_checked_plan(scene, options, args->physics_check.max_replays, guard,
+                                          output.messages())
+                         .plan
+                   : plan_with_progress(scene, options, guard);
+      } catch (const ReplayInterrupted&) {
+      }
       if (guard.interrupted()) {
         print_error("interrupted; no plan written");
         return guard.exit_code();
       }
       output.write(plan_to_json(plan).dump(1) + "\n");
       print_plan_summary(output.messages(), plan);
+      print_physics_check(output.messages(), plan, args->physics_check.max_replays);
       std::fprintf(output.messages(), "wrote %s\n", output.name().c_str());
       return plan.reached ? kSuccess : kNegative;
     };

@@ -89,6 +89,7 @@ struct RegressArguments {
   int jobs = 1;
   std::string shard = "1/1";
   bool video = false;
+  int physics_check_replays = 0;  // 0: off
   Finish finish;
 };
 
@@ -112,6 +113,7 @@ int run_regress(const RegressArguments& args) {
   RunOptions options;
   options.jobs = args.jobs;
   options.video = args.video;
+  options.physics_check_replays = args.physics_check_replays;
   options.cancel = &guard.flag();
   options.on_run = [&](const RunProgress& p) {
     const double elapsed =
@@ -166,6 +168,12 @@ void add_regress_command(CLI::App& app, Action& action) {
                       "Run only shard K of N (runs whose index is K-1 modulo N); merge the shard "
                       "folders with regress-merge");
   command->add_flag("--video", args->video, "Also render each replay's video (slow)");
+  command
+      ->add_option("--physics-check", args->physics_check_replays,
+                   "Plan every run with the physics check (plan --physics-check), at most N "
+                   "replays each; the summary then adds first_try_pass_rate, mean_replays and "
+                   "the check's CPU overhead in replays")
+      ->check(CLI::Range(1, 1000));
   add_finish_options(*command, args->finish);
   command->callback([args, &action] { action = [args] { return run_regress(*args); }; });
 }

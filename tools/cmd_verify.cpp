@@ -11,30 +11,10 @@
 #include "graspless/report/bundle.hpp"
 #include "graspless/sim/replay.hpp"
 #include "graspless/validate/validate.hpp"
+#include "planning.hpp"
 
 namespace graspless::cli {
-
-Plan plan_with_progress(const Scene& scene, PlannerOptions options, const InterruptGuard& guard);
-
 namespace {
-
-// Thrown from the replay's progress callback to stop a replay on SIGINT/SIGTERM; the Bullet world
-// is an RAII object, so unwinding releases it.
-struct ReplayInterrupted {};
-
-sim::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard) {
-  ProgressLine progress;
-  sim::ReplayOptions options;
-  options.progress_interval_s = 0.25;
-  const sim::Trace trace = sim::replay_plan(plan, options, [&](const sim::ReplayProgress& p) {
-    if (guard.interrupted()) throw ReplayInterrupted{};
-    char line[160];
-    std::snprintf(line, sizeof line, "replay: %.1f/%.1f s simulated, segment %d/%d, %.1f s wall",
-                  p.sim_time, p.duration, p.segment + 1, p.segment_count, p.wall_time_s);
-    progress.update(line);
-  });
-  return trace;
-}
 
 void print_replay_summary(std::FILE* stream, const sim::Trace& trace) {
   std::fprintf(stream,
@@ -220,13 +200,15 @@ void add_verify_command(CLI::App& app, Action& action) {
       "Plan, replay and validate in one go, writing plan.json, trace.json, validation.json, PNG "
       "snapshots, replay.mp4 and report.html into the output folder. Exit 0 only when a plan was "
       "found and its replay passed validation, 1 "
-      "otherwise (with the reason).");
+      "otherwise (with the reason). With --physics-check the files are those of the last "
+      "replay: the passing one, or the last that failed.");
   struct Arguments {
     std::string scene;
     std::string out;
     std::optional<std::uint64_t> seed;
     std::optional<std::string> profile;
     std::optional<double> time_limit;
+    PhysicsCheckArguments physics_check;
   };
   auto args = std::make_shared<Arguments>();
   command->add_option("scene", args->scene, "Scene file (JSON)")->required();
@@ -239,6 +221,7 @@ void add_verify_command(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"fast", "paper"}));
   command->add_option("--time-limit", args->time_limit, "Planning budget in seconds")
       ->check(finite_positive_seconds());
+  add_physics_check_options(*command, args->physics_check);
   command->callback([args, &action] {
     action = [args] {
       const Scene scene = load_scene(args->scene);
@@ -251,18 +234,30 @@ void add_verify_command(CLI::App& app, Action& action) {
       options.seed = args->seed;
       options.profile = args->profile;
       options.time_limit_s = args->time_limit;
-      const Plan plan = plan_with_progress(scene, options, guard);
+      std::optional<PhysicsChecked> checked;
+      try {
+        if (args->physics_check.enabled) {
+          checked =
+              physics_checked_plan(scene, options, args->physics_check.max_replays, guard, stdout);
+        } else {
+          checked = PhysicsChecked{plan_with_progress(scene, options, guard), {}, {}};
+        }
+      } catch (const ReplayInterrupted&) {
+      }
       if (guard.interrupted()) {
         print_error("interrupted while planning; nothing written");
         return guard.exit_code();
       }
+      const Plan& plan = checked->plan;
       save_plan(plan, out / "plan.json");
-      if (!plan.reached) {
+      print_physics_check(stdout, plan, args->physics_check.max_replays);
+      if (plan.path.empty()) {
         std::printf("no plan found (%s); wrote %s\n", plan.reason.c_str(),
                     (out / "plan.json").c_str());
         return kNegative;
       }
-      std::printf("planned: %zu waypoints, %d regrasps, %.3f s CPU\n", plan.path.size(),
+      std::printf("%s: %zu waypoints, %d regrasps, %.3f s CPU\n",
+                  plan.reached ? "planned" : "last plan tried", plan.path.size(),
                   plan.stats.regrasps, plan.stats.cpu_time_s);
       // The planner's own plan is held to the check a plan from a file gets before replay: a
       // replay that passes must mean a valid plan passed.
@@ -272,11 +267,15 @@ void add_verify_command(CLI::App& app, Action& action) {
                                  " (plan.json kept for inspection)");
       }
       try {
-        const sim::Trace trace = replay_with_progress(plan, guard);
+        // The physics check has replayed the plan already; that replay is the evidence.
+        const sim::Trace trace =
+            checked->trace ? std::move(*checked->trace) : replay_with_progress(plan, guard);
         sim::save_trace(trace, out / "trace.json");
         print_replay_summary(stdout, trace);
         if (!trace.completed) print_early_stop(stdout, trace);
-        const validate::Validation validation = validate::validate_trace(plan, trace);
+        const validate::Validation validation = checked->validation
+                                                    ? std::move(*checked->validation)
+                                                    : validate::validate_trace(plan, trace);
         validate::save_validation(validation, out / "validation.json");
         const int code = report_validation(stdout, validation);
         std::printf("wrote %s/{plan,trace,validation}.json\n", out.c_str());
@@ -292,7 +291,7 @@ void add_verify_command(CLI::App& app, Action& action) {
               "written (render can make them from the kept files)");
           return guard.exit_code();
         }
-        return code;
+        return plan.reached ? code : kNegative;
       } catch (const ReplayInterrupted&) {
         print_error("interrupted while replaying; plan.json kept, no trace written");
         return guard.exit_code();

@@ -16,9 +16,9 @@ namespace {
 
 using nlohmann::json;
 
-// Version 2 added "digest" and "graspless_version"; version 1 files are still read (their digest
-// is computed from their content).
-constexpr int kPlanVersion = 2;
+// Version 2 added "digest" and "graspless_version", version 3 "physics_check"; older files are
+// still read (a version 1 file's digest is computed from its content).
+constexpr int kPlanVersion = 3;
 constexpr int kOldestPlanVersion = 1;
 
 json finger_to_json(const PlannedFinger& finger) {
@@ -113,6 +113,31 @@ Waypoint read_waypoint(const JsonNode& node, const Body& body, const Scene& scen
   if (!z.raw().is_null()) waypoint.z = z.number();
   if (auto margin = node.optional_child("force_margin")) waypoint.force_margin = margin->number();
   return waypoint;
+}
+
+json physics_check_to_json(const PhysicsCheckRecord& record) {
+  return {{"passed", record.passed},
+          {"replays", record.replays},
+          {"trace_digest", record.trace_digest},
+          {"failures", record.failures},
+          {"repair_iterations", record.repair_iterations},
+          {"cpu_time_s", record.cpu_time_s}};
+}
+
+PhysicsCheckRecord read_physics_check(const JsonNode& node) {
+  node.require_object(
+      {"passed", "replays", "trace_digest", "failures", "repair_iterations", "cpu_time_s"});
+  PhysicsCheckRecord record;
+  record.passed = node.child("passed").boolean();
+  record.replays = static_cast<int>(node.child("replays").integer(1, INT32_MAX));
+  record.trace_digest = node.child("trace_digest").string();
+  const JsonNode failures = node.child("failures");
+  for (std::size_t i = 0; i < failures.array_size(); ++i) {
+    record.failures.push_back(failures.element(i).string());
+  }
+  record.repair_iterations = node.child("repair_iterations").integer(0, INT64_MAX);
+  record.cpu_time_s = node.child("cpu_time_s").non_negative();
+  return record;
 }
 
 StepOutcomeCounts read_step_outcomes(const JsonNode& node) {
@@ -243,6 +268,7 @@ json plan_to_json(const Plan& plan) {
   out["scene"] = scene_to_json(plan.scene);
   out["stats"] = plan_stats_to_json(plan.stats);
   out["path"] = path;
+  if (plan.physics_check) out["physics_check"] = physics_check_to_json(*plan.physics_check);
   return out;
 }
 
@@ -255,7 +281,10 @@ Plan parse_plan(const json& document, std::string_view source_view) {
     format.fail("\"graspless-plan\" (this is not a graspless plan file)");
   }
   const auto version = root.child("version").integer(kOldestPlanVersion, kPlanVersion);
-  if (version >= 2) {
+  if (version >= 3) {
+    root.require_object({"format", "version", "graspless_version", "digest", "status", "reason",
+                         "seed", "profile", "scene", "stats", "path", "physics_check"});
+  } else if (version == 2) {
     root.require_object({"format", "version", "graspless_version", "digest", "status", "reason",
                          "seed", "profile", "scene", "stats", "path"});
   } else {
@@ -277,6 +306,9 @@ Plan parse_plan(const json& document, std::string_view source_view) {
   const JsonNode path = root.child("path");
   for (std::size_t i = 0; i < path.array_size(); ++i) {
     plan.path.push_back(read_waypoint(path.element(i), body, plan.scene));
+  }
+  if (auto record = root.optional_child("physics_check")) {
+    plan.physics_check = read_physics_check(*record);
   }
   return plan;
 }

@@ -37,6 +37,9 @@ struct Node {
   int parent = -1;
   WaypointAction action = WaypointAction::kStart;
   std::vector<MoveStep> steps;  // a move's steps from the parent's pose
+  // Cleared when a replay failed on the node's edge or on one it grew from: the search no longer
+  // extends it, and no path goes through it.
+  bool alive = true;
 };
 
 // Running average A of the connection failure rates C_k since the last candidate addition.
@@ -67,10 +70,10 @@ Scene effective_scene(const Scene& scene, const PlannerOptions& options) {
 
 class Gmrrt {
  public:
-  Gmrrt(const Scene& scene, const PlannerOptions& options)
+  Gmrrt(const Scene& scene, PlannerOptions options)
       : scene_(scene),
         params_(scene_.planner),
-        options_(options),
+        options_(std::move(options)),
         body_(scene_.object),
         collision_(scene_, body_),
         stability_(scene_, body_),
@@ -90,9 +93,14 @@ class Gmrrt {
     }
   }
 
+  // Searches until a path reaches the goal or this round's budget is spent.
   Plan run();
+  void reject(std::span<const StepBan> bans);
+  std::int64_t iterations() const { return iterations_; }
 
  private:
+  bool edge_banned(const Node& node) const;
+  bool start_tree();
   Pose random_state();
   std::optional<std::vector<FingerLocation>> random_fingers(const Pose& pose,
                                                             std::span<const FingerLocation> avoid);
@@ -114,7 +122,7 @@ class Gmrrt {
 
   Scene scene_;
   const PlannerParams& params_;
-  const PlannerOptions& options_;
+  PlannerOptions options_;
   Body body_;
   CollisionChecker collision_;
   StabilityEvaluator stability_;
@@ -128,8 +136,9 @@ class Gmrrt {
   int goal_node_ = -1;
   bool candidate_cap_reached_ = false;
   bool fast_ = false;
-  std::vector<int> opposite_face_;  // per face: a face whose normal opposes it, or -1
-  double cpu_start_ = 0.0;
+  std::vector<int> opposite_face_;   // per face: a face whose normal opposes it, or -1
+  double cpu_start_ = 0.0;           // of this round
+  double cpu_earlier_rounds_ = 0.0;  // searching before this round
   std::chrono::steady_clock::time_point last_progress_{};
 };
 
@@ -227,6 +236,7 @@ int Gmrrt::nearest_neighbor(const Pose& target) {
   double best = std::numeric_limits<double>::infinity();
   std::vector<int> ties;
   for (int i = 0; i < static_cast<int>(tree_.size()); ++i) {
+    if (!tree_[static_cast<std::size_t>(i)].alive) continue;
     const double d =
         pose_distance(params_.weights, tree_[static_cast<std::size_t>(i)].pose, target);
     if (d < best - 1e-12) {
@@ -304,28 +314,35 @@ void Gmrrt::report_progress(std::chrono::steady_clock::time_point start) {
   last_progress_ = now;
   double best = std::numeric_limits<double>::infinity();
   for (const Node& node : tree_) {
-    best = std::min(best, pose_distance(params_.weights, node.pose, scene_.goal));
+    if (node.alive) best = std::min(best, pose_distance(params_.weights, node.pose, scene_.goal));
   }
   options_.on_progress({iterations_, static_cast<std::int64_t>(tree_.size()),
                         std::chrono::duration<double>(now - start).count(), best});
+}
+
+// The root: the start with fingers that can be placed there. False when there are none.
+bool Gmrrt::start_tree() {
+  auto initial = random_fingers(scene_.start, {});
+  if (!initial) return false;
+  tree_.push_back({scene_.start, std::move(*initial), {}, -1, WaypointAction::kStart, {}});
+  // Already there: the plan is the start alone, not a tour that happens to come back.
+  if (pose_distance(params_.weights, scene_.start, scene_.goal) <= kGoalTolerance) goal_node_ = 0;
+  return true;
 }
 
 Plan Gmrrt::run() {
   cpu_start_ = thread_cpu_seconds();
   const auto start = std::chrono::steady_clock::now();
   last_progress_ = start;
-  auto initial = random_fingers(scene_.start, {});
-  if (!initial) return finish(false, "no_usable_fingers");
-  tree_.push_back({scene_.start, std::move(*initial), {}, -1, WaypointAction::kStart, {}});
-  // Already there: the plan is the start alone, not a tour that happens to come back.
-  if (pose_distance(params_.weights, scene_.start, scene_.goal) <= kGoalTolerance) {
-    goal_node_ = 0;
-    return finish(true, "");
-  }
-  if (fast_) connect_to_goal(0);
+  const std::int64_t round_start = iterations_;
+  if (tree_.empty() && !start_tree()) return finish(false, "no_usable_fingers");
+  if (goal_node_ >= 0) return finish(true, "");
+  if (fast_ && tree_.size() == 1) connect_to_goal(0);
   while (true) {
     if (goal_node_ >= 0) return finish(true, "");
-    if (iterations_ >= params_.max_iterations) return finish(false, "max_iterations");
+    if (iterations_ - round_start >= params_.max_iterations) {
+      return finish(false, "max_iterations");
+    }
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (elapsed >= params_.time_limit_s) return finish(false, "time_limit");
@@ -340,6 +357,34 @@ Plan Gmrrt::run() {
     }
     report_progress(start);
   }
+}
+
+bool Gmrrt::edge_banned(const Node& node) const {
+  if (node.parent < 0) return false;
+  const Node& parent = tree_[static_cast<std::size_t>(node.parent)];
+  if (node.action == WaypointAction::kRegrasp) {
+    // A ban without an end: these fingers could not be placed at this pose.
+    return std::any_of(mover_.bans().begin(), mover_.bans().end(), [&](const StepBan& ban) {
+      return !ban.to && ban.covers(params_.weights, node.pose, node.pose, node.fingers);
+    });
+  }
+  Pose from = parent.pose;
+  for (const MoveStep& step : node.steps) {
+    if (mover_.banned(from, step.pose, node.fingers)) return true;
+    from = step.pose;
+  }
+  return false;
+}
+
+// Parents come before their children in the tree, so one pass in order reaches every subtree.
+void Gmrrt::reject(std::span<const StepBan> bans) {
+  for (const StepBan& ban : bans) mover_.ban(ban);
+  for (Node& node : tree_) {
+    if (!node.alive || node.parent < 0) continue;
+    node.alive = tree_[static_cast<std::size_t>(node.parent)].alive && !edge_banned(node);
+  }
+  if (goal_node_ >= 0 && !tree_[static_cast<std::size_t>(goal_node_)].alive) goal_node_ = -1;
+  // A start-equals-goal plan has no steps to ban; it stays what it is.
 }
 
 std::vector<FingerControl> Gmrrt::default_controls(std::span<const FingerLocation> fingers) const {
@@ -405,11 +450,13 @@ Plan Gmrrt::finish(bool reached, std::string reason) {
   plan.stats.regrasps = search.regrasps;
   plan.stats.search_path_length = search.length;
   plan.stats.search_rotation = search.rotation;
-  plan.stats.cpu_time_s = thread_cpu_seconds() - cpu_start_;
+  const double round_cpu = thread_cpu_seconds() - cpu_start_;
+  plan.stats.cpu_time_s = cpu_earlier_rounds_ + round_cpu;
+  cpu_earlier_rounds_ += round_cpu;
   plan.stats.candidates_per_face = candidates_.mean_per_face();
   plan.stats.samples = samples_;
   plan.stats.iterations = iterations_;
-  plan.stats.tree_nodes = static_cast<std::int64_t>(tree_.size());
+  plan.stats.tree_nodes = static_cast<std::int64_t>(tree_.size());  // removed edges included
   plan.stats.step_checks = mover_.step_checks();
   plan.stats.lp_solves = stability_.lp_solves();
   plan.stats.step_outcomes = mover_.step_outcomes();
@@ -436,14 +483,30 @@ bool planner_profile_known(std::string_view profile) {
   return profile == "paper" || profile == "fast";
 }
 
-Plan plan_manipulation(const Scene& scene, const PlannerOptions& options) {
+struct PlanSearch::Impl {
+  Impl(const Scene& scene, const PlannerOptions& options) : search(scene, options) {}
+  Gmrrt search;
+};
+
+PlanSearch::PlanSearch(const Scene& scene, const PlannerOptions& options) {
   const Scene effective = effective_scene(scene, options);
   if (!planner_profile_known(effective.planner.profile)) {
     throw InputError("profile '" + effective.planner.profile +
                      "' is not available (accepted: \"paper\", \"fast\")");
   }
-  Gmrrt planner(effective, options);
-  return planner.run();
+  impl_ = std::make_unique<Impl>(effective, options);
+}
+
+PlanSearch::~PlanSearch() = default;
+PlanSearch::PlanSearch(PlanSearch&&) noexcept = default;
+PlanSearch& PlanSearch::operator=(PlanSearch&&) noexcept = default;
+
+Plan PlanSearch::next() { return impl_->search.run(); }
+void PlanSearch::reject(std::span<const StepBan> bans) { impl_->search.reject(bans); }
+std::int64_t PlanSearch::iterations() const { return impl_->search.iterations(); }
+
+Plan plan_manipulation(const Scene& scene, const PlannerOptions& options) {
+  return PlanSearch(scene, options).next();
 }
 
 }  // namespace graspless

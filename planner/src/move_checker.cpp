@@ -1,5 +1,6 @@
 #include "graspless/planner/move_checker.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace graspless {
@@ -30,8 +31,26 @@ const char* to_string(MoveStop stop) {
       return "finger collision";
     case MoveStop::kUnstable:
       return "unstable";
+    case MoveStop::kFailedReplay:
+      return "failed in a replay";
   }
   return "?";
+}
+
+bool StepBan::covers(const Eigen::Vector3d& weights, const Pose& step_from, const Pose& step_to,
+                     std::span<const FingerLocation> step_fingers) const {
+  if (!std::equal(fingers.begin(), fingers.end(), step_fingers.begin(), step_fingers.end())) {
+    return false;
+  }
+  if (pose_distance(weights, from, step_from) > radius) return false;
+  return !to || pose_distance(weights, *to, step_to) <= radius;
+}
+
+bool MoveChecker::banned(const Pose& from, const Pose& to,
+                         std::span<const FingerLocation> fingers) const {
+  return std::any_of(bans_.begin(), bans_.end(), [&](const StepBan& ban) {
+    return ban.covers(scene_->planner.weights, from, to, fingers);
+  });
 }
 
 MoveChecker::MoveChecker(const Scene& scene, const Body& /*body*/,
@@ -59,6 +78,11 @@ MoveResult MoveChecker::check(const Pose& from, const Pose& to,
     if (!collision_->fingers_free(next, fingers)) {
       ++outcomes_[StepOutcome::kFingerCollision];
       result.stop = MoveStop::kFingerCollision;
+      return result;
+    }
+    if (banned(current, next, fingers)) {
+      ++outcomes_[StepOutcome::kFailedReplay];
+      result.stop = MoveStop::kFailedReplay;
       return result;
     }
     StabilityResult stability =

@@ -10,6 +10,7 @@
 
 #include "graspless/model/plan.hpp"
 #include "graspless/model/worker_pool.hpp"
+#include "graspless/physics_check/physics_check.hpp"
 #include "graspless/planner/gmrrt.hpp"
 #include "graspless/planner/plan_checker.hpp"
 #include "graspless/report/bundle.hpp"
@@ -35,14 +36,30 @@ bool cancelled(const RunOptions& options) {
   return options.cancel != nullptr && options.cancel->load();
 }
 
-Plan plan_case(const RegressCase& regress_case, std::uint64_t seed, const RunOptions& options) {
+PlannerOptions planner_options(const RegressCase& regress_case, std::uint64_t seed,
+                               const RunOptions& options) {
   PlannerOptions planner{};
   planner.seed = seed;
   planner.profile.emplace(regress_case.profile);
   planner.max_iterations = regress_case.max_iterations;
   planner.time_limit_s = regress_case.time_limit_s;
   planner.cancel = options.cancel;
-  return plan_manipulation(regress_case.scene, planner);
+  return planner;
+}
+
+sim::ReplayOptions replay_options(const RegressCase& regress_case) {
+  sim::ReplayOptions replay;
+  replay.max_wall_time_s = regress_case.replay_time_limit_s;
+  return replay;
+}
+
+void record_physics_check(const PhysicsChecked& checked, RunResult& result) {
+  const auto& record = checked.plan.physics_check;
+  if (!record) return;
+  result.replays = record->replays;
+  result.first_try_passed = record->failures.empty() && record->passed;
+  result.physics_check_cpu_s = record->cpu_time_s;
+  if (checked.trace) result.replay_cpu_s = checked.trace->stats.cpu_time_s;
 }
 
 void record_plan(const Plan& plan, RunResult& result) {
@@ -93,12 +110,17 @@ class RunExecutor {
     const fs::path folder = out_ / regress_case.name / ("seed-" + std::to_string(spec.seed));
     fs::create_directories(folder);
     result.folder = relative_to(folder, out_);
-    const Plan plan = plan_case(regress_case, spec.seed, options_);
-    if (plan.reason == "interrupted") return std::nullopt;
-    save_plan(plan, folder / "plan.json");
-    record_plan(plan, result);
-    if (plan.reached && !replay_and_report(regress_case, plan, folder, result)) {
-      return std::nullopt;
+    if (options_.physics_check_replays > 0) {
+      if (!run_physics_checked(regress_case, spec.seed, folder, result)) return std::nullopt;
+    } else {
+      const Plan plan =
+          plan_manipulation(regress_case.scene, planner_options(regress_case, spec.seed, options_));
+      if (plan.reason == "interrupted") return std::nullopt;
+      save_plan(plan, folder / "plan.json");
+      record_plan(plan, result);
+      if (plan.reached && !replay_and_report(regress_case, plan, folder, result)) {
+        return std::nullopt;
+      }
     }
     result.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -106,17 +128,49 @@ class RunExecutor {
   }
 
  private:
+  // The physics check replays as it plans; its last replay is the run's. False when cancelled.
+  bool run_physics_checked(const RegressCase& regress_case, std::uint64_t seed,
+                           const fs::path& folder, RunResult& result) const {
+    PhysicsCheckOptions check;
+    check.max_replays = options_.physics_check_replays;
+    check.replay = replay_options(regress_case);
+    check.thresholds = regress_case.thresholds;
+    check.on_replay_progress = [this](const sim::ReplayProgress&) {
+      if (cancelled(options_)) throw ReplayCancelled{};
+    };
+    std::optional<PhysicsChecked> checked;
+    try {
+      checked = plan_with_physics_check(regress_case.scene,
+                                        planner_options(regress_case, seed, options_), check);
+    } catch (const ReplayCancelled&) {
+      return false;
+    }
+    const Plan& plan = checked->plan;
+    if (plan.reason == "interrupted") return false;
+    save_plan(plan, folder / "plan.json");
+    record_plan(plan, result);
+    record_physics_check(*checked, result);
+    if (checked->validation) {
+      validate::save_validation(*checked->validation, folder / "validation.json");
+      record_validation(*checked->validation, result);
+    }
+    if (!plan.path.empty()) {
+      write_report(regress_case, plan, checked->trace ? &*checked->trace : nullptr,
+                   checked->validation ? &*checked->validation : nullptr, folder, result);
+    }
+    return true;
+  }
+
   // False when cancelled mid-replay.
   bool replay_and_report(const RegressCase& regress_case, const Plan& plan, const fs::path& folder,
                          RunResult& result) const {
     std::optional<sim::Trace> trace;
     std::optional<validate::Validation> validation;
     try {
-      sim::ReplayOptions replay;
-      replay.max_wall_time_s = regress_case.replay_time_limit_s;
-      trace = sim::replay_plan(plan, replay, [this](const sim::ReplayProgress&) {
-        if (cancelled(options_)) throw ReplayCancelled{};
-      });
+      trace =
+          sim::replay_plan(plan, replay_options(regress_case), [this](const sim::ReplayProgress&) {
+            if (cancelled(options_)) throw ReplayCancelled{};
+          });
       validation = validate::validate_trace(plan, *trace, regress_case.thresholds);
       validate::save_validation(*validation, folder / "validation.json");
       record_validation(*validation, result);

@@ -71,6 +71,31 @@ void add_error_metrics(const std::vector<const RunResult*>& runs, CaseSummary& s
   }
 }
 
+// With the physics check: how often the first replay passed, how many replays a run took, and
+// what replays and repairs cost in units of one replay of the returned plan.
+void add_physics_check_metrics(const std::vector<const RunResult*>& runs, CaseSummary& summary) {
+  std::vector<double> overheads;
+  int checked = 0;
+  int first_try = 0;
+  int replays = 0;
+  for (const RunResult* run : runs) {
+    if (run->replays == 0) continue;
+    ++checked;
+    first_try += run->first_try_passed ? 1 : 0;
+    replays += run->replays;
+    if (run->planned && run->replay_cpu_s > 0.0) {
+      overheads.push_back(run->physics_check_cpu_s / run->replay_cpu_s);
+    }
+  }
+  if (checked == 0) return;
+  summary.metrics["first_try_pass_rate"] = static_cast<double>(first_try) / summary.runs;
+  summary.metrics["mean_replays"] = static_cast<double>(replays) / checked;
+  if (overheads.empty()) return;
+  std::sort(overheads.begin(), overheads.end());
+  summary.metrics["physics_check_overhead_p50"] = overheads[(overheads.size() - 1) / 2];
+  summary.metrics["physics_check_overhead_max"] = overheads.back();
+}
+
 // Why runs failed, most frequent first: planning reasons, plan check failures, failed checks.
 std::vector<std::string> failure_causes(const std::vector<const RunResult*>& runs) {
   std::map<std::string, int> counts;
@@ -127,6 +152,7 @@ CaseSummary summarize_case(const CaseInfo& info, const std::vector<RunResult>& a
         static_cast<double>(passed_validation) / summary.planned;
   }
   add_error_metrics(runs, summary);
+  add_physics_check_metrics(runs, summary);
   return summary;
 }
 
@@ -175,6 +201,10 @@ nlohmann::json run_to_json(const RunResult& run) {
           {"failure_class", run.failure_class},
           {"failure_evidence", run.failure_evidence},
           {"error", run.error},
+          {"replays", run.replays},
+          {"first_try_passed", run.first_try_passed},
+          {"physics_check_cpu_s", run.physics_check_cpu_s},
+          {"replay_cpu_s", run.replay_cpu_s},
           {"wall_time_s", run.wall_time_s},
           {"folder", run.folder},
           {"report", run.report},
@@ -200,6 +230,10 @@ RunResult parse_run(const JsonNode& node) {
                        "failure_class",
                        "failure_evidence",
                        "error",
+                       "replays",
+                       "first_try_passed",
+                       "physics_check_cpu_s",
+                       "replay_cpu_s",
                        "wall_time_s",
                        "folder",
                        "report",
@@ -230,6 +264,13 @@ RunResult parse_run(const JsonNode& node) {
   if (auto v = node.optional_child("failure_class")) run.failure_class = v->string();
   if (auto v = node.optional_child("failure_evidence")) run.failure_evidence = v->string();
   run.error = node.child("error").string();
+  // Absent from summaries written before the physics check.
+  if (auto v = node.optional_child("replays"))
+    run.replays = static_cast<int>(v->integer(0, INT32_MAX));
+  if (auto v = node.optional_child("first_try_passed")) run.first_try_passed = v->boolean();
+  if (auto v = node.optional_child("physics_check_cpu_s"))
+    run.physics_check_cpu_s = v->non_negative();
+  if (auto v = node.optional_child("replay_cpu_s")) run.replay_cpu_s = v->non_negative();
   run.wall_time_s = node.child("wall_time_s").non_negative();
   run.folder = node.child("folder").string();
   run.report = node.child("report").string();
@@ -296,6 +337,17 @@ const std::vector<MetricDefinition>& case_metrics() {
       {"worst_final_heading_error_deg", Better::kLower, {0.25, 0.5}, "worst final heading error"},
       {"worst_position_error", Better::kLower, {0.05, 0.5}, "worst position error on the way"},
       {"worst_heading_error_deg", Better::kLower, {0.25, 0.5}, "worst heading error on the way"},
+      // Only with regress --physics-check.
+      {"first_try_pass_rate", Better::kHigher, {0.0, 0.0}, "runs whose first replay passed"},
+      {"mean_replays", Better::kLower, {0.5, 0.25}, "replays per run of the physics check"},
+      {"physics_check_overhead_p50",
+       Better::kLower,
+       {1.0, 1.0},
+       "median CPU of replays and repairs, in replays of the returned plan"},
+      {"physics_check_overhead_max",
+       Better::kLower,
+       {1.0, 1.0},
+       "worst CPU of replays and repairs, in replays of the returned plan"},
   };
   return metrics;
 }

@@ -30,7 +30,8 @@ TEST(PlanFiles, RoundTrip) {
   const Plan plan = sample_plan();
   const nlohmann::json once = plan_to_json(plan);
   EXPECT_EQ(once["format"], "graspless-plan");
-  EXPECT_EQ(once["version"], 2);
+  EXPECT_EQ(once["version"], 3);
+  EXPECT_FALSE(once.contains("physics_check"));
   EXPECT_EQ(once["digest"], plan_digest(plan));
   EXPECT_EQ(once["status"], "reached");
   EXPECT_TRUE(once["path"][0]["z"].is_null());
@@ -63,12 +64,36 @@ TEST(PlanFiles, ForceRangesMarginsAndStepOutcomesRoundTrip) {
   EXPECT_THROW(parse_plan(unknown, "plan.json"), InputError);
 }
 
+TEST(PlanFiles, PhysicsCheckRecordRoundTripsOutsideTheDigest) {
+  Plan plan = sample_plan();
+  const std::string digest = plan_digest(plan);
+  plan.physics_check = PhysicsCheckRecord{
+      true, 2, "sha256:ab", {"max_slip = 0.3 > 0.25 in segment 1 (move)"}, 17, 1.5};
+  EXPECT_EQ(plan_digest(plan), digest);
+  const nlohmann::json once = plan_to_json(plan);
+  EXPECT_EQ(once["physics_check"]["replays"], 2);
+  const Plan again = parse_plan(once, "plan.json");
+  EXPECT_EQ(again.physics_check, plan.physics_check);
+  nlohmann::json no_replays = once;
+  no_replays["physics_check"]["replays"] = 0;
+  EXPECT_THROW(parse_plan(no_replays, "plan.json"), InputError);
+  nlohmann::json extra = once;
+  extra["physics_check"]["lucky"] = true;
+  EXPECT_THROW(parse_plan(extra, "plan.json"), InputError);
+  // Version 2 files had no record; a version 2 file with one is not what it claims to be.
+  nlohmann::json older = once;
+  older["version"] = 2;
+  EXPECT_THROW(parse_plan(older, "plan.json"), InputError);
+  older.erase("physics_check");
+  EXPECT_FALSE(parse_plan(older, "plan.json").physics_check.has_value());
+}
+
 TEST(PlanFiles, OtherFormatsAndVersionsAreRefused) {
   nlohmann::json document = plan_to_json(sample_plan());
   document["format"] = "something-else";
   EXPECT_THROW(parse_plan(document, "x.json"), InputError);
   document = plan_to_json(sample_plan());
-  document["version"] = 3;
+  document["version"] = 4;
   EXPECT_THROW(parse_plan(document, "x.json"), InputError);
   document = plan_to_json(sample_plan());
   document["path"][1]["fingers"][0]["normal_force"] = nullptr;  // force finger needs a command

@@ -27,3 +27,8 @@ graspless_add_test(planner_budget_tests SOURCES budget_test.cpp LIBS planner)
 graspless_add_test(parser_regression_tests
   SOURCES finger_argument_test.cpp fuzz_regressions_test.cpp
   LIBS model cli_arguments)
+
+# plan/verify --physics-check end to end: several replays, so nightly.
+graspless_add_test(physics_check_cli_tests SOURCES physics_check_cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS nightly)
+add_dependencies(physics_check_cli_tests graspless)

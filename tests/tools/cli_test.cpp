@@ -100,6 +100,12 @@ TEST(UsageErrors, ExitTwoAndHelpExitsZero) {
   EXPECT_EQ(run("frobnicate").exit_code, 2);
   EXPECT_EQ(run("plan").exit_code, 2);
   EXPECT_EQ(run("plan " + kScenes + "plan_a.json -o x.json --seed -3").exit_code, 2);
+  // --max-replays belongs to --physics-check, and at least one replay is needed.
+  EXPECT_EQ(run("plan " + kScenes + "plan_a.json -o x.json --max-replays 3").exit_code, 2);
+  EXPECT_EQ(
+      run("plan " + kScenes + "plan_a.json -o x.json --physics-check --max-replays 0").exit_code,
+      2);
+  EXPECT_EQ(run("verify " + kScenes + "plan_a.json --out x --max-replays 2").exit_code, 2);
   for (const char* command : {"", "stability ", "plan ", "check-plan ", "bench "}) {
     const CommandResult help = run(std::string(command) + "--help");
     EXPECT_EQ(help.exit_code, 0) << command;

@@ -186,7 +186,7 @@ TEST_F(IntegrityCli, AReplayThatStopsEarlyExitsOneAndSaysWhy) {
 
 TEST_F(IntegrityCli, PlansRecordTheirDigestAndTheSameSeedGivesTheSameDigest) {
   const json plan = read_json(dir_ / "plan1.json");
-  EXPECT_EQ(plan["version"], 2);
+  EXPECT_EQ(plan["version"], 3);
   EXPECT_EQ(plan["digest"].get<std::string>().rfind("sha256:", 0), 0u);
   EXPECT_EQ(plan["graspless_version"].get<std::string>().rfind("0.", 0), 0u);
   const CommandResult again =

@@ -74,14 +74,33 @@ struct PlanStats {
   bool candidate_cap_reached = false;
 };
 
+// What `plan --physics-check` found: the plan was replayed in physics (and repaired where a
+// replay failed) before it was returned. Not part of the plan's digest: the replay can be
+// repeated, and its trace digest says which one this was.
+struct PhysicsCheckRecord {
+  bool passed = false;       // the last replay passed validation
+  int replays = 0;           // replays run, the last one included
+  std::string trace_digest;  // of the last replay
+  // The first failing check of each failed replay, in order ("slip in segment 3 (move) at t =
+  // 4.21 s"): the first-try verdict is replays == 1 && passed.
+  std::vector<std::string> failures;
+  std::int64_t repair_iterations = 0;  // planner iterations spent after the first plan
+  double cpu_time_s = 0.0;             // replays and repairs, on top of the first search
+
+  friend bool operator==(const PhysicsCheckRecord&, const PhysicsCheckRecord&) = default;
+};
+
 struct Plan {
   bool reached = false;
-  std::string reason;  // why planning failed ("time_limit" or "max_iterations")
+  // Why planning failed: "time_limit", "max_iterations", "interrupted", "no_usable_fingers", or
+  // "physics_check_budget" (every replay --physics-check allowed failed).
+  std::string reason;
   std::uint64_t seed = 0;
   std::string profile = "paper";
   Scene scene;
   PlanStats stats;
   std::vector<Waypoint> path;
+  std::optional<PhysicsCheckRecord> physics_check;
   // As read from a file: the digest it records (empty for files older than digests) and the
   // graspless that wrote it. Writing a plan records fresh values instead.
   std::string recorded_digest;
@@ -90,8 +109,9 @@ struct Plan {
 
 // The SHA-256 of the plan's canonical content ("sha256:<hex>"): the scene and the path (poses,
 // fingers, modes, commands, z) serialised with sorted keys and shortest round-trip numbers. It
-// leaves out the statistics, timings and the status, so two runs with the same seed and scene
-// have the same digest, and reading a file back gives the digest it was written with.
+// leaves out the statistics, timings, the status and the physics-check record, so two runs with the
+// same seed and scene have the same digest, and reading a file back gives the digest it was written
+// with.
 std::string plan_digest(const Plan& plan);
 
 nlohmann::json plan_to_json(const Plan& plan);

@@ -21,6 +21,7 @@ enum class MoveStop {
   kObjectCollision,  // the object would leave the field or hit an obstacle
   kFingerCollision,  // a finger sphere would hit the floor, an obstacle or another finger
   kUnstable,         // z below z_min (or no equilibrium at all)
+  kFailedReplay,     // a step banned after a physics replay failed on it
 };
 const char* to_string(MoveStop stop);
 
@@ -45,6 +46,21 @@ struct MoveResult {
   }
 };
 
+// A step the planner may no longer take because the physics replay of an earlier plan failed on
+// it. It covers every step with the same fingers that starts within `radius` (in d) of `from` and,
+// when `to` is set, ends within `radius` of it: a nearby step with those fingers would meet the
+// same physics. Without `to` it covers every step leaving `from` with those fingers (the fingers
+// could not be placed there).
+struct StepBan {
+  Pose from;
+  std::optional<Pose> to;
+  std::vector<FingerLocation> fingers;
+  double radius = 0.0;
+
+  bool covers(const Eigen::Vector3d& weights, const Pose& step_from, const Pose& step_to,
+              std::span<const FingerLocation> step_fingers) const;
+};
+
 // Checks a straight move of the object with the fingers fixed on it, step by step, as far as it
 // is connectable (the role of a motion validator).
 class MoveChecker {
@@ -57,6 +73,11 @@ class MoveChecker {
   MoveResult check(const Pose& from, const Pose& to, std::span<const FingerLocation> fingers,
                    std::span<const FingerControl> previous);
 
+  // From now on, steps the ban covers fail (counted as StepOutcome::kFailedReplay).
+  void ban(StepBan ban) { bans_.push_back(std::move(ban)); }
+  const std::vector<StepBan>& bans() const { return bans_; }
+  bool banned(const Pose& from, const Pose& to, std::span<const FingerLocation> fingers) const;
+
   std::int64_t step_checks() const { return outcomes_.total(); }
   // Every step check so far, by how it ended.
   const StepOutcomeCounts& step_outcomes() const { return outcomes_; }
@@ -66,6 +87,7 @@ class MoveChecker {
   const CollisionChecker* collision_;
   StabilityEvaluator* stability_;
   StepOutcomeCounts outcomes_;
+  std::vector<StepBan> bans_;
 };
 
 }  // namespace graspless

@@ -37,6 +37,12 @@ struct RunResult {
   std::string failure_class;
   std::string failure_evidence;
   std::string error;  // why the replay or validation could not run at all
+  // With the physics check (RunOptions::physics_check_replays): replays run, whether the first
+  // passed validation, the CPU of replays and repairs together, and of the last replay alone.
+  int replays = 0;
+  bool first_try_passed = false;
+  double physics_check_cpu_s = 0.0;
+  double replay_cpu_s = 0.0;
   double wall_time_s = 0.0;
   // Relative to the output folder; empty when not written.
   std::string folder;
@@ -57,6 +63,8 @@ struct RunOptions {
   int jobs = 1;
   bool video = false;
   bool snapshots = true;
+  // Above 0: plan with the physics check (plan --physics-check), at most this many replays.
+  int physics_check_replays = 0;
   // Called after each finished run, serialised (never two at once).
   std::function<void(const RunProgress&)> on_run;
   const std::atomic<bool>* cancel = nullptr;

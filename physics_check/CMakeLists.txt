@@ -1,0 +1,10 @@
+# Plans that passed a physics replay: plan, replay, validate, and repair the search where the
+# replay failed (plan --physics-check). The planner itself stays free of Bullet.
+add_library(physics_check
+  src/physics_check.cpp
+)
+add_library(graspless::physics_check ALIAS physics_check)
+target_include_directories(physics_check PUBLIC include)
+target_link_libraries(physics_check
+  PUBLIC planner sim validate model
+  PRIVATE graspless_build_flags)

@@ -1,0 +1,99 @@
+#include "planning.hpp"
+
+#include <cstdio>
+
+namespace graspless::cli {
+namespace {
+
+std::function<void(const PlannerProgress&)> planner_progress(ProgressLine& progress,
+                                                             const Scene& scene) {
+  return [&progress, &scene](const PlannerProgress& p) {
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "planning: %.1f/%.0f s, %lld iterations, %lld nodes, nearest d to goal %.2f",
+                  p.elapsed_s, scene.planner.time_limit_s, static_cast<long long>(p.iterations),
+                  static_cast<long long>(p.tree_nodes), p.best_distance);
+    progress.update(line);
+  };
+}
+
+sim::ProgressCallback replay_progress(ProgressLine& progress, const InterruptGuard& guard) {
+  return [&progress, &guard](const sim::ReplayProgress& p) {
+    if (guard.interrupted()) throw ReplayInterrupted{};
+    char line[160];
+    std::snprintf(line, sizeof line, "replay: %.1f/%.1f s simulated, segment %d/%d, %.1f s wall",
+                  p.sim_time, p.duration, p.segment + 1, p.segment_count, p.wall_time_s);
+    progress.update(line);
+  };
+}
+
+}  // namespace
+
+Plan plan_with_progress(const Scene& scene, PlannerOptions options, const InterruptGuard& guard) {
+  ProgressLine progress;
+  options.cancel = &guard.flag();
+  options.on_progress = planner_progress(progress, scene);
+  return plan_manipulation(scene, options);
+}
+
+sim::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard) {
+  ProgressLine progress;
+  sim::ReplayOptions options;
+  options.progress_interval_s = 0.25;
+  return sim::replay_plan(plan, options, replay_progress(progress, guard));
+}
+
+PhysicsChecked physics_checked_plan(const Scene& scene, PlannerOptions options, int max_replays,
+                                    const InterruptGuard& guard, std::FILE* messages) {
+  ProgressLine progress;
+  options.cancel = &guard.flag();
+  options.on_progress = planner_progress(progress, scene);
+  PhysicsCheckOptions check;
+  check.max_replays = max_replays;
+  check.replay.progress_interval_s = 0.25;
+  check.on_replay_progress = replay_progress(progress, guard);
+  check.on_verdict = [&progress, messages, max_replays](const PhysicsCheckReplay& verdict) {
+    progress.clear();
+    if (verdict.passed) {
+      std::fprintf(messages, "physics check: replay %d/%d passed validation\n", verdict.replay,
+                   max_replays);
+    } else {
+      std::fprintf(messages, "physics check: replay %d/%d failed: %s\n", verdict.replay,
+                   max_replays, verdict.failure.c_str());
+    }
+  };
+  return plan_with_physics_check(scene, options, check);
+}
+
+void print_physics_check(std::FILE* stream, const Plan& plan, int max_replays) {
+  if (!plan.physics_check) return;
+  const PhysicsCheckRecord& record = *plan.physics_check;
+  if (record.passed) {
+    std::fprintf(stream,
+                 "physics check: passed on replay %d of at most %d (%s), %lld repair iterations, "
+                 "%.2f s CPU for replays and repairs\n",
+                 record.replays, max_replays,
+                 record.replays == 1 ? "first try" : "first try failed",
+                 static_cast<long long>(record.repair_iterations), record.cpu_time_s);
+  } else {
+    std::fprintf(stream, "physics check: no plan passed; %d replays failed (last: %s)\n",
+                 record.replays, record.failures.empty() ? "?" : record.failures.back().c_str());
+  }
+}
+
+void add_physics_check_options(CLI::App& command, PhysicsCheckArguments& args) {
+  auto* flag = command.add_flag(
+      "--physics-check", args.enabled,
+      "Replay and validate the plan before returning it; where the replay fails, ban the steps "
+      "around the failure and search on from the tree. The plan file records the passing "
+      "replay's trace digest. Exit 1 (reason physics_check_budget) when no plan passed within "
+      "--max-replays");
+  command
+      .add_option("--max-replays", args.max_replays,
+                  "Replays the physics check may run, the first included (default " +
+                      std::to_string(args.max_replays) + ")")
+      ->check(CLI::Range(1, 1000))
+      ->needs(flag);
+}
+
+}  // namespace graspless::cli

@@ -1,0 +1,37 @@
+#pragma once
+
+#include "cli_support.hpp"
+#include "graspless/model/plan.hpp"
+#include "graspless/model/scene.hpp"
+#include "graspless/physics_check/physics_check.hpp"
+#include "graspless/planner/gmrrt.hpp"
+#include "graspless/sim/replay.hpp"
+
+// Planning and replaying with a progress line and the interrupt flag; `plan` and `verify` share
+// them.
+namespace graspless::cli {
+
+// Thrown from a replay's progress callback to stop it on SIGINT/SIGTERM; the Bullet world is an
+// RAII object, so unwinding releases it.
+struct ReplayInterrupted {};
+
+Plan plan_with_progress(const Scene& scene, PlannerOptions options, const InterruptGuard& guard);
+sim::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard);
+
+// plan --physics-check and verify --physics-check: prints each replay's verdict on `messages`.
+// Throws ReplayInterrupted when interrupted during a replay; an interrupted search returns a plan
+// whose reason is "interrupted".
+PhysicsChecked physics_checked_plan(const Scene& scene, PlannerOptions options, int max_replays,
+                                    const InterruptGuard& guard, std::FILE* messages);
+
+// "physics check: passed on replay 2 of at most 6 (first try failed: ...)" and the like.
+void print_physics_check(std::FILE* stream, const Plan& plan, int max_replays);
+
+// The --physics-check and --max-replays options of `plan` and `verify`.
+struct PhysicsCheckArguments {
+  bool enabled = false;
+  int max_replays = PhysicsCheckOptions{}.max_replays;
+};
+void add_physics_check_options(CLI::App& command, PhysicsCheckArguments& args);
+
+}  // namespace graspless::cli
