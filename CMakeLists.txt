@@ -35,6 +35,7 @@ if(GRASPLESS_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "GRASPLESS_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
 endif()
 
+include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 
 # Every project target links this for its warning and sanitizer flags; nothing is set directory-wide.
@@ -76,10 +77,14 @@ add_subdirectory(render)
 add_subdirectory(report)
 add_subdirectory(regress)
 add_subdirectory(tools)
-add_subdirectory(bench)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
+endif()
 if(GRASPLESS_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+include(cmake/Install.cmake)
 
 if(GRASPLESS_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,6 @@
 // Cost of the step checks the planner makes, on the fast path (StabilityEvaluator) and on the
-// GLPK reference formulation (suffix _Glpk). Configurations are those of the SPEC section 3
-// reference table: the default box 5x5x10 of Scene{}.
+// GLPK reference formulation (suffix _Glpk). Configurations are those of the reference table in
+// docs/mechanics.md: the default box 5x5x10 of Scene{}.
 
 #include <benchmark/benchmark.h>
 

@@ -26,7 +26,8 @@ add_library(model
   ${GRASPLESS_VERSION_SOURCE}
 )
 add_library(graspless::model ALIAS model)
-target_include_directories(model PUBLIC include PRIVATE src)
+target_include_directories(model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_compile_features(model PUBLIC cxx_std_20)
 target_link_libraries(model
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json

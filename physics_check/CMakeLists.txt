@@ -4,7 +4,8 @@ add_library(physics_check
   src/physics_check.cpp
 )
 add_library(graspless::physics_check ALIAS physics_check)
-target_include_directories(physics_check PUBLIC include)
+target_include_directories(physics_check PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(physics_check
   PUBLIC planner sim validate model
   PRIVATE graspless_build_flags)

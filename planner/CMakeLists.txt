@@ -8,5 +8,6 @@ add_library(planner
   src/random.cpp
 )
 add_library(graspless::planner ALIAS planner)
-target_include_directories(planner PUBLIC include PRIVATE src)
+target_include_directories(planner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(planner PUBLIC model Threads::Threads PRIVATE graspless_build_flags)

@@ -8,7 +8,8 @@ add_library(regress
   src/summary.cpp
 )
 add_library(graspless::regress ALIAS regress)
-target_include_directories(regress PUBLIC include PRIVATE src)
+target_include_directories(regress PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(regress
   PUBLIC model validate
   PRIVATE planner physics_check sim report nlohmann_json::nlohmann_json graspless_build_flags)

@@ -17,7 +17,8 @@ add_library(render
   src/video_encoder.cpp
 )
 add_library(graspless::render ALIAS render)
-target_include_directories(render PUBLIC include PRIVATE src)
+target_include_directories(render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 # OSMesa only: linking libGL as well would route GL calls to a context-less dispatcher.
 target_link_libraries(render
   PUBLIC Eigen3::Eigen
@@ -27,6 +28,7 @@ target_link_libraries(render
 if(TARGET model)
   add_library(render_scene src/scene_draw_list.cpp)
   add_library(graspless::render_scene ALIAS render_scene)
-  target_include_directories(render_scene PUBLIC include)
+  target_include_directories(render_scene PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(render_scene PUBLIC render model PRIVATE graspless_build_flags)
 endif()

@@ -12,7 +12,8 @@ add_library(report
   src/video.cpp
 )
 add_library(graspless::report ALIAS report)
-target_include_directories(report PUBLIC include PRIVATE src)
+target_include_directories(report PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(report
   PUBLIC render_scene sim validate model
   PRIVATE graspless_build_flags)

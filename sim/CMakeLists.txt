@@ -9,7 +9,8 @@ add_library(sim
   src/trace.cpp
 )
 add_library(graspless::sim ALIAS sim)
-target_include_directories(sim PUBLIC include PRIVATE src)
+target_include_directories(sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 # Bullet stays private to this module. PkgConfig::BULLET is an imported target, so its headers come
 # in as SYSTEM includes (our warning flags stay clean) together with -DBT_USE_DOUBLE_PRECISION.
 target_link_libraries(sim

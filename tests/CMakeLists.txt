@@ -31,3 +31,18 @@ add_subdirectory(tools)
 if(TARGET ompl_compare)
   add_subdirectory(compare)
 endif()
+
+# Every shipped scene and suite, and a produced plan, trace and validation, against docs/schema/.
+add_test(NAME schema_tests
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/schema/check_schemas.py
+    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:graspless> ${CMAKE_CURRENT_BINARY_DIR}/schema_work)
+set_tests_properties(schema_tests PROPERTIES LABELS unit TIMEOUT 300)
+
+# cmake --install, then examples/consumer built against the installed package and run. Not in the
+# sanitizer and fuzz builds, whose libraries need their instrumentation at link time.
+if(NOT GRASPLESS_SANITIZE AND NOT GRASPLESS_FUZZ)
+  add_test(NAME install_and_consume
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.sh ${PROJECT_SOURCE_DIR}
+      ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_work)
+  set_tests_properties(install_and_consume PROPERTIES LABELS unit TIMEOUT 600)
+endif()

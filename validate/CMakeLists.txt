@@ -4,7 +4,8 @@ add_library(validate
   src/validate.cpp
 )
 add_library(graspless::validate ALIAS validate)
-target_include_directories(validate PUBLIC include)
+target_include_directories(validate PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(validate
   PUBLIC sim model
   PRIVATE graspless_build_flags)

@@ -15,6 +15,9 @@ using sim::SegmentKind;
 // A ban covers steps this share of Delta from the failing one: the neighbouring steps of the
 // same move and any other path crossing that spot with those fingers.
 constexpr double kBanRadiusShare = 0.5;
+// A model failure (the step check accepted what physics did otherwise) bans the failing step's
+// direction in the object's frame with those fingers everywhere, within this angle.
+constexpr double kModelDirectionTolerance = 10.0 * 3.14159265358979323846 / 180.0;
 
 const Waypoint& waypoint(const Plan& plan, int index) {
   return plan.path[static_cast<std::size_t>(index)];
@@ -22,7 +25,7 @@ const Waypoint& waypoint(const Plan& plan, int index) {
 
 StepBan step_ban(const Plan& plan, int move, double radius) {
   return {waypoint(plan, move - 1).pose, waypoint(plan, move).pose,
-          locations_of(waypoint(plan, move)), radius};
+          locations_of(waypoint(plan, move)), radius, std::nullopt};
 }
 
 int last_move(const Plan& plan) {
@@ -63,13 +66,16 @@ std::vector<StepBan> bans_for_failure(const Plan& plan, const sim::Trace& trace,
       for (int move = std::max(segment.first_waypoint, 1); move <= failed; ++move) {
         bans.push_back(step_ban(plan, move, radius));
       }
+      if (diagnosis.classification == validate::FailureClass::kModel) {
+        bans.back().direction_tolerance = kModelDirectionTolerance;
+      }
       break;
     }
     case SegmentKind::kSettle:
     case SegmentKind::kRegrasp: {
       const int rest = segment.first_waypoint;
-      bans.push_back(
-          {waypoint(plan, rest).pose, std::nullopt, fingers_placed_at(plan, rest), radius});
+      bans.push_back({waypoint(plan, rest).pose, std::nullopt, fingers_placed_at(plan, rest),
+                      radius, std::nullopt});
       break;
     }
     case SegmentKind::kHold: {

@@ -365,18 +365,20 @@ bool Gmrrt::edge_banned(const Node& node) const {
   if (node.action == WaypointAction::kRegrasp) {
     // A ban without an end: these fingers could not be placed at this pose.
     return std::any_of(mover_.bans().begin(), mover_.bans().end(), [&](const StepBan& ban) {
-      return !ban.to && ban.covers(params_.weights, node.pose, node.pose, node.fingers);
+      return !ban.to && ban.covers_nearby(params_.weights, node.pose, node.pose, node.fingers);
     });
   }
   Pose from = parent.pose;
   for (const MoveStep& step : node.steps) {
-    if (mover_.banned(from, step.pose, node.fingers)) return true;
+    if (mover_.banned_nearby(from, step.pose, node.fingers)) return true;
     from = step.pose;
   }
   return false;
 }
 
-// Parents come before their children in the tree, so one pass in order reaches every subtree.
+// Edges lose only what the replay showed (the bans' nearby part); a ban's wider part keeps new
+// steps out. Parents come before their children in the tree, so one pass in order reaches every
+// subtree.
 void Gmrrt::reject(std::span<const StepBan> bans) {
   for (const StepBan& ban : bans) mover_.ban(ban);
   for (Node& node : tree_) {

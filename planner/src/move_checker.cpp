@@ -37,19 +37,49 @@ const char* to_string(MoveStop stop) {
   return "?";
 }
 
+Eigen::Vector3d step_direction_in_object(const Eigen::Vector3d& weights, const Pose& from,
+                                         const Pose& to) {
+  const Eigen::Vector3d world = pose_difference(from, to);
+  const double c = std::cos(from.theta);
+  const double s = std::sin(from.theta);
+  const Eigen::Vector3d local(c * world.x() + s * world.y(), -s * world.x() + c * world.y(),
+                              world.z());
+  return local.cwiseProduct(weights.cwiseSqrt());
+}
+
+bool StepBan::covers_nearby(const Eigen::Vector3d& weights, const Pose& step_from,
+                            const Pose& step_to,
+                            std::span<const FingerLocation> step_fingers) const {
+  return std::equal(fingers.begin(), fingers.end(), step_fingers.begin(), step_fingers.end()) &&
+         pose_distance(weights, from, step_from) <= radius &&
+         (!to || pose_distance(weights, *to, step_to) <= radius);
+}
+
 bool StepBan::covers(const Eigen::Vector3d& weights, const Pose& step_from, const Pose& step_to,
                      std::span<const FingerLocation> step_fingers) const {
+  if (covers_nearby(weights, step_from, step_to, step_fingers)) return true;
+  if (!direction_tolerance || !to) return false;
   if (!std::equal(fingers.begin(), fingers.end(), step_fingers.begin(), step_fingers.end())) {
     return false;
   }
-  if (pose_distance(weights, from, step_from) > radius) return false;
-  return !to || pose_distance(weights, *to, step_to) <= radius;
+  const Eigen::Vector3d banned = step_direction_in_object(weights, from, *to);
+  const Eigen::Vector3d step = step_direction_in_object(weights, step_from, step_to);
+  const double norms = banned.norm() * step.norm();
+  if (norms == 0.0) return false;
+  return std::acos(std::clamp(banned.dot(step) / norms, -1.0, 1.0)) <= *direction_tolerance;
 }
 
 bool MoveChecker::banned(const Pose& from, const Pose& to,
                          std::span<const FingerLocation> fingers) const {
   return std::any_of(bans_.begin(), bans_.end(), [&](const StepBan& ban) {
     return ban.covers(scene_->planner.weights, from, to, fingers);
+  });
+}
+
+bool MoveChecker::banned_nearby(const Pose& from, const Pose& to,
+                                std::span<const FingerLocation> fingers) const {
+  return std::any_of(bans_.begin(), bans_.end(), [&](const StepBan& ban) {
+    return ban.covers_nearby(scene_->planner.weights, from, to, fingers);
   });
 }
 

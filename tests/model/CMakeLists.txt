@@ -4,5 +4,5 @@ graspless_add_test(model_tests
 target_include_directories(model_tests PRIVATE ${PROJECT_SOURCE_DIR}/model/src)
 target_link_libraries(model_tests PRIVATE GLPK::GLPK)
 
-# Bad scene and plan files, category by category (issue #7).
+# Bad scene and plan files, category by category.
 graspless_add_test(model_bad_input_tests SOURCES bad_input_test.cpp LIBS model)

@@ -1,4 +1,4 @@
-// Bad scene and plan files, category by category (issue #7): each must be refused with an
+// Bad scene and plan files, category by category: each must be refused with an
 // InputError whose message names the file, the key and what would be accepted.
 #include <gtest/gtest.h>
 

@@ -40,7 +40,8 @@ std::vector<StepBan> bans_for_middle_steps(const Plan& plan) {
   std::vector<StepBan> bans;
   const std::size_t middle = steps.size() / 2;
   for (std::size_t k = middle; k < std::min(steps.size(), middle + 3); ++k) {
-    bans.push_back({steps[k].from, steps[k].to, steps[k].fingers, 0.5 * plan.scene.planner.step});
+    bans.push_back({steps[k].from, steps[k].to, steps[k].fingers, 0.5 * plan.scene.planner.step,
+                    std::nullopt});
   }
   return bans;
 }
@@ -58,15 +59,32 @@ TEST(StepBan, CoversNearbyStepsWithTheSameFingersOnly) {
   const Eigen::Vector3d weights(1, 1, 1);
   const std::vector<FingerLocation> fingers = {{1, 0.0, 0.0}, {3, 0.0, 0.0}};
   const std::vector<FingerLocation> others = {{1, 0.0, 0.0}, {2, 0.0, 0.0}};
-  const StepBan ban{{10, 10, 0}, Pose{10.5, 10, 0}, fingers, 0.25};
+  const StepBan ban{{10, 10, 0}, Pose{10.5, 10, 0}, fingers, 0.25, std::nullopt};
   EXPECT_TRUE(ban.covers(weights, {10, 10, 0}, {10.5, 10, 0}, fingers));
   EXPECT_TRUE(ban.covers(weights, {10.1, 10.1, 0}, {10.6, 10, 0}, fingers));
   EXPECT_FALSE(ban.covers(weights, {10, 10, 0}, {10.5, 10, 0}, others));
   EXPECT_FALSE(ban.covers(weights, {10.3, 10, 0}, {10.8, 10, 0}, fingers));
   EXPECT_FALSE(ban.covers(weights, {10, 10, 0}, {10, 10.5, 0}, fingers));  // another direction
-  const StepBan leaving{{10, 10, 0}, std::nullopt, fingers, 0.25};
+  const StepBan leaving{{10, 10, 0}, std::nullopt, fingers, 0.25, std::nullopt};
   EXPECT_TRUE(leaving.covers(weights, {10, 10, 0}, {10, 10.5, 0}, fingers));
   EXPECT_FALSE(leaving.covers(weights, {11, 10, 0}, {11, 10.5, 0}, fingers));
+}
+
+TEST(StepBan, ADirectionBanCoversTheSameMotionInTheObjectsFrameAnywhere) {
+  const Eigen::Vector3d weights(1, 1, 1);
+  const std::vector<FingerLocation> fingers = {{1, 0.0, 0.0}, {3, 0.0, 0.0}};
+  constexpr double kTenDegrees = 10.0 * 3.14159265358979 / 180.0;
+  // Along the object's x axis, with the object at theta = 0.
+  const StepBan ban{{10, 10, 0}, Pose{10.5, 10, 0}, fingers, 0.25, kTenDegrees};
+  EXPECT_TRUE(ban.covers(weights, {40, 20, 0}, {40.5, 20, 0}, fingers));
+  // The object turned by 90 degrees: its x axis is the world's y axis.
+  EXPECT_TRUE(ban.covers(weights, {40, 20, 1.5707963}, {40, 20.4, 1.5707963}, fingers));
+  EXPECT_FALSE(ban.covers(weights, {40, 20, 1.5707963}, {40.4, 20, 1.5707963}, fingers));
+  // 20 degrees off, and a turn instead of a slide, are other motions.
+  EXPECT_FALSE(ban.covers(weights, {40, 20, 0}, {40.47, 20.17, 0}, fingers));
+  EXPECT_FALSE(ban.covers(weights, {40, 20, 0}, {40, 20, 0.5}, fingers));
+  const std::vector<FingerLocation> others = {{2, 0.0, 0.0}, {3, 0.0, 0.0}};
+  EXPECT_FALSE(ban.covers(weights, {40, 20, 0}, {40.5, 20, 0}, others));
 }
 
 TEST(StepBan, MoveCheckerRefusesBannedStepsAndCountsThem) {
@@ -79,7 +97,7 @@ TEST(StepBan, MoveCheckerRefusesBannedStepsAndCountsThem) {
   StabilityEvaluator stability(plan.scene, body);
   MoveChecker mover(plan.scene, body, collision, stability);
   ASSERT_EQ(mover.check(step.from, step.to, step.fingers, {}).stop, MoveStop::kReached);
-  mover.ban({step.from, step.to, step.fingers, 0.5 * plan.scene.planner.step});
+  mover.ban({step.from, step.to, step.fingers, 0.5 * plan.scene.planner.step, std::nullopt});
   const MoveResult banned = mover.check(step.from, step.to, step.fingers, {});
   EXPECT_EQ(banned.stop, MoveStop::kFailedReplay);
   EXPECT_TRUE(banned.steps.empty());

@@ -4,8 +4,10 @@ graspless_add_test(render_tests
   LIBS render)
 
 # Frame-time measurement for the typical report scene; not a test (timing varies with load).
-add_executable(render_benchmark render_benchmark.cpp)
-target_link_libraries(render_benchmark PRIVATE render benchmark::benchmark graspless_build_flags)
+if(benchmark_FOUND)
+  add_executable(render_benchmark render_benchmark.cpp)
+  target_link_libraries(render_benchmark PRIVATE render benchmark::benchmark graspless_build_flags)
+endif()
 
 if(TARGET render_scene)
   graspless_add_test(render_scene_tests SOURCES scene_draw_list_test.cpp LIBS render_scene)

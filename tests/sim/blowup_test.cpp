@@ -1,4 +1,4 @@
-// Numerical blow-ups in the replay (issue #7): a non-finite state, a runaway object, an object
+// Numerical blow-ups in the replay: a non-finite state, a runaway object, an object
 // leaving the field and a finger pushing through the object each stop the replay early with the
 // reason and its time, and the validator reports that as a failed check at that time: never a
 // crash and never a hang.

@@ -1,7 +1,7 @@
 graspless_add_test(cli_tests SOURCES cli_test.cpp LIBS model nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests graspless)
 
-# Reliability (issue #7): bad input on every path, SIGINT/SIGTERM, bench determinism across jobs.
+# Reliability: bad input on every path, SIGINT/SIGTERM, bench determinism across jobs.
 graspless_add_test(cli_reliability_tests
   SOURCES bad_input_cli_test.cpp interrupt_test.cpp bench_determinism_test.cpp
   LIBS nlohmann_json::nlohmann_json)

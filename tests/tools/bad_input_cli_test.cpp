@@ -1,4 +1,4 @@
-// Bad input on every path into the command line (issue #7): scene, plan and trace files and the
+// Bad input on every path into the command line: scene, plan and trace files and the
 // arguments themselves. Each must end with exit code 2 and a message that names the file or the
 // option, the key and what would be accepted.
 #include <gtest/gtest.h>

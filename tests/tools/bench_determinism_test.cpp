@@ -1,4 +1,4 @@
-// `graspless bench` gives the same per-trial results whatever --jobs is (issue #7): trial i plans
+// `graspless bench` gives the same per-trial results whatever --jobs is: trial i plans
 // with a seed derived from --seed and i, and nothing else a thread does reaches the planner.
 #include <gtest/gtest.h>
 #include <unistd.h>

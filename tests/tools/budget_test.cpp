@@ -1,4 +1,4 @@
-// The planner keeps its budgets (issue #7): on a problem without a solution it stops at its
+// The planner keeps its budgets: on a problem without a solution it stops at its
 // wall-clock limit within 5 % and at exactly its iteration cap, and says which ended the run.
 #include <gtest/gtest.h>
 

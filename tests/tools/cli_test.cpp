@@ -32,7 +32,7 @@ struct Row {
   double z;  // -1 infeasible
 };
 
-// SPEC section 3's reference table through the command line.
+// The reference table of docs/mechanics.md through the command line.
 TEST(StabilityCommand, ReproducesTheReferenceTable) {
   const std::vector<Row> rows = {
       {"--finger 1,0,-3,position", "1 0 0", 0.0},

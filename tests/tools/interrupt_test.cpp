@@ -1,4 +1,4 @@
-// SIGINT and SIGTERM during plan, bench and verify (issue #7): the command exits promptly with
+// SIGINT and SIGTERM during plan, bench and verify: the command exits promptly with
 // 128 + the signal number, leaves no partial or temporary file, and bench keeps the trials it
 // finished.
 #include <fcntl.h>

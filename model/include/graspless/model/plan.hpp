@@ -47,7 +47,7 @@ struct Waypoint {
   std::vector<PlannedFinger> fingers;
   std::optional<double> z;
   // How far every position finger's force stays inside (0, max_normal_force) over those
-  // equilibria; null where the rule was off or for a start or regrasp.
+  // equilibria; absent where the rule was off and for a start or regrasp.
   std::optional<double> force_margin;
 };
 

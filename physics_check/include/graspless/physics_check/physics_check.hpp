@@ -19,8 +19,9 @@
 // plan the planner finds is replayed and validated before it is returned. Where the replay fails,
 // the steps around the first failure are banned (see StepBan), the search tree loses the edges
 // they cover and everything grown from them, and the search goes on from what is left of the tree
-// (lazy edge validation). The budget counts replays and planner iterations, never wall time, so a
-// seeded run gives the same plan on every machine.
+// (lazy edge validation). Its budget counts replays and planner iterations, not wall time, so a
+// seeded run gives the same plan on every machine (the planner's own time_limit_s stays a safety
+// net per search round; the suites set it far above what their iteration caps take).
 namespace graspless {
 
 // One replay of the physics check and its verdict.

@@ -50,16 +50,27 @@ struct MoveResult {
 // it. It covers every step with the same fingers that starts within `radius` (in d) of `from` and,
 // when `to` is set, ends within `radius` of it: a nearby step with those fingers would meet the
 // same physics. Without `to` it covers every step leaving `from` with those fingers (the fingers
-// could not be placed there).
+// could not be placed there). With `direction_tolerance` (radians, and `to` set) it covers, in
+// addition, every step with those fingers anywhere whose direction in the object's frame is within
+// that angle of the banned step's: the floor is the same everywhere and no plan touches an
+// obstacle, so the same fingers moving the object the same way meet the same contact forces.
 struct StepBan {
   Pose from;
   std::optional<Pose> to;
   std::vector<FingerLocation> fingers;
   double radius = 0.0;
+  std::optional<double> direction_tolerance;
 
   bool covers(const Eigen::Vector3d& weights, const Pose& step_from, const Pose& step_to,
               std::span<const FingerLocation> step_fingers) const;
+  // The part of the ban around `from` alone (what the replay actually showed).
+  bool covers_nearby(const Eigen::Vector3d& weights, const Pose& step_from, const Pose& step_to,
+                     std::span<const FingerLocation> step_fingers) const;
 };
+
+// A step's direction in the frame of the object at its start, scaled by the metric's weights.
+Eigen::Vector3d step_direction_in_object(const Eigen::Vector3d& weights, const Pose& from,
+                                         const Pose& to);
 
 // Checks a straight move of the object with the fingers fixed on it, step by step, as far as it
 // is connectable (the role of a motion validator).
@@ -77,6 +88,8 @@ class MoveChecker {
   void ban(StepBan ban) { bans_.push_back(std::move(ban)); }
   const std::vector<StepBan>& bans() const { return bans_; }
   bool banned(const Pose& from, const Pose& to, std::span<const FingerLocation> fingers) const;
+  bool banned_nearby(const Pose& from, const Pose& to,
+                     std::span<const FingerLocation> fingers) const;
 
   std::int64_t step_checks() const { return outcomes_.total(); }
   // Every step check so far, by how it ended.
