@@ -22,6 +22,14 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries also go into the Python module, a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Python: the system's, whose packages tools/install-deps installs (another python3 on PATH may
+# lack them).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter OPTIONAL_COMPONENTS Development.Module)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -37,6 +45,9 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
+if(GRASPLESS_BUILD_TESTS)
+  enable_testing()  # before any add_subdirectory: python/ registers a test too
+endif()
 
 # Every project target links this for its warning and sanitizer flags; nothing is set directory-wide.
 add_library(graspless_build_flags INTERFACE)
@@ -77,6 +88,7 @@ add_subdirectory(render)
 add_subdirectory(report)
 add_subdirectory(regress)
 add_subdirectory(tools)
+add_subdirectory(python)
 if(benchmark_FOUND)
   add_subdirectory(bench)
 endif()
@@ -87,6 +99,5 @@ endif()
 include(cmake/Install.cmake)
 
 if(GRASPLESS_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

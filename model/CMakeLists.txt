@@ -17,6 +17,7 @@ add_library(model
   src/glpk_lp.cpp
   src/json_reader.cpp
   src/mechanics.cpp
+  src/partial_modes.cpp
   src/plan.cpp
   src/pose.cpp
   src/reference_stability.cpp

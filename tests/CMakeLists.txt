@@ -34,7 +34,7 @@ endif()
 
 # Every shipped scene and suite, and a produced plan, trace and validation, against docs/schema/.
 add_test(NAME schema_tests
-  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/schema/check_schemas.py
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/schema/check_schemas.py
     ${PROJECT_SOURCE_DIR} $<TARGET_FILE:graspless> ${CMAKE_CURRENT_BINARY_DIR}/schema_work)
 set_tests_properties(schema_tests PROPERTIES LABELS unit TIMEOUT 300)
 

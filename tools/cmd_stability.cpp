@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -17,36 +18,28 @@ namespace {
 StabilityResult evaluate(StabilityEvaluator& evaluator, const Pose& pose,
                          const Eigen::Vector3d& step, const std::vector<FingerArgument>& fingers) {
   std::vector<FingerLocation> locations;
-  bool all_given = true;
+  std::vector<std::optional<ControlMode>> modes;
   for (const auto& finger : fingers) {
     locations.push_back(finger.location);
-    all_given = all_given && finger.mode.has_value();
+    modes.push_back(finger.mode);
   }
+  const bool all_given =
+      std::all_of(modes.begin(), modes.end(), [](const auto& mode) { return mode.has_value(); });
   if (all_given) {
-    std::vector<ControlMode> modes;
-    for (const auto& finger : fingers) modes.push_back(*finger.mode);
-    if (!evaluator.modes_admissible(locations, modes)) {
+    std::vector<ControlMode> given;
+    for (const auto& mode : modes) given.push_back(*mode);
+    if (!evaluator.modes_admissible(locations, given)) {
       print_error("warning: these modes break the control-mode rules of the planner");
     }
-    return evaluator.evaluate_modes(pose, step, locations, modes);
   }
-  std::optional<StabilityResult> best;
-  for (const auto& modes : evaluator.admissible_modes(locations)) {
-    bool agrees = true;
-    for (std::size_t i = 0; i < fingers.size(); ++i) {
-      agrees = agrees && (!fingers[i].mode || *fingers[i].mode == modes[i]);
-    }
-    if (!agrees) continue;
-    StabilityResult result = evaluator.evaluate_modes(pose, step, locations, modes);
-    if (!best || result.z > best->z) best = std::move(result);
-  }
-  if (!best) {
+  auto result = evaluate_given_modes(evaluator, pose, step, locations, modes);
+  if (!result) {
     throw InputError(
         "option --finger: the given modes leave no assignment the rules allow (top-face fingers "
         "are force-controlled, at most one finger of a pinch is position-controlled); give every "
         "finger's mode to evaluate it anyway");
   }
-  return *best;
+  return std::move(*result);
 }
 
 void print_text(const StabilityResult& result, const std::optional<ForceRange>& range,

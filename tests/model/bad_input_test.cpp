@@ -231,10 +231,10 @@ INSTANTIATE_TEST_SUITE_P(
                 {"key 'format'", "graspless-plan"}},
         BadPlan{"newer version",
                 json::json_pointer("/version"),
-                3,
-                {"key 'version'", "an integer in [1, 2]", "got 3"}},
+                4,
+                {"key 'version'", "an integer in [1, 3]", "got 4"}},
         BadPlan{
-            "version as text", json::json_pointer("/version"), "2", {"key 'version'", "[1, 2]"}},
+            "version as text", json::json_pointer("/version"), "2", {"key 'version'", "[1, 3]"}},
         BadPlan{"unknown key",
                 json::json_pointer("/comment"),
                 "hand-edited",

@@ -273,6 +273,29 @@ TEST(Summary, NoPlanLeavesErrorMetricsUnmeasured) {
   EXPECT_EQ(a.failure_causes.front(), "no plan (max_iterations) (2)");
 }
 
+TEST(Summary, PhysicsCheckRunsAddFirstTryReplaysAndOverhead) {
+  RegressSummary summary = full_summary();
+  EXPECT_EQ(summarize_cases(summary)[0].metrics.count("first_try_pass_rate"), 0U);
+  // Case a: one first-try pass (1 replay, overhead 1.25) and one repaired run (3 replays, 6.0).
+  summary.runs[0].replays = 1;
+  summary.runs[0].first_try_passed = true;
+  summary.runs[0].physics_check_cpu_s = 2.5;
+  summary.runs[0].replay_cpu_s = 2.0;
+  summary.runs[1].replays = 3;
+  summary.runs[1].physics_check_cpu_s = 12.0;
+  summary.runs[1].replay_cpu_s = 2.0;
+  const CaseSummary a = summarize_cases(summary)[0];
+  EXPECT_DOUBLE_EQ(a.metrics.at("first_try_pass_rate"), 0.5);
+  EXPECT_DOUBLE_EQ(a.metrics.at("mean_replays"), 2.0);
+  EXPECT_DOUBLE_EQ(a.metrics.at("physics_check_overhead_p50"), 1.25);
+  EXPECT_DOUBLE_EQ(a.metrics.at("physics_check_overhead_max"), 6.0);
+  const SuiteReport report = make_report(summary, nullptr, "unit test");
+  const RegressSummary back = parse_summary(report_to_json(report), "summary.json");
+  EXPECT_EQ(back.runs[1].replays, 3);
+  EXPECT_TRUE(back.runs[0].first_try_passed);
+  EXPECT_DOUBLE_EQ(back.runs[1].physics_check_cpu_s, 12.0);
+}
+
 TEST(Summary, JsonRoundTripKeepsEveryRun) {
   const RegressSummary summary = full_summary();
   const SuiteReport report = make_report(summary, nullptr, "unit test");

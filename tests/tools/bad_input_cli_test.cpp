@@ -96,7 +96,7 @@ class BadInputCli : public ::testing::TestWithParam<Case> {
     other_format["format"] = "graspless-validation";
     write_file(dir_ / "other_format_plan.json", other_format.dump());
     json newer = plan;
-    newer["version"] = 3;
+    newer["version"] = 4;
     write_file(dir_ / "newer_plan.json", newer.dump());
     json unknown = plan;
     unknown["notes"] = "edited";
@@ -213,7 +213,7 @@ INSTANTIATE_TEST_SUITE_P(
              {"other_format_plan.json", "key 'format'", "\"graspless-plan\""}},
         Case{"NewerVersion",
              "check-plan {dir}/newer_plan.json",
-             {"newer_plan.json", "key 'version'", "[1, 2]", "got 3"}},
+             {"newer_plan.json", "key 'version'", "[1, 3]", "got 4"}},
         Case{"UnknownKey",
              "replay {dir}/unknown_key_plan.json -o {dir}/never.json",
              {"unknown_key_plan.json", "unknown key 'notes'"}},

@@ -132,4 +132,12 @@ class StabilityEvaluator {
   std::unique_ptr<Impl> impl_;
 };
 
+// One step with some fingers' modes fixed (`modes[i]` set) and the rest chosen by the rules,
+// keeping the largest z (`graspless stability`). With every mode given they are evaluated as
+// given, whether the rules allow them or not. Nothing when no assignment the rules allow agrees
+// with the given modes.
+std::optional<StabilityResult> evaluate_given_modes(
+    StabilityEvaluator& evaluator, const Pose& pose, const Eigen::Vector3d& step,
+    std::span<const FingerLocation> fingers, std::span<const std::optional<ControlMode>> modes);
+
 }  // namespace graspless
