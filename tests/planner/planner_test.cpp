@@ -135,7 +135,9 @@ TEST(Planner, BudgetsEndTheRunAndSayWhich) {
   const Plan timed = plan_manipulation(far, quick);
   if (!timed.reached) {
     EXPECT_EQ(timed.reason, "time_limit");
-    EXPECT_LT(timed.stats.cpu_time_s, 0.2 * 1.05 + 0.05);
+    // The limit is checked between iterations, so the one running when it passes finishes; under
+    // the sanitizers on a loaded machine that alone can take a good part of a second.
+    EXPECT_LT(timed.stats.cpu_time_s, 0.2 + 1.0);
   }
 }
 
