@@ -17,7 +17,7 @@ using sim::SegmentKind;
 constexpr double kBanRadiusShare = 0.5;
 // A model failure (the step check accepted what physics did otherwise) bans the failing step's
 // direction in the object's frame with those fingers everywhere, within this angle.
-constexpr double kModelDirectionTolerance = 10.0 * 3.14159265358979323846 / 180.0;
+constexpr double kModelDirectionTolerance = 10.0 * kPi / 180.0;
 
 const Waypoint& waypoint(const Plan& plan, int index) {
   return plan.path[static_cast<std::size_t>(index)];
@@ -133,7 +133,8 @@ PhysicsChecked plan_with_physics_check(const Scene& scene, const PlannerOptions&
     result.validation = validate::validate_trace(plan, *result.trace, options.thresholds);
     ++record.replays;
     record.passed = result.validation->passed;
-    record.trace_digest = sim::trace_digest(*result.trace);
+    // The validation has digested the trace already; hashing it again costs a tenth of a replay.
+    record.trace_digest = result.validation->trace_digest;
     PhysicsCheckReplay verdict{record.replays, record.passed, ""};
     if (!record.passed) {
       verdict.failure = describe_first_failure(*result.validation);
