@@ -1,14 +1,26 @@
 include(GoogleTest)
 
-# graspless_add_test(NAME SOURCES ... LIBS ... [LABELS ...])
+# graspless_add_test(NAME SOURCES ... LIBS ... [INCLUDES ...] [LABELS ...] [RUNS_CLI])
 # Registers every GoogleTest case of one test binary with CTest. Tests labelled `nightly` are the
 # slow physics suite (ctest -L nightly); everything else is the fast default run.
+# Tests labelled `sweep` repeat a check over many seeds, scenes or files; the sanitizer run leaves
+# them out, since the other tests take the same code paths. With GRASPLESS_NIGHTLY_TESTS off
+# (the sanitizer build) the nightly binaries are not built at all.
 function(graspless_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUNS_CLI" "" "SOURCES;LIBS;INCLUDES;LABELS" ${ARGN})
+  if("nightly" IN_LIST ARG_LABELS AND NOT GRASPLESS_NIGHTLY_TESTS)
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES})
+  set_property(GLOBAL APPEND PROPERTY GRASPLESS_TEST_BINARIES ${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
     graspless_build_flags)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common
+    ${ARG_INCLUDES})
+  # Tests that run the command line need it built first.
+  if(ARG_RUNS_CLI)
+    add_dependencies(${name} graspless)
+  endif()
   target_compile_definitions(${name} PRIVATE
     GRASPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRASPLESS_BINARY="$<TARGET_FILE:graspless>")
@@ -36,7 +48,7 @@ endif()
 add_test(NAME schema_tests
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/schema/check_schemas.py
     ${PROJECT_SOURCE_DIR} $<TARGET_FILE:graspless> ${CMAKE_CURRENT_BINARY_DIR}/schema_work)
-set_tests_properties(schema_tests PROPERTIES LABELS unit TIMEOUT 300)
+set_tests_properties(schema_tests PROPERTIES LABELS "unit;sweep" TIMEOUT 300)
 
 # cmake --install, then examples/consumer built against the installed package and run. Not in the
 # sanitizer and fuzz builds, whose libraries need their instrumentation at link time.
@@ -46,3 +58,10 @@ if(NOT GRASPLESS_SANITIZE AND NOT GRASPLESS_FUZZ)
       ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_work)
   set_tests_properties(install_and_consume PROPERTIES LABELS unit TIMEOUT 600)
 endif()
+
+# Every test binary and the command line the tests run, in one target: `cmake --build --target
+# test_binaries` builds them all in one parallel make run (several --target arguments are built
+# one after another) and leaves out the benchmarks, which are not tests.
+get_property(test_binaries GLOBAL PROPERTY GRASPLESS_TEST_BINARIES)
+add_custom_target(test_binaries)
+add_dependencies(test_binaries graspless ${test_binaries})

@@ -42,6 +42,10 @@ inline CLI::Validator finite_positive_seconds() {
 // What a subcommand does once its arguments are parsed; returns the exit code.
 using Action = std::function<int()>;
 
+// The command as typed, with arguments quoted where a shell would need it: shown in reports so
+// a run can be repeated.
+std::string command_line(int argc, const char* const* argv);
+
 // Catches SIGINT and SIGTERM while alive, so long commands can stop cleanly, keep what they
 // finished and leave no partial file. A signal handler can only reach static storage: the flag
 // below is the one piece of process-wide state, owned by this class and restored on destruction.
@@ -137,7 +141,8 @@ void add_plan_command(CLI::App& app, Action& action);
 void add_check_plan_command(CLI::App& app, Action& action);
 void add_bench_command(CLI::App& app, Action& action);
 // replay, validate and verify.
-void add_replay_commands(CLI::App& app, Action& action);
-void add_render_command(CLI::App& app, Action& action);
+// `command_line` (the whole invocation) goes into the reports these commands write.
+void add_replay_commands(CLI::App& app, Action& action, const std::string& command_line);
+void add_render_command(CLI::App& app, Action& action, const std::string& command_line);
 
 }  // namespace graspless::cli

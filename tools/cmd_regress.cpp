@@ -12,7 +12,7 @@
 
 namespace graspless::cli {
 
-void add_regress_commands(CLI::App& app, Action& action);
+void add_regress_commands(CLI::App& app, Action& action, const std::string& command_line);
 
 namespace {
 
@@ -84,6 +84,7 @@ std::string describe_run(const RunResult& run) {
 }
 
 struct RegressArguments {
+  std::string command_line;
   std::string suite;
   std::string out;
   int jobs = 1;
@@ -114,6 +115,7 @@ int run_regress(const RegressArguments& args) {
   options.jobs = args.jobs;
   options.video = args.video;
   options.physics_check_replays = args.physics_check_replays;
+  options.command_line = args.command_line;
   options.cancel = &guard.flag();
   options.on_run = [&](const RunProgress& p) {
     const double elapsed =
@@ -150,7 +152,7 @@ int run_regress(const RegressArguments& args) {
   return compare_and_publish(std::move(summary), args.finish, out);
 }
 
-void add_regress_command(CLI::App& app, Action& action) {
+void add_regress_command(CLI::App& app, Action& action, const std::string& command_line) {
   auto* command = app.add_subcommand(
       "regress",
       "Run a regression suite: for every case and seed plan, check the plan, replay it in Bullet "
@@ -158,6 +160,7 @@ void add_regress_command(CLI::App& app, Action& action) {
       "DIR/<case>/seed-<n>/ and DIR/{summary.json,summary.md,index.html}. Exit 0 when nothing "
       "regressed, 1 on a regression (each named with how much it moved), 2 on bad input.");
   auto args = std::make_shared<RegressArguments>();
+  args->command_line = command_line;
   command
       ->add_option("suite", args->suite, "Suite file (JSON), e.g. assets/regression/nightly.json")
       ->required();
@@ -219,8 +222,8 @@ void add_merge_command(CLI::App& app, Action& action) {
 
 }  // namespace
 
-void add_regress_commands(CLI::App& app, Action& action) {
-  add_regress_command(app, action);
+void add_regress_commands(CLI::App& app, Action& action, const std::string& command_line) {
+  add_regress_command(app, action, command_line);
   add_merge_command(app, action);
 }
 

@@ -23,6 +23,7 @@ struct RenderArguments {
   std::optional<std::string> video;
   std::string size = "1280x720";
   double speed = 1.0;
+  std::string command_line;
 };
 
 struct ImageSize {
@@ -93,6 +94,7 @@ int run_render(const RenderArguments& args) {
   options.video = args.video.has_value();
   options.playback_speed = args.speed;
   if (args.video) options.video_path = std::filesystem::absolute(*args.video);
+  options.command_line = args.command_line;
   options.title = "graspless report: " + std::filesystem::path(args.plan).filename().string();
   options.inputs.emplace_back("plan file", args.plan);
   if (args.trace) options.inputs.emplace_back("trace file", *args.trace);
@@ -119,7 +121,7 @@ int run_render(const RenderArguments& args) {
 
 }  // namespace
 
-void add_render_command(CLI::App& app, Action& action) {
+void add_render_command(CLI::App& app, Action& action, const std::string& command_line) {
   auto* command = app.add_subcommand(
       "render",
       "Render a plan (and its replay, when a trace is given) off-screen: PNG snapshots at the "
@@ -128,6 +130,7 @@ void add_render_command(CLI::App& app, Action& action) {
       "planned motion without a trace). Exit 0 when everything asked for was written, 3 when the "
       "video could not be made (the snapshots and the report are still written).");
   auto args = std::make_shared<RenderArguments>();
+  args->command_line = command_line;
   command->add_option("plan", args->plan, "Plan file (JSON)")->required();
   command->add_option("--trace", args->trace, "Replay trace (JSON) to show instead of the plan");
   command->add_option("--validation", args->validation,

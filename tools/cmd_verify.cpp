@@ -46,9 +46,11 @@ int report_validation(std::FILE* stream, const validate::Validation& validation)
 // Returns how many snapshots were written (all of them unless interrupted).
 std::size_t write_report(const Plan& plan, const sim::Trace& trace,
                          const validate::Validation& validation, const std::filesystem::path& out,
-                         const std::string& scene_path, const InterruptGuard& guard) {
+                         const std::string& scene_path, const std::string& command_line,
+                         const InterruptGuard& guard) {
   ProgressLine progress;
   report::BundleOptions options;
+  options.command_line = command_line;
   options.video_path = "replay.mp4";
   options.title = "graspless: " + std::filesystem::path(scene_path).filename().string();
   options.inputs = {{"scene", scene_path},
@@ -194,7 +196,7 @@ void add_validate_command(CLI::App& app, Action& action) {
   });
 }
 
-void add_verify_command(CLI::App& app, Action& action) {
+void add_verify_command(CLI::App& app, Action& action, const std::string& command_line) {
   auto* command = app.add_subcommand(
       "verify",
       "Plan, replay and validate in one go, writing plan.json, trace.json, validation.json, PNG "
@@ -209,8 +211,10 @@ void add_verify_command(CLI::App& app, Action& action) {
     std::optional<std::string> profile;
     std::optional<double> time_limit;
     PhysicsCheckArguments physics_check;
+    std::string command_line;
   };
   auto args = std::make_shared<Arguments>();
+  args->command_line = command_line;
   command->add_option("scene", args->scene, "Scene file (JSON)")->required();
   command->add_option("--out", args->out, "Output folder")->required();
   command->add_option("--seed", args->seed, "Random seed (default: the scene's planner.seed)")
@@ -280,7 +284,7 @@ void add_verify_command(CLI::App& app, Action& action) {
         const int code = report_validation(stdout, validation);
         std::printf("wrote %s/{plan,trace,validation}.json\n", out.c_str());
         const std::size_t snapshots =
-            write_report(plan, trace, validation, out, args->scene, guard);
+            write_report(plan, trace, validation, out, args->scene, args->command_line, guard);
         if (guard.interrupted()) {
           print_error(
               "interrupted while writing the report; kept plan.json, trace.json, "
@@ -302,10 +306,10 @@ void add_verify_command(CLI::App& app, Action& action) {
 
 }  // namespace
 
-void add_replay_commands(CLI::App& app, Action& action) {
+void add_replay_commands(CLI::App& app, Action& action, const std::string& command_line) {
   add_replay_command(app, action);
   add_validate_command(app, action);
-  add_verify_command(app, action);
+  add_verify_command(app, action, command_line);
 }
 
 }  // namespace graspless::cli

@@ -12,7 +12,7 @@
 
 namespace graspless::cli {
 // regress and regress-merge (tools/cmd_regress.cpp).
-void add_regress_commands(CLI::App& app, Action& action);
+void add_regress_commands(CLI::App& app, Action& action, const std::string& command_line);
 }  // namespace graspless::cli
 
 namespace {
@@ -80,13 +80,14 @@ int main(int argc, char** argv) {
                            graspless::git_revision() + ")",
                        "Print the version and the git revision it was built from");
   cli::Action action;
+  const std::string command_line = cli::command_line(argc, argv);
   cli::add_stability_command(app, action);
   cli::add_plan_command(app, action);
   cli::add_check_plan_command(app, action);
   cli::add_bench_command(app, action);
-  cli::add_replay_commands(app, action);
-  cli::add_render_command(app, action);
-  cli::add_regress_commands(app, action);
+  cli::add_replay_commands(app, action, command_line);
+  cli::add_render_command(app, action, command_line);
+  cli::add_regress_commands(app, action, command_line);
   if (const auto message = unknown_subcommand(app, argc, argv)) {
     cli::print_error(*message);
     return cli::kBadInput;

@@ -1,9 +1,9 @@
 #include "graspless/model/body.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace graspless {
 namespace {
@@ -104,7 +104,11 @@ Body::Body(const ObjectSpec& spec) : height_(spec.object_height()), mass_(spec.m
 }
 
 const Face& Body::face(int index) const {
-  assert(index >= 0 && index < face_count());
+  if (index < 0 || index >= face_count()) {
+    throw std::invalid_argument("face " + std::to_string(index) + " does not exist; the body has " +
+                                std::to_string(face_count()) + " faces (0 to " +
+                                std::to_string(face_count() - 1) + ")");
+  }
   return faces_[static_cast<std::size_t>(index)];
 }
 

@@ -1,7 +1,8 @@
 #include "graspless/model/candidates.hpp"
 
-#include <cassert>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace graspless {
 namespace {
@@ -33,7 +34,11 @@ CandidateSet::CandidateSet(const Body& body, const FingerSpec& fingers, int init
       side_(static_cast<int>(std::lround(std::sqrt(initial_per_face)))),
       per_face_(static_cast<std::size_t>(body.face_count())),
       next_halton_index_(static_cast<std::size_t>(body.face_count()), 1) {
-  assert(side_ >= 1 && side_ * side_ == initial_per_face);
+  if (side_ < 1 || side_ * side_ != initial_per_face) {
+    throw std::invalid_argument(
+        "initial candidates per face must be a square (1, 4, 9, ...), got " +
+        std::to_string(initial_per_face));
+  }
   fill_to_target();
 }
 
@@ -41,7 +46,6 @@ int CandidateSet::target_per_face() const { return side_ * side_; }
 
 void CandidateSet::add_locations() {
   ++side_;
-  ++additions_;
   fill_to_target();
 }
 

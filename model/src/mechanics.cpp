@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cassert>
 #include <cmath>
 #include <optional>
 
@@ -10,6 +9,7 @@
 #include "contact_model.hpp"
 #include "corner_solver.hpp"
 #include "force_spread.hpp"
+#include "preconditions.hpp"
 #include "reference_stability.hpp"
 
 // The fast path of docs/mechanics.md. The LPs are those of reference_stability.cpp (GLPK), solved
@@ -351,7 +351,7 @@ std::int64_t StabilityEvaluator::reference_fallbacks() const { return impl_->fal
 double StabilityEvaluator::evaluate_fixed(const Pose& pose, const Eigen::Vector3d& step,
                                           std::span<const FingerLocation> fingers,
                                           std::span<const FingerControl> controls) {
-  assert(fingers.size() == controls.size());
+  require_one_per_finger(fingers.size(), controls.size(), "evaluate_fixed: controls");
   impl_->load(pose, step, fingers);
   const CornerEvaluation& e = impl_->fixed(controls, -1.0);
   switch (e.outcome) {
@@ -370,7 +370,7 @@ double StabilityEvaluator::evaluate_fixed(const Pose& pose, const Eigen::Vector3
 StabilityResult StabilityEvaluator::evaluate_modes(const Pose& pose, const Eigen::Vector3d& step,
                                                    std::span<const FingerLocation> fingers,
                                                    std::span<const ControlMode> modes) {
-  assert(fingers.size() == modes.size());
+  require_one_per_finger(fingers.size(), modes.size(), "evaluate_modes: modes");
   impl_->load(pose, step, fingers);
   auto mode_result = impl_->solve_modes(modes, -kZCap, {}, {});
   if (mode_result.outcome == Impl::ModeResult::Outcome::kSolved) {
@@ -459,7 +459,7 @@ StepOutcome StabilityEvaluator::check_rules(const Pose& pose, const Eigen::Vecto
 ForceRange StabilityEvaluator::force_range(const Pose& pose, const Eigen::Vector3d& step,
                                            std::span<const FingerLocation> fingers,
                                            std::span<const FingerControl> controls) {
-  assert(fingers.size() == controls.size());
+  require_one_per_finger(fingers.size(), controls.size(), "force_range: controls");
   return impl_->step_force_range(pose, step, fingers, controls, -kZCap);
 }
 

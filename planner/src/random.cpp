@@ -1,12 +1,12 @@
 #include "graspless/planner/random.hpp"
 
-#include <cassert>
 #include <limits>
+#include <stdexcept>
 
 namespace graspless {
 
 std::uint64_t Random::below(std::uint64_t n) {
-  assert(n > 0);
+  if (n == 0) throw std::invalid_argument("Random::below(0): the range [0, n) is empty");
   const std::uint64_t limit =
       std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
   std::uint64_t value = engine_();

@@ -195,6 +195,7 @@ class RunExecutor {
     bundle.snapshots = options_.snapshots;
     bundle.video = options_.video;
     bundle.video_path = "replay.mp4";
+    bundle.command_line = options_.command_line;
     bundle.title = suite_.name + ": " + regress_case.name + ", seed " + std::to_string(plan.seed);
     bundle.inputs = {{"scene", regress_case.scene_path.string()},
                      {"plan", "plan.json"},

@@ -12,7 +12,6 @@ namespace graspless::render {
 #define GRASPLESS_GL_FUNCTIONS(X)                                                              \
   X(PFNGLGETERRORPROC, get_error, "glGetError")                                                \
   X(PFNGLGETINTEGERVPROC, get_integerv, "glGetIntegerv")                                       \
-  X(PFNGLGETSTRINGPROC, get_string, "glGetString")                                             \
   X(PFNGLVIEWPORTPROC, viewport, "glViewport")                                                 \
   X(PFNGLCLEARCOLORPROC, clear_color, "glClearColor")                                          \
   X(PFNGLCLEARDEPTHPROC, clear_depth, "glClearDepth")                                          \

@@ -35,11 +35,6 @@ void check_framebuffer(const GlFunctions& gl, const char* which) {
   }
 }
 
-std::string gl_string(const GlFunctions& gl, GLenum name) {
-  const GLubyte* text = gl.get_string(name);
-  return text == nullptr ? std::string("?") : std::string(reinterpret_cast<const char*>(text));
-}
-
 }  // namespace
 
 OffscreenContext::OffscreenContext(std::unique_ptr<GlPlatform> platform, int samples)
@@ -161,10 +156,6 @@ Image OffscreenContext::finish_frame() {
   Image image;
   finish_frame(image);
   return image;
-}
-
-std::string OffscreenContext::renderer_description() const {
-  return gl_string(*gl_, GL_RENDERER) + ", " + gl_string(*gl_, GL_VERSION);
 }
 
 }  // namespace graspless::render

@@ -156,7 +156,6 @@ class Renderer::Impl {
   }
   int width() const { return settings_.width; }
   int height() const { return settings_.height; }
-  std::string gl_description() const { return context_.renderer_description(); }
 
   void render(const DrawList& scene, const Camera& camera, Image& image) {
     context_.begin_frame(settings_.width, settings_.height);
@@ -401,7 +400,5 @@ Image Renderer::render(const DrawList& scene, const Camera& camera) {
 void Renderer::render(const DrawList& scene, const Camera& camera, Image& image) {
   impl_->render(scene, camera, image);
 }
-
-std::string Renderer::gl_description() const { return impl_->gl_description(); }
 
 }  // namespace graspless::render

@@ -1,6 +1,8 @@
 #include "graspless/report/bundle.hpp"
 
+#include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <exception>
 #include <optional>
 #include <stdexcept>
@@ -120,6 +122,16 @@ bool write_bundle_video(const MotionTimeline& timeline, const fs::path& path,
   return true;
 }
 
+// The wall-clock time as "YYYY-MM-DD HH:MM UTC".
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M UTC", &utc);
+  return text;
+}
+
 }  // namespace
 
 std::vector<fs::path> BundleResult::written() const {
@@ -146,6 +158,8 @@ BundleResult write_report_bundle(const Plan& plan, const sim::Trace* trace,
   ReportContent content;
   content.title = options.title;
   content.inputs = options.inputs;
+  content.command_line = options.command_line;
+  content.written_at = utc_now();
   content.validation = validation;
   if (options.snapshots) {
     std::optional<FramePainter> painter = snapshot_painter(timeline, options, result);

@@ -8,6 +8,7 @@
 
 #include "graspless/model/body.hpp"
 #include "graspless/model/pose.hpp"
+#include "graspless/model/version.hpp"
 #include "graspless/report/html_writer.hpp"
 #include "plot_data.hpp"
 
@@ -526,6 +527,18 @@ std::string replay_section(const MotionTimeline& timeline) {
   return section("replay", "Replay", table.html());
 }
 
+// Which build wrote the report, when and from which command, so a report found later can be
+// traced to its run.
+std::string footer_html(const ReportContent& content) {
+  std::string note = "Written by graspless " + escape_html(version_string());
+  if (!content.written_at.empty()) note += " on " + escape_html(content.written_at);
+  note += ".";
+  if (!content.command_line.empty()) {
+    note += "<br>Command: <code>" + escape_html(content.command_line) + "</code>";
+  }
+  return "<footer><p class=\"note\">" + note + "</p></footer>\n</body>\n</html>\n";
+}
+
 }  // namespace
 
 std::string report_html(const MotionTimeline& timeline, const ReportContent& content) {
@@ -545,7 +558,7 @@ std::string report_html(const MotionTimeline& timeline, const ReportContent& con
   html += scene_section(plan.scene);
   html += planner_section(plan);
   html += replay_section(timeline);
-  html += "<footer><p class=\"note\">Written by graspless.</p></footer>\n</body>\n</html>\n";
+  html += footer_html(content);
   return html;
 }
 

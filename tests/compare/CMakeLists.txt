@@ -1,2 +1,1 @@
-graspless_add_test(compare_tests SOURCES ompl_planner_test.cpp LIBS ompl_compare)
-add_dependencies(compare_tests graspless)
+graspless_add_test(compare_tests SOURCES ompl_planner_test.cpp LIBS ompl_compare RUNS_CLI)

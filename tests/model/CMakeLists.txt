@@ -1,8 +1,8 @@
 graspless_add_test(model_tests
   SOURCES mechanics_test.cpp geometry_test.cpp scene_test.cpp plan_io_test.cpp integrity_test.cpp
-  LIBS model)
-target_include_directories(model_tests PRIVATE ${PROJECT_SOURCE_DIR}/model/src)
-target_link_libraries(model_tests PRIVATE GLPK::GLPK)
+    preconditions_test.cpp
+  LIBS model GLPK::GLPK
+  INCLUDES ${PROJECT_SOURCE_DIR}/model/src)
 
 # Bad scene and plan files, category by category.
 graspless_add_test(model_bad_input_tests SOURCES bad_input_test.cpp LIBS model)

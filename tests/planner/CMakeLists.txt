@@ -1,3 +1,8 @@
 graspless_add_test(planner_tests
   SOURCES planner_test.cpp plan_checker_test.cpp path_simplifier_test.cpp plan_search_test.cpp
   LIBS planner)
+
+# The same checks over many seeds, profiles and scenes (label `sweep`: the sanitizer run leaves
+# them out).
+graspless_add_test(planner_sweep_tests SOURCES planner_sweep_test.cpp
+  LIBS planner nlohmann_json::nlohmann_json LABELS unit sweep)

@@ -129,31 +129,5 @@ TEST(PathSimplifier, KeepsMovesAroundAnObstacle) {
   EXPECT_GT(measure_path(simplified, scene.planner.weights).length, straight + 1.0);
 }
 
-TEST(PathSimplifier, PlannedPathsStayValidNoLongerAndNoMoreRegrasps) {
-  for (const char* profile : {"paper", "fast"}) {
-    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-      PlannerOptions options;
-      options.seed = seed;
-      options.profile = profile;
-      const Plan plan = plan_manipulation(testing::short_problem(), options);
-      ASSERT_TRUE(plan.reached) << profile << " seed " << seed;
-      const std::string where = std::string(profile) + " seed " + std::to_string(seed);
-      const PlanCheck check = check_plan(plan);
-      EXPECT_TRUE(check.valid) << where << " waypoint " << check.waypoint << ": " << check.reason;
-      const PlanStats& s = plan.stats;
-      EXPECT_LE(s.path_length, s.search_path_length + 1e-9) << where;
-      EXPECT_LE(s.path_regrasps, s.regrasps) << where;
-      const PathMeasure measured = measure_path(plan.path, plan.scene.planner.weights);
-      EXPECT_NEAR(measured.length, s.path_length, 1e-9) << where;
-      EXPECT_NEAR(measured.rotation, s.rotation, 1e-9) << where;
-      EXPECT_EQ(measured.regrasps, s.path_regrasps) << where;
-      EXPECT_GE(s.simplify_cpu_s, 0.0);
-      const double straight =
-          pose_distance(plan.scene.planner.weights, plan.scene.start, plan.scene.goal);
-      EXPECT_GE(s.path_length, straight - 1e-9) << where;
-    }
-  }
-}
-
 }  // namespace
 }  // namespace graspless

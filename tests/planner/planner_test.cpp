@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "graspless/model/plan.hpp"
 #include "graspless/planner/bench.hpp"
@@ -34,6 +36,7 @@ TEST(Random, IsReproducibleAndInRange) {
   }
   EXPECT_NE(derive_seed(1, 0), derive_seed(1, 1));
   EXPECT_NE(derive_seed(1, 0), derive_seed(2, 0));
+  EXPECT_THROW(a.below(0), std::invalid_argument);
 }
 
 TEST(MoveChecker, ReportsHowFarAMoveGotAndWhy) {
@@ -73,32 +76,6 @@ TEST(Planner, SameSeedGivesTheSamePlan) {
   EXPECT_EQ(without_cpu_time(first), without_cpu_time(second));
   options.seed = 12;
   EXPECT_NE(without_cpu_time(plan_manipulation(scene, options)), without_cpu_time(first));
-}
-
-TEST(Planner, ReturnedPlansPassTheChecker) {
-  const Scene scene = testing::short_problem();
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    PlannerOptions options;
-    options.seed = seed;
-    const Plan plan = plan_manipulation(scene, options);
-    ASSERT_TRUE(plan.reached) << seed;
-    const PlanCheck check = check_plan(plan);
-    EXPECT_TRUE(check.valid) << "seed " << seed << " waypoint " << check.waypoint << ": "
-                             << check.reason;
-    EXPECT_EQ(plan.path.front().action, WaypointAction::kStart);
-    EXPECT_EQ(plan.path.back().pose, scene.goal);
-    EXPECT_GT(plan.stats.step_checks, 0);
-    EXPECT_GT(plan.stats.lp_solves, 0);
-    EXPECT_GE(plan.stats.samples, plan.stats.iterations);
-    // Every step check is counted under one outcome; every move records its force margin.
-    EXPECT_EQ(plan.stats.step_outcomes.total(), plan.stats.step_checks);
-    EXPECT_GT(plan.stats.step_outcomes[StepOutcome::kAccepted], 0);
-    for (const Waypoint& waypoint : plan.path) {
-      if (waypoint.action != WaypointAction::kMove) continue;
-      ASSERT_TRUE(waypoint.force_margin.has_value());
-      EXPECT_GE(*waypoint.force_margin, scene.planner.z_min);
-    }
-  }
 }
 
 TEST(PlanChecker, RefusesAForgedForceMargin) {
@@ -141,24 +118,6 @@ TEST(Planner, BudgetsEndTheRunAndSayWhich) {
   }
 }
 
-TEST(FastProfile, PlansAreValidDeterministicAndNeedFewIterations) {
-  for (const char* name : {"plan_a.json", "plan_b.json"}) {
-    Scene scene = load_scene(std::string(GRASPLESS_SOURCE_DIR) + "/assets/scenes/" + name);
-    scene.planner.profile = "fast";
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      PlannerOptions options;
-      options.seed = seed;
-      const Plan plan = plan_manipulation(scene, options);
-      ASSERT_TRUE(plan.reached) << name << " seed " << seed;
-      EXPECT_EQ(plan.profile, "fast");
-      const PlanCheck check = check_plan(plan);
-      EXPECT_TRUE(check.valid) << name << " seed " << seed << ": " << check.reason;
-      EXPECT_LT(plan.stats.iterations, 2000) << name;
-      EXPECT_EQ(without_cpu_time(plan), without_cpu_time(plan_manipulation(scene, options)));
-    }
-  }
-}
-
 TEST(FastProfile, IsTheDefault) { EXPECT_EQ(Scene{}.planner.profile, "fast"); }
 
 TEST(Planner, UnknownProfileIsBadInput) {
@@ -167,43 +126,27 @@ TEST(Planner, UnknownProfileIsBadInput) {
   EXPECT_THROW(plan_manipulation(testing::short_problem(), options), InputError);
 }
 
-TEST(Bench, ResultsDoNotDependOnJobs) {
-  BenchOptions options;
-  options.trials = 6;
-  options.seed = 3;
-  options.jobs = 1;
-  const auto serial = run_bench(testing::short_problem(), options);
-  options.jobs = 2;
-  const auto parallel = run_bench(testing::short_problem(), options);
-  ASSERT_EQ(serial.size(), 6u);
-  ASSERT_EQ(parallel.size(), 6u);
-  for (std::size_t i = 0; i < serial.size(); ++i) {
-    EXPECT_EQ(serial[i].seed, parallel[i].seed);
-    EXPECT_EQ(serial[i].reached, parallel[i].reached);
-    EXPECT_EQ(serial[i].stats.iterations, parallel[i].stats.iterations);
-    EXPECT_EQ(serial[i].stats.samples, parallel[i].stats.samples);
-    EXPECT_EQ(serial[i].stats.tree_nodes, parallel[i].stats.tree_nodes);
-    EXPECT_EQ(serial[i].stats.step_checks, parallel[i].stats.step_checks);
-    EXPECT_EQ(serial[i].stats.lp_solves, parallel[i].stats.lp_solves);
-    EXPECT_EQ(serial[i].path_waypoints, parallel[i].path_waypoints);
-    EXPECT_EQ(serial[i].stats.path_length, parallel[i].stats.path_length);
-    EXPECT_EQ(serial[i].stats.path_regrasps, parallel[i].stats.path_regrasps);
+// That results do not depend on --jobs is tested end to end in bench_determinism_test.cpp. Here:
+// a trial that throws stops the run and its message reaches the caller, whatever the job count.
+TEST(Bench, AWorkersExceptionReachesTheCallerWithItsMessage) {
+  for (const int jobs : {1, 2}) {
+    BenchOptions options;
+    options.trials = 6;
+    options.jobs = jobs;
+    std::atomic<int> started{0};
+    options.planner = [&](const Scene& scene, const PlannerOptions& planner_options) {
+      if (started.fetch_add(1) == 2) throw std::runtime_error("trial three broke");
+      return plan_manipulation(scene, planner_options);
+    };
+    options.max_iterations = 50;
+    try {
+      run_bench(testing::short_problem(), options);
+      ADD_FAILURE() << "run_bench returned although a trial threw (jobs " << jobs << ")";
+    } catch (const std::runtime_error& error) {
+      EXPECT_STREQ(error.what(), "trial three broke");
+    }
+    EXPECT_LE(started.load(), 6);
   }
-}
-
-// A statistic over seeds, not one lucky seed: the short problem is solved nearly always.
-TEST(Bench, ShortProblemSuccessRateOverSeeds) {
-  BenchOptions options;
-  options.trials = 20;
-  options.jobs = 2;
-  options.max_iterations = 20000;
-  options.seed = 2026;
-  const BenchSummary summary = summarize(run_bench(testing::short_problem(), options));
-  EXPECT_GE(summary.reached, 19);
-  EXPECT_EQ(summary.invalid_plans, 0);
-  EXPECT_GE(summary.mean_candidates_per_face, 4.0);
-  EXPECT_LE(summary.median_cpu_s, summary.p90_cpu_s);
-  EXPECT_LE(summary.p90_cpu_s, summary.max_cpu_s);
 }
 
 // Walled in tightly at the start, every extension fails and the failure rate keeps asking for

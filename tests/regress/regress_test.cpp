@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include "graspless/regress/baseline.hpp"
@@ -521,6 +522,26 @@ TEST(Runner, CancelledRunsAreLeftOut) {
   RunOptions options;
   options.cancel = &cancel;
   EXPECT_TRUE(run_suite(suite, enumerate_runs(suite), folder.folder() / "out", options).empty());
+}
+
+// Bench and regress share one worker pool: an exception in a run stops the pool and reaches the
+// caller with its message (the command line then exits 3 with it).
+TEST(Runner, AnExceptionInARunReachesTheCallerWithItsMessage) {
+  const SuiteFolder folder("regress_runner_exception");
+  const Suite suite =
+      load_suite(folder.write({{"name", "exception"},
+                               {"defaults", {{"seeds", {1, 2, 3}}, {"max_iterations", 50}}},
+                               {"cases", {{{"name", "slide"}, {"scene", "scenes/small.json"}}}}}));
+  RunOptions options;
+  options.snapshots = false;
+  options.jobs = 2;
+  options.on_run = [](const RunProgress&) { throw std::runtime_error("run one broke"); };
+  try {
+    run_suite(suite, enumerate_runs(suite), folder.folder() / "out", options);
+    ADD_FAILURE() << "run_suite returned although a run threw";
+  } catch (const std::runtime_error& error) {
+    EXPECT_STREQ(error.what(), "run one broke");
+  }
 }
 
 }  // namespace

@@ -3,11 +3,9 @@
 graspless_add_test(report_tests
   SOURCES timeline_test.cpp html_test.cpp bundle_test.cpp render_command_test.cpp
     report_fixtures.cpp ../sim/test_plans.cpp
-  LIBS report render sim validate)
-target_include_directories(report_tests PRIVATE
-  ${CMAKE_CURRENT_SOURCE_DIR}/../sim
-  ${CMAKE_CURRENT_SOURCE_DIR}/../render
-  ${PROJECT_SOURCE_DIR}/report/src)
+  LIBS report render sim validate
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../sim ${CMAKE_CURRENT_SOURCE_DIR}/../render
+    ${PROJECT_SOURCE_DIR}/report/src)
 
 # Frame time and the wall time of a 60-s video at 1280x720; not a test (timing varies with load).
 add_executable(report_benchmark report_benchmark.cpp report_fixtures.cpp ../sim/test_plans.cpp)

@@ -4,6 +4,7 @@
 #include <limits>
 #include <string>
 
+#include "graspless/model/version.hpp"
 #include "graspless/report/html_report.hpp"
 #include "graspless/report/html_writer.hpp"
 #include "graspless/validate/validate.hpp"
@@ -113,6 +114,22 @@ TEST(HtmlReport, FailedChecksAreListedWithWhereTheyFailed) {
   EXPECT_TRUE(contains(html, "badge fail\">validation failed"));
   EXPECT_TRUE(contains(html, "<strong>max_tilt_deg</strong> = 4.2 &gt; 1 (segment 1, t = 3.21 s)"));
   EXPECT_TRUE(contains(html, "<tr class=\"fail\">"));
+}
+
+// A report found later says which build wrote it, when, and from which command.
+TEST(HtmlReport, FooterNamesTheVersionTheTimeAndTheCommand) {
+  const Plan plan = push_regrasp_push_plan();
+  const MotionTimeline timeline(plan, nullptr);
+  ReportContent content;
+  content.written_at = "2026-12-17 16:50 UTC";
+  content.command_line = "graspless verify 'my scene.json' --out <here>";
+  const std::string html = report_html(timeline, content);
+  const std::string footer = html.substr(html.find("<footer>"));
+  EXPECT_TRUE(contains(footer, "graspless " + version_string())) << footer;
+  EXPECT_TRUE(contains(footer, "2026-12-17 16:50 UTC")) << footer;
+  EXPECT_TRUE(contains(footer, "graspless verify &#39;my scene.json&#39; --out &lt;here&gt;"))
+      << footer;
+  EXPECT_FALSE(contains(report_html(timeline, ReportContent{}), "Command:"));
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "command_runner.hpp"
@@ -51,6 +53,12 @@ TEST_F(RenderCommand, WritesSnapshotsAndReport) {
   EXPECT_EQ(count_png(out()), 6);
   EXPECT_TRUE(std::filesystem::exists(out() / "report.html"));
   EXPECT_TRUE(contains(result.output, "report.html")) << result.output;
+  // The footer repeats the command, so the report can be made again.
+  std::ifstream report(out() / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(report)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_TRUE(contains(
+      html, "render " + plan_path() + " --out " + out().string() + " --size 320x180</code>"));
 }
 
 TEST_F(RenderCommand, WritesTheVideoWhereAsked) {

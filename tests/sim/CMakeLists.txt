@@ -3,9 +3,9 @@
 graspless_add_test(sim_tests
   SOURCES schedule_test.cpp trace_test.cpp bullet_world_test.cpp push_test.cpp
     contact_friction_test.cpp guarded_approach_test.cpp test_plans.cpp
-  LIBS sim)
-# The fingertip friction model is internal to sim (its header lives in sim/src).
-target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
+  LIBS sim
+  # The fingertip friction model is internal to sim (its header lives in sim/src).
+  INCLUDES ${PROJECT_SOURCE_DIR}/sim/src)
 
 # The physics suite (nightly): yaw sweep, force tracking, pinches, turning grasps, corners, regrasp.
 graspless_add_test(sim_physics_tests

@@ -1,24 +1,20 @@
-graspless_add_test(cli_tests SOURCES cli_test.cpp LIBS model nlohmann_json::nlohmann_json)
-add_dependencies(cli_tests graspless)
+graspless_add_test(cli_tests SOURCES cli_test.cpp LIBS model nlohmann_json::nlohmann_json RUNS_CLI)
 
 # Reliability: bad input on every path, SIGINT/SIGTERM, bench determinism across jobs.
 graspless_add_test(cli_reliability_tests
   SOURCES bad_input_cli_test.cpp interrupt_test.cpp bench_determinism_test.cpp
-  LIBS nlohmann_json::nlohmann_json)
-add_dependencies(cli_reliability_tests graspless)
+  LIBS nlohmann_json::nlohmann_json RUNS_CLI)
 
 # No false green, no damaged file: plan checks before replay, trace checks and digests in validate,
 # safe output paths, strict parsing and bounded edge cases.
 graspless_add_test(integrity_cli_tests
   SOURCES integrity_cli_test.cpp
-  LIBS nlohmann_json::nlohmann_json)
-add_dependencies(integrity_cli_tests graspless)
+  LIBS nlohmann_json::nlohmann_json RUNS_CLI)
 
 # Faults from outside: full disk, ffmpeg killed, SIGKILL mid-write, two runs on one output.
 graspless_add_test(fault_injection_tests
   SOURCES fault_injection_test.cpp
-  LIBS model nlohmann_json::nlohmann_json)
-add_dependencies(fault_injection_tests graspless)
+  LIBS model nlohmann_json::nlohmann_json RUNS_CLI)
 
 # The planner's wall-clock and iteration budgets on a problem without a solution.
 graspless_add_test(planner_budget_tests SOURCES budget_test.cpp LIBS planner)
@@ -30,5 +26,9 @@ graspless_add_test(parser_regression_tests
 
 # plan/verify --physics-check end to end: several replays, so nightly.
 graspless_add_test(physics_check_cli_tests SOURCES physics_check_cli_test.cpp
-  LIBS nlohmann_json::nlohmann_json LABELS nightly)
-add_dependencies(physics_check_cli_tests graspless)
+  LIBS nlohmann_json::nlohmann_json LABELS nightly RUNS_CLI)
+
+# The planner's memory over a whole default time budget on an unsolvable problem (a minute, so
+# nightly).
+graspless_add_test(memory_bound_tests SOURCES memory_bound_test.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS nightly RUNS_CLI)

@@ -352,38 +352,47 @@ TEST_F(IntegrityCli, ASymlinkToARegularFileIsKeptAndItsTargetWritten) {
 }
 
 // Found before planning: the walled-in goal would keep the planner busy for its whole budget.
+// Every command that works long before it writes: plan, verify (into a folder inside the locked
+// one) and bench.
 TEST_F(IntegrityCli, AnUnwritableDirectoryIsFoundBeforeAnyWork) {
   const fs::path locked = dir_ / "read_only";
   fs::create_directories(locked);
-  std::string command;
-  const std::string plan_arguments =
-      "plan " + path("walled.json") + " --time-limit 60 -o " + (locked / "plan.json").string();
   write_file(dir_ / "walled.json", R"({"goal": [50, 50, 0], "obstacles": [
       {"center": [50, 57], "size": [20, 2, 10]}, {"center": [50, 43], "size": [20, 2, 10]},
       {"center": [57, 50], "size": [2, 20, 10]}, {"center": [43, 50], "size": [2, 20, 10]}]})");
-  if (::geteuid() == 0) {
-    // Root writes into any directory whatever its mode; only a read-only mount stops it.
-    command = "unshare -m sh -c 'mount -t tmpfs -o ro,size=64k none " + locked.string() + " && " +
-              GRASPLESS_BINARY + " " + plan_arguments + "' 2>&1";
-  } else {
-    fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec);
-    command = std::string(GRASPLESS_BINARY) + " " + plan_arguments + " 2>&1";
+  const std::string scene = path("walled.json");
+  for (const std::string& arguments :
+       {"plan " + scene + " --time-limit 60 -o " + (locked / "plan.json").string(),
+        "verify " + scene + " --time-limit 60 --out " + (locked / "verify").string(),
+        "bench " + scene + " --trials 20 --time-limit 60 --json " +
+            (locked / "bench.json").string()}) {
+    SCOPED_TRACE(arguments);
+    std::string command;
+    if (::geteuid() == 0) {
+      // Root writes into any directory whatever its mode; only a read-only mount stops it.
+      command = "unshare -m sh -c 'mount -t tmpfs -o ro,size=64k none " + locked.string() + " && " +
+                GRASPLESS_BINARY + " " + arguments + "' 2>&1";
+    } else {
+      fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec);
+      command = std::string(GRASPLESS_BINARY) + " " + arguments + " 2>&1";
+    }
+    const auto start = std::chrono::steady_clock::now();
+    FILE* pipe = popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string output;
+    std::array<char, 4096> buffer{};
+    while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+    const int status = pclose(pipe);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    fs::permissions(locked, fs::perms::owner_all);
+    if (::geteuid() == 0 && contains(output, "unshare:")) {
+      GTEST_SKIP() << "no mount namespace: " << output;
+    }
+    EXPECT_EQ(WEXITSTATUS(status), 2) << output;
+    EXPECT_TRUE(contains(output, "cannot")) << output;
+    EXPECT_LT(seconds, 20.0) << "the check came after the work";
   }
-  const auto start = std::chrono::steady_clock::now();
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string output;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  fs::permissions(locked, fs::perms::owner_all);
-  if (::geteuid() == 0 && contains(output, "unshare:"))
-    GTEST_SKIP() << "no mount namespace: " << output;
-  EXPECT_EQ(WEXITSTATUS(status), 2) << output;
-  EXPECT_TRUE(contains(output, "cannot write into the directory")) << output;
-  EXPECT_LT(seconds, 20.0) << "the check came after planning";
 }
 
 TEST_F(IntegrityCli, AnOutputFolderHoldingADirectoryWhereAFileGoesIsRefused) {
@@ -442,6 +451,23 @@ TEST_F(IntegrityCli, VideoLengthIsBoundedBeforeAnyFrame) {
     EXPECT_LT(seconds, 10.0);
     EXPECT_FALSE(fs::exists(dir_ / "never.mp4"));
   }
+}
+
+// ---- walled in: the candidate set stays bounded ----
+
+// Walled in tightly at the start, every extension fails and the failure rate keeps asking for
+// more candidate locations; they stop at the scene's cap and the plan file says so.
+TEST_F(IntegrityCli, CandidatesStopAtTheScenesCapAndThePlanSaysSo) {
+  write_file(dir_ / "walled_start.json", R"({"start": [10, 10, 0], "goal": [50, 50, 0],
+      "planner": {"max_candidates_per_face": 16}, "obstacles": [
+      {"center": [10, 14.8], "size": [12, 1, 10]}, {"center": [10, 5.2], "size": [12, 1, 10]},
+      {"center": [14.8, 10], "size": [1, 12, 10]}, {"center": [5.2, 10], "size": [1, 12, 10]}]})");
+  const CommandResult result = run_graspless("plan " + path("walled_start.json") +
+                                             " --max-iterations 400 -o " + path("capped.json"));
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  const json stats = read_json(dir_ / "capped.json")["stats"];
+  EXPECT_TRUE(stats["candidate_cap_reached"].get<bool>()) << stats.dump(1);
+  EXPECT_DOUBLE_EQ(stats["candidates_per_face"].get<double>(), 16.0);
 }
 
 }  // namespace

@@ -221,6 +221,8 @@ TEST_F(Interrupt, VerifyWhilePlanningWritesNothing) {
       {"verify", scene().string(), "--out", out().string(), "--time-limit", "120"}, SIGINT, 0.3);
   EXPECT_EQ(code, 130) << read_text(log());
   EXPECT_TRUE(fs::is_empty(out()));
+  EXPECT_NE(read_text(log()).find("interrupted while planning; nothing written"), std::string::npos)
+      << read_text(log());
 }
 
 // Plan A plans in a blink and replays for seconds: the signal comes during the replay.

@@ -2,12 +2,12 @@
 # checked against a plan shifted by 2 units.
 graspless_add_test(validate_tests
   SOURCES validate_test.cpp ../sim/test_plans.cpp
-  LIBS validate sim)
-target_include_directories(validate_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../sim)
+  LIBS validate sim
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../sim)
 
 # Deliberately wrong plans replayed in Bullet (nightly).
 graspless_add_test(validate_physics_tests
   SOURCES wrong_plans_test.cpp ../sim/test_plans.cpp
   LIBS validate sim
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../sim
   LABELS nightly)
-target_include_directories(validate_physics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../sim)

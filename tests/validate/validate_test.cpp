@@ -308,7 +308,7 @@ TEST(Validate, CustomThresholdsApply) {
   EXPECT_EQ(failed_names(v), std::vector<std::string>{"max_position_error"});
 }
 
-TEST(ValidationFile, HasExactlyTheKeysOfSpec7AndRoundTrips) {
+TEST(ValidationFile, HasExactlyTheDocumentedKeysAndRoundTrips) {
   const Plan plan = pinch_plan();
   const Validation v =
       validate_trace(plan, perfect_trace(plan, [](TraceSample& s) { s.simulated.y += 0.7; }));
@@ -349,6 +349,35 @@ TEST(ValidationFile, HasExactlyTheKeysOfSpec7AndRoundTrips) {
   } catch (const InputError& error) {
     EXPECT_NE(std::string(error.what()).find("validation.json"), std::string::npos);
     EXPECT_NE(std::string(error.what()).find("checks[1].passed"), std::string::npos);
+  }
+}
+
+// Files of the first version (no format, version or digests) are still read, so reports of old
+// runs can be rendered again; a version newer than this build knows is refused, naming the key.
+TEST(ValidationFile, TheFirstVersionIsReadAndANewerOneRefused) {
+  const Plan plan = pinch_plan();
+  const Validation v =
+      validate_trace(plan, perfect_trace(plan, [](TraceSample& s) { s.simulated.y += 0.7; }));
+  nlohmann::json first_version = validation_to_json(v);
+  for (const char* key :
+       {"format", "version", "plan_digest", "trace_digest", "graspless_version"}) {
+    first_version.erase(key);
+  }
+  const Validation old = parse_validation(first_version, "old/validation.json");
+  EXPECT_EQ(old.passed, v.passed);
+  EXPECT_EQ(old.metrics, v.metrics);
+  ASSERT_EQ(old.checks.size(), v.checks.size());
+  EXPECT_TRUE(old.plan_digest.empty());
+  EXPECT_TRUE(old.trace_digest.empty());
+
+  nlohmann::json newer = validation_to_json(v);
+  newer["version"] = newer["version"].get<int>() + 1;
+  try {
+    parse_validation(newer, "new/validation.json");
+    FAIL() << "a newer validation file was read";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("new/validation.json"), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("version"), std::string::npos);
   }
 }
 

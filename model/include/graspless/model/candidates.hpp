@@ -23,7 +23,6 @@ class CandidateSet {
   const std::vector<FingerLocation>& on_face(int face) const { return per_face_[face]; }
   // All candidates, face by face.
   const std::vector<FingerLocation>& all() const { return all_; }
-  int additions() const { return additions_; }
   // Mean number of candidates over usable faces.
   double mean_per_face() const;
   int target_per_face() const;
@@ -34,7 +33,6 @@ class CandidateSet {
   const Body* body_;
   FingerSpec fingers_;
   int side_ = 2;  // target per face is side_^2
-  int additions_ = 0;
   std::vector<std::vector<FingerLocation>> per_face_;
   std::vector<std::uint64_t> next_halton_index_;
   std::vector<FingerLocation> all_;

@@ -65,6 +65,8 @@ struct RunOptions {
   bool snapshots = true;
   // Above 0: plan with the physics check (plan --physics-check), at most this many replays.
   int physics_check_replays = 0;
+  // Shown in the footer of every run's report.
+  std::string command_line;
   // Called after each finished run, serialised (never two at once).
   std::function<void(const RunProgress&)> on_run;
   const std::atomic<bool>* cancel = nullptr;

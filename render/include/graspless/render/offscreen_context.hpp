@@ -36,8 +36,6 @@ class OffscreenContext {
   int samples() const { return samples_; }
   int width() const { return width_; }
   int height() const { return height_; }
-  // GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa".
-  std::string renderer_description() const;
 
  private:
   void allocate_framebuffers(int width, int height);

@@ -53,9 +53,6 @@ class Renderer {
   // Same, into `image`, whose storage is reused when its size matches.
   void render(const DrawList& scene, const Camera& camera, Image& image);
 
-  // The GL implementation, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6".
-  std::string gl_description() const;
-
  private:
   class Impl;
   std::unique_ptr<Impl> impl_;

@@ -35,6 +35,7 @@ struct BundleOptions {
   std::string video_preset = "veryfast";
   std::string title = "graspless report";
   std::vector<std::pair<std::string, std::string>> inputs;  // listed in the report, e.g. file names
+  std::string command_line;  // shown in the report's footer with the version and the time
   std::function<void(const BundleProgress&)> on_progress;
   const std::atomic<bool>* cancel = nullptr;  // checked between frames
 };

@@ -29,6 +29,10 @@ struct ReportContent {
   int video_frames_per_second = 30;
   double video_playback_speed = 1.0;
   std::vector<std::string> warnings;
+  // Shown in the footer beside the graspless version when not empty: when the report was written
+  // (e.g. "2026-12-17 16:50 UTC") and the command that wrote it.
+  std::string written_at;
+  std::string command_line;
 };
 
 // The report as one self-contained HTML page: no scripts, no network; plots are inline SVG and

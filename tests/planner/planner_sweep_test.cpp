@@ -1,0 +1,116 @@
+// Checks repeated over seeds, profiles and scenes: what the planner returns is valid, simplified
+// paths are never worse, and the short problem is solved nearly always. A separate binary with the
+// label `sweep`, which the sanitizer run leaves out: the other planner tests take the same code
+// paths once each.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "graspless/model/plan.hpp"
+#include "graspless/model/scene.hpp"
+#include "graspless/planner/bench.hpp"
+#include "graspless/planner/gmrrt.hpp"
+#include "graspless/planner/path_simplifier.hpp"
+#include "graspless/planner/plan_checker.hpp"
+#include "test_scenes.hpp"
+
+namespace graspless {
+namespace {
+
+// The fields of a plan file that measure the machine rather than the plan.
+std::string without_cpu_time(const Plan& plan) {
+  nlohmann::json document = plan_to_json(plan);
+  document["stats"].erase("cpu_time_s");
+  document["stats"].erase("simplify_cpu_s");
+  return document.dump(1);
+}
+
+TEST(Planner, ReturnedPlansPassTheChecker) {
+  const Scene scene = testing::short_problem();
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    PlannerOptions options;
+    options.seed = seed;
+    const Plan plan = plan_manipulation(scene, options);
+    ASSERT_TRUE(plan.reached) << seed;
+    const PlanCheck check = check_plan(plan);
+    EXPECT_TRUE(check.valid) << "seed " << seed << " waypoint " << check.waypoint << ": "
+                             << check.reason;
+    EXPECT_EQ(plan.path.front().action, WaypointAction::kStart);
+    EXPECT_EQ(plan.path.back().pose, scene.goal);
+    EXPECT_GT(plan.stats.step_checks, 0);
+    EXPECT_GT(plan.stats.lp_solves, 0);
+    EXPECT_GE(plan.stats.samples, plan.stats.iterations);
+    // Every step check is counted under one outcome; every move records its force margin.
+    EXPECT_EQ(plan.stats.step_outcomes.total(), plan.stats.step_checks);
+    EXPECT_GT(plan.stats.step_outcomes[StepOutcome::kAccepted], 0);
+    for (const Waypoint& waypoint : plan.path) {
+      if (waypoint.action != WaypointAction::kMove) continue;
+      ASSERT_TRUE(waypoint.force_margin.has_value());
+      EXPECT_GE(*waypoint.force_margin, scene.planner.z_min);
+    }
+  }
+}
+
+TEST(FastProfile, PlansAreValidDeterministicAndNeedFewIterations) {
+  for (const char* name : {"plan_a.json", "plan_b.json"}) {
+    Scene scene = load_scene(std::string(GRASPLESS_SOURCE_DIR) + "/assets/scenes/" + name);
+    scene.planner.profile = "fast";
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      PlannerOptions options;
+      options.seed = seed;
+      const Plan plan = plan_manipulation(scene, options);
+      ASSERT_TRUE(plan.reached) << name << " seed " << seed;
+      EXPECT_EQ(plan.profile, "fast");
+      const PlanCheck check = check_plan(plan);
+      EXPECT_TRUE(check.valid) << name << " seed " << seed << ": " << check.reason;
+      EXPECT_LT(plan.stats.iterations, 2000) << name;
+      EXPECT_EQ(without_cpu_time(plan), without_cpu_time(plan_manipulation(scene, options)));
+    }
+  }
+}
+
+// A statistic over seeds, not one lucky seed: the short problem is solved nearly always.
+TEST(Bench, ShortProblemSuccessRateOverSeeds) {
+  BenchOptions options;
+  options.trials = 20;
+  options.jobs = 2;
+  options.max_iterations = 20000;
+  options.seed = 2026;
+  const BenchSummary summary = summarize(run_bench(testing::short_problem(), options));
+  EXPECT_GE(summary.reached, 19);
+  EXPECT_EQ(summary.invalid_plans, 0);
+  EXPECT_GE(summary.mean_candidates_per_face, 4.0);
+  EXPECT_LE(summary.median_cpu_s, summary.p90_cpu_s);
+  EXPECT_LE(summary.p90_cpu_s, summary.max_cpu_s);
+}
+
+TEST(PathSimplifier, PlannedPathsStayValidNoLongerAndNoMoreRegrasps) {
+  for (const char* profile : {"paper", "fast"}) {
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      PlannerOptions options;
+      options.seed = seed;
+      options.profile = profile;
+      const Plan plan = plan_manipulation(testing::short_problem(), options);
+      ASSERT_TRUE(plan.reached) << profile << " seed " << seed;
+      const std::string where = std::string(profile) + " seed " + std::to_string(seed);
+      const PlanCheck check = check_plan(plan);
+      EXPECT_TRUE(check.valid) << where << " waypoint " << check.waypoint << ": " << check.reason;
+      const PlanStats& s = plan.stats;
+      EXPECT_LE(s.path_length, s.search_path_length + 1e-9) << where;
+      EXPECT_LE(s.path_regrasps, s.regrasps) << where;
+      const PathMeasure measured = measure_path(plan.path, plan.scene.planner.weights);
+      EXPECT_NEAR(measured.length, s.path_length, 1e-9) << where;
+      EXPECT_NEAR(measured.rotation, s.rotation, 1e-9) << where;
+      EXPECT_EQ(measured.regrasps, s.path_regrasps) << where;
+      EXPECT_GE(s.simplify_cpu_s, 0.0);
+      const double straight =
+          pose_distance(plan.scene.planner.weights, plan.scene.start, plan.scene.goal);
+      EXPECT_GE(s.path_length, straight - 1e-9) << where;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace graspless
