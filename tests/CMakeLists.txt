@@ -1,14 +1,14 @@
 include(GoogleTest)
 
-# graspless_add_test(NAME SOURCES ... LIBS ... [INCLUDES ...] [LABELS ...] [RUNS_CLI])
-# Registers every GoogleTest case of one test binary with CTest. Tests labelled `nightly` are the
-# slow physics suite (ctest -L nightly); everything else is the fast default run.
-# Tests labelled `sweep` repeat a check over many seeds, scenes or files; the sanitizer run leaves
-# them out, since the other tests take the same code paths. With GRASPLESS_NIGHTLY_TESTS off
-# (the sanitizer build) the nightly binaries are not built at all.
+# graspless_add_test(NAME SOURCES ... LIBS ... [INCLUDES ...] [LABELS label] [RUNS_CLI])
+# Registers every GoogleTest case of one test binary with CTest, under one label: `unit` (the
+# default), `sweep` or `nightly`. `nightly` is the slow physics suite (ctest -L nightly); the fast
+# default run is everything else. `sweep` tests repeat a check over many seeds, scenes or files;
+# the sanitizer run leaves them out, since the other tests take the same code paths. With
+# GRASPLESS_NIGHTLY_TESTS off (the sanitizer build) the nightly binaries are not built at all.
 function(graspless_add_test name)
   cmake_parse_arguments(ARG "RUNS_CLI" "" "SOURCES;LIBS;INCLUDES;LABELS" ${ARGN})
-  if("nightly" IN_LIST ARG_LABELS AND NOT GRASPLESS_NIGHTLY_TESTS)
+  if(ARG_LABELS STREQUAL "nightly" AND NOT GRASPLESS_NIGHTLY_TESTS)
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES})
@@ -27,6 +27,12 @@ function(graspless_add_test name)
   set(labels ${ARG_LABELS})
   if(NOT labels)
     set(labels unit)
+  endif()
+  list(LENGTH labels label_count)
+  if(label_count GREATER 1)
+    # gtest_discover_tests reads PROPERTIES as one list of names and values, so a second label
+    # would become a property name.
+    message(FATAL_ERROR "graspless_add_test(${name}): give one label, not ${labels}")
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endfunction()
@@ -48,7 +54,7 @@ endif()
 add_test(NAME schema_tests
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/schema/check_schemas.py
     ${PROJECT_SOURCE_DIR} $<TARGET_FILE:graspless> ${CMAKE_CURRENT_BINARY_DIR}/schema_work)
-set_tests_properties(schema_tests PROPERTIES LABELS "unit;sweep" TIMEOUT 300)
+set_tests_properties(schema_tests PROPERTIES LABELS sweep TIMEOUT 300)
 
 # cmake --install, then examples/consumer built against the installed package and run. Not in the
 # sanitizer and fuzz builds, whose libraries need their instrumentation at link time.

@@ -5,4 +5,4 @@ graspless_add_test(planner_tests
 # The same checks over many seeds, profiles and scenes (label `sweep`: the sanitizer run leaves
 # them out).
 graspless_add_test(planner_sweep_tests SOURCES planner_sweep_test.cpp
-  LIBS planner nlohmann_json::nlohmann_json LABELS unit sweep)
+  LIBS planner nlohmann_json::nlohmann_json LABELS sweep)
