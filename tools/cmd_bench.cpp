@@ -6,6 +6,7 @@
 #include "graspless/model/atomic_file.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/planner/bench.hpp"
+#include "planning.hpp"
 #ifdef GRASPLESS_HAVE_OMPL
 #include "graspless/compare/ompl_planner.hpp"
 #endif
@@ -22,8 +23,7 @@ struct BenchArguments {
   int jobs = 1;
   std::uint64_t seed = 1;
   std::vector<std::string> planners{"gmrrt"};
-  std::optional<std::string> profile;
-  std::optional<double> time_limit;
+  PlannerArguments planner;  // all but --seed, which is the base seed above
   std::optional<std::string> json;
 };
 
@@ -66,10 +66,10 @@ std::vector<PlannerChoice> parse_planners(const BenchArguments& args) {
   std::vector<PlannerChoice> choices;
   bool plain_gmrrt = false;
   for (const std::string& spec : args.planners) {
-    choices.push_back(parse_planner(spec, args.profile));
+    choices.push_back(parse_planner(spec, args.planner.profile));
     plain_gmrrt = plain_gmrrt || spec == "gmrrt";
   }
-  if (args.profile && !plain_gmrrt) {
+  if (args.planner.profile && !plain_gmrrt) {
     throw InputError("--profile applies to --planner gmrrt only (use gmrrt:fast or gmrrt:paper)");
   }
   return choices;
@@ -132,15 +132,7 @@ void add_bench_command(CLI::App& app, Action& action) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   command->add_option("--planner", args->planners, planner_help())->capture_default_str();
-  command
-      ->add_option("--profile", args->profile,
-                   "Profile of --planner gmrrt: fast (the default) or paper (the published "
-                   "algorithm)")
-      ->check(CLI::IsMember({"fast", "paper"}));
-  command
-      ->add_option("--time-limit", args->time_limit,
-                   "Wall-clock budget per trial in seconds (default: the scene's)")
-      ->check(finite_positive_seconds());
+  add_planner_options(*command, args->planner, SeedOption::kLeaveOut);
   command->add_option("--json", args->json,
                       "Write every trial and the summary to this file (an array of them when "
                       "several planners run; - for standard output)");
@@ -162,7 +154,8 @@ void add_bench_command(CLI::App& app, Action& action) {
         options.trials = args->trials;
         options.jobs = args->jobs;
         options.seed = args->seed;
-        options.time_limit_s = args->time_limit;
+        options.time_limit_s = args->planner.time_limit;
+        options.max_iterations = args->planner.max_iterations;
         options.cancel = &guard.flag();
         options.on_trial = [&progress, &choice](int finished, int total) {
           progress.update("bench " + choice.spec + ": " + std::to_string(finished) + "/" +

@@ -15,10 +15,7 @@ namespace {
 struct PlanArguments {
   std::string scene;
   std::string output;
-  std::optional<std::uint64_t> seed;
-  std::optional<double> time_limit;
-  std::optional<std::int64_t> max_iterations;
-  std::optional<std::string> profile;
+  PlannerArguments planner;
   PhysicsCheckArguments physics_check;
 };
 
@@ -56,30 +53,13 @@ void add_plan_command(CLI::App& app, Action& action) {
   command->add_option("scene", args->scene, "Scene file (JSON)")->required();
   command->add_option("-o,--output", args->output, "Plan file to write (- for standard output)")
       ->required();
-  command->add_option("--seed", args->seed, "Random seed (default: the scene's planner.seed)")
-      ->check(CLI::NonNegativeNumber);
-  command
-      ->add_option("--time-limit", args->time_limit,
-                   "Wall-clock budget in seconds (default: the scene's planner.time_limit_s)")
-      ->check(finite_positive_seconds());
-  command
-      ->add_option("--max-iterations", args->max_iterations,
-                   "Iteration cap (default: the scene's planner.max_iterations)")
-      ->check(CLI::PositiveNumber);
-  command
-      ->add_option("--profile", args->profile,
-                   "Planner profile: fast (the default) or paper (the published algorithm)")
-      ->check(CLI::IsMember({"fast", "paper"}));
+  add_planner_options(*command, args->planner);
   add_physics_check_options(*command, args->physics_check);
   command->callback([args, &action] {
     action = [args] {
       const Scene scene = load_scene(args->scene);
       const OutputFile output(args->output, "--output", {args->scene});
-      PlannerOptions options;
-      options.seed = args->seed;
-      options.time_limit_s = args->time_limit;
-      options.max_iterations = args->max_iterations;
-      options.profile = args->profile;
+      const PlannerOptions options = args->planner.options();
       const InterruptGuard guard;
       Plan plan;
       try {

@@ -207,9 +207,7 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
   struct Arguments {
     std::string scene;
     std::string out;
-    std::optional<std::uint64_t> seed;
-    std::optional<std::string> profile;
-    std::optional<double> time_limit;
+    PlannerArguments planner;
     PhysicsCheckArguments physics_check;
     std::string command_line;
   };
@@ -217,14 +215,7 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
   args->command_line = command_line;
   command->add_option("scene", args->scene, "Scene file (JSON)")->required();
   command->add_option("--out", args->out, "Output folder")->required();
-  command->add_option("--seed", args->seed, "Random seed (default: the scene's planner.seed)")
-      ->check(CLI::NonNegativeNumber);
-  command
-      ->add_option("--profile", args->profile,
-                   "Planner profile: fast (the default) or paper (the published algorithm)")
-      ->check(CLI::IsMember({"fast", "paper"}));
-  command->add_option("--time-limit", args->time_limit, "Planning budget in seconds")
-      ->check(finite_positive_seconds());
+  add_planner_options(*command, args->planner);
   add_physics_check_options(*command, args->physics_check);
   command->callback([args, &action] {
     action = [args] {
@@ -234,10 +225,7 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
           out, "--out", {args->scene},
           {"plan.json", "trace.json", "validation.json", "report.html", "replay.mp4"});
       const InterruptGuard guard;
-      PlannerOptions options;
-      options.seed = args->seed;
-      options.profile = args->profile;
-      options.time_limit_s = args->time_limit;
+      const PlannerOptions options = args->planner.options();
       std::optional<PhysicsChecked> checked;
       try {
         if (args->physics_check.enabled) {

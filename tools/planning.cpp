@@ -81,6 +81,36 @@ void print_physics_check(std::FILE* stream, const Plan& plan, int max_replays) {
   }
 }
 
+PlannerOptions PlannerArguments::options() const {
+  PlannerOptions options;
+  options.seed = seed;
+  options.profile = profile;
+  options.time_limit_s = time_limit;
+  options.max_iterations = max_iterations;
+  return options;
+}
+
+void add_planner_options(CLI::App& command, PlannerArguments& args, SeedOption seed) {
+  if (seed == SeedOption::kDeclare) {
+    command.add_option("--seed", args.seed, "Random seed (default: the scene's planner.seed)")
+        ->check(CLI::NonNegativeNumber);
+  }
+  command
+      .add_option("--profile", args.profile,
+                  "Planner profile: fast (the default) or paper (the published algorithm)")
+      ->check(CLI::IsMember({"fast", "paper"}));
+  command
+      .add_option("--time-limit", args.time_limit,
+                  "Wall-clock budget of each planning run in seconds (default: the scene's "
+                  "planner.time_limit_s)")
+      ->check(finite_positive_seconds());
+  command
+      .add_option("--max-iterations", args.max_iterations,
+                  "Iteration cap of each planning run (default: the scene's "
+                  "planner.max_iterations)")
+      ->check(CLI::PositiveNumber);
+}
+
 void add_physics_check_options(CLI::App& command, PhysicsCheckArguments& args) {
   auto* flag = command.add_flag(
       "--physics-check", args.enabled,

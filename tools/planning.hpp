@@ -1,5 +1,9 @@
 #pragma once
 
+#include <cstdint>
+#include <optional>
+#include <string>
+
 #include "cli_support.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
@@ -26,6 +30,21 @@ PhysicsChecked physics_checked_plan(const Scene& scene, PlannerOptions options, 
 
 // "physics check: passed on replay 2 of at most 6 (first try failed: ...)" and the like.
 void print_physics_check(std::FILE* stream, const Plan& plan, int max_replays);
+
+// --seed, --profile, --time-limit and --max-iterations, declared once for plan, verify and bench.
+// Each left out keeps the scene's value. bench declares its own --seed (the base of the trials'
+// seeds), so it asks for these without one.
+struct PlannerArguments {
+  std::optional<std::uint64_t> seed;
+  std::optional<std::string> profile;
+  std::optional<double> time_limit;
+  std::optional<std::int64_t> max_iterations;
+
+  PlannerOptions options() const;
+};
+enum class SeedOption { kDeclare, kLeaveOut };
+void add_planner_options(CLI::App& command, PlannerArguments& args,
+                         SeedOption seed = SeedOption::kDeclare);
 
 // The --physics-check and --max-replays options of `plan` and `verify`.
 struct PhysicsCheckArguments {
