@@ -4,6 +4,7 @@ add_library(report
   src/bundle.cpp
   src/frame_painter.cpp
   src/html_report.cpp
+  src/plan_sections.cpp
   src/html_writer.cpp
   src/moments.cpp
   src/plot_data.cpp

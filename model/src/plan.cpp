@@ -321,4 +321,16 @@ void save_plan(const Plan& plan, const std::filesystem::path& path) {
   write_file_atomically(path, plan_to_json(plan).dump(1) + "\n");
 }
 
+PathMeasure measure_path(std::span<const Waypoint> path, const Eigen::Vector3d& weights) {
+  PathMeasure measure;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (path[i].action == WaypointAction::kRegrasp) ++measure.regrasps;
+    if (path[i].action != WaypointAction::kMove || i == 0) continue;
+    ++measure.moves;
+    measure.length += pose_distance(weights, path[i - 1].pose, path[i].pose);
+    measure.rotation += std::abs(pose_difference(path[i - 1].pose, path[i].pose).z());
+  }
+  return measure;
+}
+
 }  // namespace graspless

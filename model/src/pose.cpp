@@ -14,6 +14,15 @@ Eigen::Vector3d pose_difference(const Pose& from, const Pose& to) {
   return {to.x - from.x, to.y - from.y, wrap_angle(to.theta - from.theta)};
 }
 
+Eigen::Vector3d weighted_difference(const Eigen::Vector3d& weights, const Pose& from,
+                                    const Pose& to) {
+  return pose_difference(from, to).cwiseProduct(weights.cwiseSqrt());
+}
+
+double pose_distance(const Eigen::Vector3d& weights, const Pose& a, const Pose& b) {
+  return weighted_difference(weights, a, b).norm();
+}
+
 Pose pose_plus(const Pose& pose, const Eigen::Vector3d& step) {
   return {pose.x + step.x(), pose.y + step.y(), wrap_angle(pose.theta + step.z())};
 }

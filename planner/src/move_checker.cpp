@@ -5,11 +5,6 @@
 
 namespace graspless {
 
-double pose_distance(const Eigen::Vector3d& weights, const Pose& a, const Pose& b) {
-  const Eigen::Vector3d delta = pose_difference(a, b);
-  return std::sqrt(weights.dot(delta.cwiseProduct(delta)));
-}
-
 Waypoint move_waypoint(std::span<const FingerLocation> fingers, const MoveStep& step) {
   Waypoint waypoint{WaypointAction::kMove, step.pose, {}, step.z};
   for (std::size_t i = 0; i < fingers.size(); ++i) {

@@ -374,17 +374,6 @@ std::vector<Waypoint> Simplifier::run(SimplifyReport& report) {
 
 }  // namespace
 
-PathMeasure measure_path(std::span<const Waypoint> path, const Eigen::Vector3d& weights) {
-  PathMeasure measure;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    if (path[i].action == WaypointAction::kRegrasp) ++measure.regrasps;
-    if (path[i].action != WaypointAction::kMove || i == 0) continue;
-    measure.length += pose_distance(weights, path[i - 1].pose, path[i].pose);
-    measure.rotation += std::abs(pose_difference(path[i - 1].pose, path[i].pose).z());
-  }
-  return measure;
-}
-
 std::vector<Waypoint> simplify_path(std::span<const Waypoint> path, MoveChecker& mover,
                                     const CollisionChecker& collision, Random& random,
                                     const PlannerParams& params, const SimplifyOptions& options,

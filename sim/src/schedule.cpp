@@ -150,11 +150,6 @@ const char* to_string(FingerPhase phase) {
 
 namespace {
 
-// Steps of a path in the planner's metric, so that angles between them weigh rotation as d does.
-Eigen::Vector3d weighted_step(const Pose& from, const Pose& to, const Eigen::Vector3d& weights) {
-  return pose_difference(from, to).cwiseProduct(weights.cwiseSqrt());
-}
-
 bool is_corner(const Eigen::Vector3d& before, const Eigen::Vector3d& after, double max_angle) {
   if (before.norm() == 0.0 || after.norm() == 0.0) return false;
   const double cosine = before.dot(after) / (before.norm() * after.norm());
@@ -385,8 +380,8 @@ void Schedule::add_legs(Motion& motion) const {
   for (std::size_t k = 1; k <= last; ++k) {
     const bool corner =
         k < last &&
-        is_corner(weighted_step(motion.poses[k - 1], motion.poses[k], weights_),
-                  weighted_step(motion.poses[k], motion.poses[k + 1], weights_), max_angle);
+        is_corner(weighted_difference(weights_, motion.poses[k - 1], motion.poses[k]),
+                  weighted_difference(weights_, motion.poses[k], motion.poses[k + 1]), max_angle);
     if (!corner && k < last) continue;
     Motion::Leg leg;
     leg.start_time = motion.duration();
@@ -407,7 +402,7 @@ void Schedule::add_move(int first, int last) {
     const Pose from = motion.poses.back();
     motion.poses.push_back(path_[w].pose);
     motion.distance.push_back(motion.distance.back() +
-                              weighted_step(from, path_[w].pose, weights_).norm());
+                              pose_distance(weights_, from, path_[w].pose));
     motion.theta.push_back(motion.theta.back() + pose_difference(from, path_[w].pose).z());
   }
   add_legs(motion);

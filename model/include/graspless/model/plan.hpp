@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -106,6 +107,17 @@ struct Plan {
   std::string recorded_digest;
   std::string written_by;
 };
+
+// A path's length in the planner's metric d, its total rotation and its moves and regrasps: what
+// path simplification trades, and what plans and reports show.
+struct PathMeasure {
+  double length = 0.0;    // sum of d over the moves
+  double rotation = 0.0;  // sum of |dtheta| over the moves, radians
+  int moves = 0;          // move waypoints
+  int regrasps = 0;       // regrasp waypoints
+};
+
+PathMeasure measure_path(std::span<const Waypoint> path, const Eigen::Vector3d& weights);
 
 // The SHA-256 of the plan's canonical content ("sha256:<hex>"): the scene and the path (poses,
 // fingers, modes, commands, z) serialised with sorted keys and shortest round-trip numbers. It

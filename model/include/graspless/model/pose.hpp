@@ -22,6 +22,13 @@ double wrap_angle(double angle);
 // X' - X with the angle difference wrapped into (-pi, pi].
 Eigen::Vector3d pose_difference(const Pose& from, const Pose& to);
 
+// The planner's pose metric d: d(a, b) = sqrt(w_x dx^2 + w_y dy^2 + w_theta dtheta^2), with the
+// angle difference wrapped. weighted_difference() is the vector whose length is d, so that angles
+// between steps weigh rotation as d does.
+Eigen::Vector3d weighted_difference(const Eigen::Vector3d& weights, const Pose& from,
+                                    const Pose& to);
+double pose_distance(const Eigen::Vector3d& weights, const Pose& a, const Pose& b);
+
 // X + s, angle wrapped into (-pi, pi].
 Pose pose_plus(const Pose& pose, const Eigen::Vector3d& step);
 

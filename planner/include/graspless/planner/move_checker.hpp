@@ -13,9 +13,6 @@
 
 namespace graspless {
 
-// The weighted pose distance d of docs/mechanics.md (angle difference wrapped).
-double pose_distance(const Eigen::Vector3d& weights, const Pose& a, const Pose& b);
-
 enum class MoveStop {
   kReached,          // every step was connectable
   kObjectCollision,  // the object would leave the field or hit an obstacle

@@ -12,16 +12,6 @@
 
 namespace graspless {
 
-// What simplification trades: the path's length in the planner's metric d, its total rotation
-// and its regrasps.
-struct PathMeasure {
-  double length = 0.0;    // sum of d over the moves
-  double rotation = 0.0;  // sum of |dtheta| over the moves, radians
-  int regrasps = 0;       // regrasp waypoints
-};
-
-PathMeasure measure_path(std::span<const Waypoint> path, const Eigen::Vector3d& weights);
-
 // Effort limits. Shortcuts are drawn at random; simplification ends after `max_attempts` draws,
 // after `max_failures` draws in a row that improved nothing, or when its step checks exceed
 // `step_budget` times the steps of a straight move from start to goal, whichever comes first.
