@@ -6,6 +6,7 @@ add_library(regress
   src/runner.cpp
   src/suite.cpp
   src/summary.cpp
+  src/summary_file.cpp
 )
 add_library(graspless::regress ALIAS regress)
 target_include_directories(regress PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
