@@ -14,10 +14,8 @@ struct CommandResult {
   std::string output;  // stdout and stderr
 };
 
-// Runs the graspless binary with `arguments`, with `environment` (e.g. "PATH=/x") in front.
-inline CommandResult run_graspless(const std::string& arguments,
-                                   const std::string& environment = "") {
-  const std::string command = environment + " " + GRASPLESS_BINARY + " " + arguments + " 2>&1";
+// Runs a shell command line and collects what it prints (redirect stderr in `command` to get it).
+inline CommandResult run_shell(const std::string& command) {
   FILE* pipe = popen(command.c_str(), "r");
   EXPECT_NE(pipe, nullptr);
   std::string output;
@@ -25,6 +23,12 @@ inline CommandResult run_graspless(const std::string& arguments,
   while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+// Runs the graspless binary with `arguments`, with `environment` (e.g. "PATH=/x") in front.
+inline CommandResult run_graspless(const std::string& arguments,
+                                   const std::string& environment = "") {
+  return run_shell(environment + " " + GRASPLESS_BINARY + " " + arguments + " 2>&1");
 }
 
 }  // namespace graspless::testing

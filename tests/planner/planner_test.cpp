@@ -15,13 +15,7 @@
 namespace graspless {
 namespace {
 
-// The fields of a plan file that measure the machine rather than the plan.
-std::string without_cpu_time(const Plan& plan) {
-  nlohmann::json document = plan_to_json(plan);
-  document["stats"].erase("cpu_time_s");
-  document["stats"].erase("simplify_cpu_s");
-  return document.dump(1);
-}
+using testing::without_cpu_time;
 
 TEST(Random, IsReproducibleAndInRange) {
   Random a(7);

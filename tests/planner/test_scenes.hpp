@@ -1,5 +1,9 @@
 #pragma once
 
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
 
 namespace graspless::testing {
@@ -16,6 +20,14 @@ inline Scene short_problem() {
   scene.planner.max_iterations = 20000;
   scene.planner.profile = "paper";
   return scene;
+}
+
+// A plan file without the fields that measure the machine rather than the plan.
+inline std::string without_cpu_time(const Plan& plan) {
+  nlohmann::json document = plan_to_json(plan);
+  document["stats"].erase("cpu_time_s");
+  document["stats"].erase("simplify_cpu_s");
+  return document.dump(1);
 }
 
 }  // namespace graspless::testing

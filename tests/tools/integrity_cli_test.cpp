@@ -377,19 +377,14 @@ TEST_F(IntegrityCli, AnUnwritableDirectoryIsFoundBeforeAnyWork) {
       command = std::string(GRASPLESS_BINARY) + " " + arguments + " 2>&1";
     }
     const auto start = std::chrono::steady_clock::now();
-    FILE* pipe = popen(command.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    std::string output;
-    std::array<char, 4096> buffer{};
-    while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-    const int status = pclose(pipe);
+    const auto [exit_code, output] = graspless::testing::run_shell(command);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fs::permissions(locked, fs::perms::owner_all);
     if (::geteuid() == 0 && contains(output, "unshare:")) {
       GTEST_SKIP() << "no mount namespace: " << output;
     }
-    EXPECT_EQ(WEXITSTATUS(status), 2) << output;
+    EXPECT_EQ(exit_code, 2) << output;
     EXPECT_TRUE(contains(output, "cannot")) << output;
     EXPECT_LT(seconds, 20.0) << "the check came after the work";
   }
