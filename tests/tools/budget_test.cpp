@@ -1,5 +1,6 @@
 // The planner keeps its budgets: on a problem without a solution it stops at its
-// wall-clock limit within 5 % and at exactly its iteration cap, and says which ended the run.
+// wall-clock limit within 5 % (10 % under AddressSanitizer) and at exactly its iteration cap, and
+// says which ended the run.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -30,6 +31,15 @@ double wall_seconds(const Scene& scene, const PlannerOptions& options, Plan& pla
 
 class Budgets : public ::testing::TestWithParam<std::string> {};
 
+// The limit is checked between iterations, so the run overshoots by at most the iteration in
+// progress: 5 % of the budget in an optimised build, and twice that with AddressSanitizer, whose
+// instrumentation makes one iteration several times slower.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kOvershoot = 0.10;
+#else
+constexpr double kOvershoot = 0.05;
+#endif
+
 // The paper profile: the planner checks its budgets between iterations, and a fast-profile
 // iteration (with its connection attempt to the goal) can last 0.1 s in the sanitizer build on
 // a loaded machine, more than 5 % of a short budget.
@@ -42,7 +52,7 @@ TEST(Budget, WallClockLimitIsKeptWithinFivePercent) {
   EXPECT_FALSE(plan.reached);
   EXPECT_EQ(plan.reason, "time_limit");
   EXPECT_GE(wall, kLimitS);
-  EXPECT_LE(wall, 1.05 * kLimitS) << plan.stats.iterations << " iterations";
+  EXPECT_LE(wall, (1.0 + kOvershoot) * kLimitS) << plan.stats.iterations << " iterations";
   // CPU time cannot exceed the wall time of a single-threaded run (plus clock granularity).
   EXPECT_LE(plan.stats.cpu_time_s, wall + 0.01);
   EXPECT_GT(plan.stats.iterations, 0);
