@@ -1,6 +1,8 @@
 // The planner's memory on a problem it cannot solve: a goal inside concentric square rings of
-// 5,000 unit boxes (without a cap on candidate locations this once grew past 800 MB within a
-// minute). The whole default time budget must run in under 300 MB. A minute per run, so nightly.
+// 5,000 unit boxes (before candidate locations had a cap this grew past 800 MB within a minute).
+// Today the candidates stay at their initial count here, since extensions near the start succeed;
+// memory grows with the search tree, and the whole default time budget must run in under 300 MB.
+// A minute per run, so nightly.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <unistd.h>
