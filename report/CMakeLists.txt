@@ -16,5 +16,5 @@ add_library(graspless::report ALIAS report)
 target_include_directories(report PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(report
-  PUBLIC render_scene sim validate model
+  PUBLIC render_scene motion validate model
   PRIVATE graspless_build_flags)

@@ -1,12 +1,11 @@
-# Replay of a plan in Bullet: the world, the finger controllers, the schedule and the trace.
+# Replay of a plan in Bullet: the world, the finger controllers and the replay loop, which
+# follows a motion::Schedule and records a motion::Trace.
 add_library(sim
   src/bullet_world.cpp
   src/contact_friction.cpp
   src/force_controller.cpp
   src/prism_geometry.cpp
   src/replay.cpp
-  src/schedule.cpp
-  src/trace.cpp
 )
 add_library(graspless::sim ALIAS sim)
 target_include_directories(sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -14,5 +13,5 @@ target_include_directories(sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_D
 # Bullet stays private to this module. PkgConfig::BULLET is an imported target, so its headers come
 # in as SYSTEM includes (our warning flags stay clean) together with -DBT_USE_DOUBLE_PRECISION.
 target_link_libraries(sim
-  PUBLIC model
+  PUBLIC motion model
   PRIVATE graspless_build_flags PkgConfig::BULLET)

@@ -39,6 +39,7 @@ endfunction()
 
 add_subdirectory(model)
 add_subdirectory(planner)
+add_subdirectory(motion)
 add_subdirectory(sim)
 add_subdirectory(validate)
 add_subdirectory(physics_check)

@@ -7,9 +7,9 @@
 #include "cli_support.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
+#include "graspless/motion/trace.hpp"
 #include "graspless/report/bundle.hpp"
 #include "graspless/report/timeline.hpp"
-#include "graspless/sim/trace.hpp"
 #include "graspless/validate/validate.hpp"
 
 namespace graspless::cli {
@@ -63,8 +63,8 @@ std::function<void(const report::BundleProgress&)> progress_reporter(ProgressLin
 int run_render(const RenderArguments& args) {
   const ImageSize size = parse_size(args.size, args.video.has_value());
   const Plan plan = load_plan(args.plan);
-  std::optional<sim::Trace> trace;
-  if (args.trace) trace = sim::load_trace(*args.trace);
+  std::optional<motion::Trace> trace;
+  if (args.trace) trace = motion::load_trace(*args.trace);
   if (trace) {
     try {
       validate::require_trace_of_plan(plan, *trace);

@@ -16,7 +16,7 @@
 namespace graspless::cli {
 namespace {
 
-void print_replay_summary(std::FILE* stream, const sim::Trace& trace) {
+void print_replay_summary(std::FILE* stream, const motion::Trace& trace) {
   std::fprintf(stream,
                "replayed %.2f s in %.2f s wall, %.2f s CPU (%.0fx real time per CPU second)%s\n",
                trace.stats.sim_time_s, trace.stats.wall_time_s, trace.stats.cpu_time_s,
@@ -44,7 +44,7 @@ int report_validation(std::FILE* stream, const validate::Validation& validation)
 
 // The report folder: snapshots, replay.mp4 and report.html. A missing ffmpeg is a warning.
 // Returns how many snapshots were written (all of them unless interrupted).
-std::size_t write_report(const Plan& plan, const sim::Trace& trace,
+std::size_t write_report(const Plan& plan, const motion::Trace& trace,
                          const validate::Validation& validation, const std::filesystem::path& out,
                          const std::string& scene_path, const std::string& command_line,
                          const InterruptGuard& guard) {
@@ -86,10 +86,10 @@ void require_checked_plan(const Plan& plan, const std::string& path) {
 
 // replay_plan refuses what it cannot replay faithfully (a command outside the force range); the
 // message then names the file.
-sim::Trace replay_named(const Plan& plan, const std::string& path, const InterruptGuard& guard,
-                        bool unchecked) {
+motion::Trace replay_named(const Plan& plan, const std::string& path, const InterruptGuard& guard,
+                           bool unchecked) {
   try {
-    sim::Trace trace = replay_with_progress(plan, guard);
+    motion::Trace trace = replay_with_progress(plan, guard);
     trace.unchecked = unchecked;
     return trace;
   } catch (const InputError& error) {
@@ -97,7 +97,7 @@ sim::Trace replay_named(const Plan& plan, const std::string& path, const Interru
   }
 }
 
-void print_early_stop(std::FILE* stream, const sim::Trace& trace) {
+void print_early_stop(std::FILE* stream, const motion::Trace& trace) {
   std::fprintf(stream, "the replay stopped early at t = %.3f s", trace.stats.sim_time_s);
   if (trace.blow_up) {
     std::fprintf(stream, " (segment %d): blow-up: %s\n", trace.blow_up->segment,
@@ -139,8 +139,8 @@ void add_replay_command(CLI::App& app, Action& action) {
       const OutputFile output(args->output, "--output", {args->plan});
       const InterruptGuard guard;
       try {
-        const sim::Trace trace = replay_named(plan, args->plan, guard, args->unchecked);
-        output.write(sim::trace_to_json(trace).dump() + "\n");
+        const motion::Trace trace = replay_named(plan, args->plan, guard, args->unchecked);
+        output.write(motion::trace_to_json(trace).dump() + "\n");
         std::FILE* messages = output.messages();
         print_replay_summary(messages, trace);
         std::fprintf(messages, "wrote %s\n", output.name().c_str());
@@ -179,7 +179,7 @@ void add_validate_command(CLI::App& app, Action& action) {
   command->callback([args, &action] {
     action = [args] {
       const Plan plan = load_plan(args->plan);
-      const sim::Trace trace = sim::load_trace(args->trace);
+      const motion::Trace trace = motion::load_trace(args->trace);
       const OutputFile output(args->output, "--output", {args->plan, args->trace});
       const validate::Validation validation = [&] {
         try {
@@ -260,9 +260,9 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
       }
       try {
         // The physics check has replayed the plan already; that replay is the evidence.
-        const sim::Trace trace =
+        const motion::Trace trace =
             checked->trace ? std::move(*checked->trace) : replay_with_progress(plan, guard);
-        sim::save_trace(trace, out / "trace.json");
+        motion::save_trace(trace, out / "trace.json");
         print_replay_summary(stdout, trace);
         if (!trace.completed) print_early_stop(stdout, trace);
         const validate::Validation validation = checked->validation

@@ -36,7 +36,7 @@ Plan plan_with_progress(const Scene& scene, PlannerOptions options, const Interr
   return plan_manipulation(scene, options);
 }
 
-sim::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard) {
+motion::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard) {
   ProgressLine progress;
   sim::ReplayOptions options;
   options.progress_interval_s = 0.25;

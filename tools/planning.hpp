@@ -20,7 +20,7 @@ namespace graspless::cli {
 struct ReplayInterrupted {};
 
 Plan plan_with_progress(const Scene& scene, PlannerOptions options, const InterruptGuard& guard);
-sim::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard);
+motion::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard);
 
 // plan --physics-check and verify --physics-check: prints each replay's verdict on `messages`.
 // Throws ReplayInterrupted when interrupted during a replay; an interrupted search returns a plan

@@ -7,5 +7,5 @@ add_library(graspless::validate ALIAS validate)
 target_include_directories(validate PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(validate
-  PUBLIC sim model
+  PUBLIC motion model
   PRIVATE graspless_build_flags)

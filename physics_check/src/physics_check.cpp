@@ -10,7 +10,7 @@
 namespace graspless {
 namespace {
 
-using sim::SegmentKind;
+using motion::SegmentKind;
 
 // A ban covers steps this share of Delta from the failing one: the neighbouring steps of the
 // same move and any other path crossing that spot with those fingers.
@@ -51,14 +51,14 @@ const validate::Check* check_named(const validate::Validation& validation,
 
 }  // namespace
 
-std::vector<StepBan> bans_for_failure(const Plan& plan, const sim::Trace& trace,
+std::vector<StepBan> bans_for_failure(const Plan& plan, const motion::Trace& trace,
                                       const validate::Validation& validation) {
   if (validation.passed || !validation.diagnosis || plan.path.size() < 2) return {};
   const validate::Diagnosis& diagnosis = *validation.diagnosis;
   const double radius = kBanRadiusShare * plan.scene.planner.step;
   const auto segment_index = static_cast<std::size_t>(diagnosis.segment);
   if (segment_index >= trace.segments.size()) return {};
-  const sim::Segment& segment = trace.segments[segment_index];
+  const motion::Segment& segment = trace.segments[segment_index];
   std::vector<StepBan> bans;
   switch (segment.kind) {
     case SegmentKind::kMove: {

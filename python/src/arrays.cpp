@@ -49,7 +49,7 @@ py::array_t<double> plan_commands(const Plan& plan) {
   return out;
 }
 
-py::array_t<double> trace_times(const sim::Trace& trace) {
+py::array_t<double> trace_times(const motion::Trace& trace) {
   py::array_t<double> out(static_cast<py::ssize_t>(trace.samples.size()));
   auto view = out.mutable_unchecked<1>();
   for (std::size_t i = 0; i < trace.samples.size(); ++i) {
@@ -58,24 +58,24 @@ py::array_t<double> trace_times(const sim::Trace& trace) {
   return out;
 }
 
-py::array_t<double> trace_poses(const sim::Trace& trace, bool simulated) {
+py::array_t<double> trace_poses(const motion::Trace& trace, bool simulated) {
   auto out = matrix(trace.samples.size(), 6);
   auto view = out.mutable_unchecked<2>();
   for (std::size_t i = 0; i < trace.samples.size(); ++i) {
-    const sim::Pose6& p = simulated ? trace.samples[i].simulated : trace.samples[i].planned;
+    const motion::Pose6& p = simulated ? trace.samples[i].simulated : trace.samples[i].planned;
     const double values[6] = {p.x, p.y, p.z, p.roll, p.pitch, p.yaw};
     for (py::ssize_t k = 0; k < 6; ++k) view(static_cast<py::ssize_t>(i), k) = values[k];
   }
   return out;
 }
 
-py::array_t<double> trace_finger_values(const sim::Trace& trace, bool contact) {
+py::array_t<double> trace_finger_values(const motion::Trace& trace, bool contact) {
   const auto fingers = static_cast<std::size_t>(trace.finger_count);
   auto out = matrix(trace.samples.size(), fingers);
   auto view = out.mutable_unchecked<2>();
   for (std::size_t i = 0; i < trace.samples.size(); ++i) {
     for (std::size_t f = 0; f < fingers; ++f) {
-      const sim::FingerSample& sample = trace.samples[i].fingers[f];
+      const motion::FingerSample& sample = trace.samples[i].fingers[f];
       view(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(f)) =
           contact ? (sample.in_contact ? 1.0 : 0.0) : sample.normal_force;
     }

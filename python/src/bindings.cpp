@@ -93,7 +93,7 @@ py::dict check(const Plan& plan) {
 }
 
 // Like `graspless replay`: only a plan that reached its goal and passes check_plan.
-sim::Trace replay(const Plan& plan) {
+motion::Trace replay(const Plan& plan) {
   if (!plan.reached || plan.path.empty()) {
     throw InputError("replay: expected a plan that reached its goal (" + plan.reason + ")");
   }
@@ -105,7 +105,7 @@ sim::Trace replay(const Plan& plan) {
 }
 
 std::vector<std::filesystem::path> render(const Plan& plan, const std::filesystem::path& out,
-                                          const sim::Trace* trace,
+                                          const motion::Trace* trace,
                                           const validate::Validation* validation, bool video,
                                           int width, int height) {
   report::BundleOptions options;
@@ -151,20 +151,22 @@ void bind_files(py::module_& m) {
   m.def("load_plan", &load_plan, py::arg("path"));
   m.def("save_plan", &save_plan, py::arg("plan"), py::arg("path"));
 
-  py::class_<sim::Trace>(m, "Trace", "The recorded replay of a plan in Bullet")
-      .def_readonly("completed", &sim::Trace::completed)
-      .def_readonly("stop_reason", &sim::Trace::stop_reason)
-      .def_property_readonly("digest", &sim::trace_digest)
+  py::class_<motion::Trace>(m, "Trace", "The recorded replay of a plan in Bullet")
+      .def_readonly("completed", &motion::Trace::completed)
+      .def_readonly("stop_reason", &motion::Trace::stop_reason)
+      .def_property_readonly("digest", &motion::trace_digest)
       .def_property_readonly("times", &trace_times)
-      .def_property_readonly("planned", [](const sim::Trace& t) { return trace_poses(t, false); })
-      .def_property_readonly("simulated", [](const sim::Trace& t) { return trace_poses(t, true); })
+      .def_property_readonly("planned",
+                             [](const motion::Trace& t) { return trace_poses(t, false); })
+      .def_property_readonly("simulated",
+                             [](const motion::Trace& t) { return trace_poses(t, true); })
       .def_property_readonly("normal_forces",
-                             [](const sim::Trace& t) { return trace_finger_values(t, false); })
+                             [](const motion::Trace& t) { return trace_finger_values(t, false); })
       .def_property_readonly("in_contact",
-                             [](const sim::Trace& t) { return trace_finger_values(t, true); })
-      .def("to_json", [](const sim::Trace& t) { return sim::trace_to_json(t).dump(); });
-  m.def("load_trace", &sim::load_trace, py::arg("path"));
-  m.def("save_trace", &sim::save_trace, py::arg("trace"), py::arg("path"));
+                             [](const motion::Trace& t) { return trace_finger_values(t, true); })
+      .def("to_json", [](const motion::Trace& t) { return motion::trace_to_json(t).dump(); });
+  m.def("load_trace", &motion::load_trace, py::arg("path"));
+  m.def("save_trace", &motion::save_trace, py::arg("trace"), py::arg("path"));
 
   py::class_<validate::Validation>(m, "Validation", "A replay compared with its plan")
       .def_readonly("passed", &validate::Validation::passed)
@@ -193,7 +195,7 @@ PYBIND11_MODULE(_graspless, m) {
         "Replays a checked plan in Bullet (the GIL is released)");
   m.def(
       "validate",
-      [](const Plan& plan, const sim::Trace& trace) {
+      [](const Plan& plan, const motion::Trace& trace) {
         return validate::validate_trace(plan, trace);
       },
       py::arg("plan"), py::arg("trace"), py::call_guard<py::gil_scoped_release>());

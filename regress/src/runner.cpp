@@ -164,7 +164,7 @@ class RunExecutor {
   // False when cancelled mid-replay.
   bool replay_and_report(const RegressCase& regress_case, const Plan& plan, const fs::path& folder,
                          RunResult& result) const {
-    std::optional<sim::Trace> trace;
+    std::optional<motion::Trace> trace;
     std::optional<validate::Validation> validation;
     try {
       trace =
@@ -185,7 +185,7 @@ class RunExecutor {
   }
 
   // The report is a convenience: failing to draw it is recorded, never fatal to the run.
-  void write_report(const RegressCase& regress_case, const Plan& plan, const sim::Trace* trace,
+  void write_report(const RegressCase& regress_case, const Plan& plan, const motion::Trace* trace,
                     const validate::Validation* validation, const fs::path& folder,
                     RunResult& result) const {
     report::BundleOptions bundle;

@@ -141,7 +141,7 @@ std::vector<fs::path> BundleResult::written() const {
   return files;
 }
 
-BundleResult write_report_bundle(const Plan& plan, const sim::Trace* trace,
+BundleResult write_report_bundle(const Plan& plan, const motion::Trace* trace,
                                  const validate::Validation* validation, const fs::path& directory,
                                  const BundleOptions& options) {
   if (options.width < 2 || options.height < 2) {

@@ -59,13 +59,13 @@ void paste(render::Image& target, const render::Image& source, int x, int y) {
 // Even, so the inset can be centred exactly; a third of the frame height.
 int inset_size(int frame_height) { return std::max(2, (frame_height / 3) & ~1); }
 
-const char* moving_phase_name(sim::FingerPhase phase) {
+const char* moving_phase_name(motion::FingerPhase phase) {
   switch (phase) {
-    case sim::FingerPhase::kLift:
+    case motion::FingerPhase::kLift:
       return "lifting";
-    case sim::FingerPhase::kTravel:
+    case motion::FingerPhase::kTravel:
       return "travelling";
-    case sim::FingerPhase::kApproach:
+    case motion::FingerPhase::kApproach:
       return "approaching";
     default:
       return "idle";
@@ -200,7 +200,7 @@ void FramePainter::draw_inset(const render::DrawList& scene) {
 }
 
 void FramePainter::draw_caption(const MotionState& state) {
-  const std::vector<sim::Segment>& segments = timeline_.segments();
+  const std::vector<motion::Segment>& segments = timeline_.segments();
   const int count = std::max<int>(1, static_cast<int>(segments.size()));
   std::string text = render::format_caption(state.time, timeline_.action_at(state.time),
                                             std::min(state.segment + 1, count), count);

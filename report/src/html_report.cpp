@@ -133,7 +133,7 @@ std::string summary_section(const MotionTimeline& timeline, const ReportContent&
   if (std::isfinite(figures.min_z))
     table.add("smallest step stability z", format_number(figures.min_z));
   table.add("planned duration", format_fixed(timeline.schedule().duration(), 2) + " s");
-  if (const sim::Trace* trace = timeline.trace()) {
+  if (const motion::Trace* trace = timeline.trace()) {
     table.add("replay",
               format_fixed(timeline.duration(), 2) + " s simulated" +
                   (trace->completed ? "" : ", stopped early: " + escape_html(trace->stop_reason)));

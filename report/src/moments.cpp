@@ -7,7 +7,7 @@ namespace graspless::report {
 namespace {
 
 Moment final_moment(const MotionTimeline& timeline) {
-  const sim::Trace* trace = timeline.trace();
+  const motion::Trace* trace = timeline.trace();
   const bool stopped_early = trace != nullptr && !trace->completed;
   const bool reached = timeline.plan().reached && !stopped_early;
   Moment moment;
@@ -27,19 +27,19 @@ Moment final_moment(const MotionTimeline& timeline) {
 }  // namespace
 
 std::vector<Moment> snapshot_moments(const MotionTimeline& timeline) {
-  const std::vector<sim::Segment>& segments = timeline.segments();
+  const std::vector<motion::Segment>& segments = timeline.segments();
   const double end = timeline.duration();
   std::vector<Moment> moments;
   // Just before a segment's end, so the caption still names the segment (its end time belongs to
   // the next one).
-  const auto just_before_end = [end](const sim::Segment& segment) {
+  const auto just_before_end = [end](const motion::Segment& segment) {
     return std::min(std::max(segment.start_time, segment.end_time - 1e-6), end);
   };
   const double start_time = segments.empty() ? 0.0 : just_before_end(segments.front());
   moments.push_back({.slug = "start", .title = "Start", .time = start_time, .segment = 0});
   int regrasps = 0;
-  for (const sim::Segment& segment : segments) {
-    if (segment.kind != sim::SegmentKind::kRegrasp || segment.end_time > end) continue;
+  for (const motion::Segment& segment : segments) {
+    if (segment.kind != motion::SegmentKind::kRegrasp || segment.end_time > end) continue;
     ++regrasps;
     moments.push_back({.slug = "regrasp-" + std::to_string(regrasps),
                        .title = "Regrasp " + std::to_string(regrasps) + " (waypoint " +

@@ -33,24 +33,24 @@ std::string mode_text(const PlannedFinger& finger) {
 
 // The fingers a segment works with: those of its moves, or the ones it places.
 const std::vector<PlannedFinger>& segment_fingers(const Plan& plan,
-                                                  const std::vector<sim::Segment>& segments,
+                                                  const std::vector<motion::Segment>& segments,
                                                   std::size_t index) {
-  const sim::Segment& segment = segments[index];
+  const motion::Segment& segment = segments[index];
   const auto waypoint = [&](int i) -> const Waypoint& {
     return plan.path[static_cast<std::size_t>(
         std::clamp<int>(i, 0, static_cast<int>(plan.path.size()) - 1))];
   };
-  if (segment.kind != sim::SegmentKind::kMove && index + 1 < segments.size() &&
-      segments[index + 1].kind == sim::SegmentKind::kMove) {
+  if (segment.kind != motion::SegmentKind::kMove && index + 1 < segments.size() &&
+      segments[index + 1].kind == motion::SegmentKind::kMove) {
     return waypoint(segments[index + 1].first_waypoint).fingers;
   }
-  return waypoint(segment.kind == sim::SegmentKind::kHold ? segment.last_waypoint
-                                                          : segment.first_waypoint)
+  return waypoint(segment.kind == motion::SegmentKind::kHold ? segment.last_waypoint
+                                                             : segment.first_waypoint)
       .fingers;
 }
 
 // Commanded force range of each force-controlled finger over a move segment.
-std::string command_text(const Plan& plan, const sim::Segment& segment,
+std::string command_text(const Plan& plan, const motion::Segment& segment,
                          const std::vector<PlannedFinger>& fingers) {
   std::vector<std::string> parts;
   for (std::size_t f = 0; f < fingers.size(); ++f) {
@@ -60,7 +60,7 @@ std::string command_text(const Plan& plan, const sim::Segment& segment,
     }
     double lo = fingers[f].control.normal_force;
     double hi = lo;
-    if (segment.kind == sim::SegmentKind::kMove) {
+    if (segment.kind == motion::SegmentKind::kMove) {
       for (int w = segment.first_waypoint; w <= segment.last_waypoint; ++w) {
         const auto& at = plan.path[static_cast<std::size_t>(w)].fingers;
         if (f < at.size()) {
@@ -75,8 +75,8 @@ std::string command_text(const Plan& plan, const sim::Segment& segment,
   return join(parts, "<br>");
 }
 
-std::string min_z_text(const Plan& plan, const sim::Segment& segment) {
-  if (segment.kind != sim::SegmentKind::kMove) return "";
+std::string min_z_text(const Plan& plan, const motion::Segment& segment) {
+  if (segment.kind != motion::SegmentKind::kMove) return "";
   double lowest = std::numeric_limits<double>::infinity();
   for (int w = segment.first_waypoint; w <= segment.last_waypoint; ++w) {
     const auto& z = plan.path[static_cast<std::size_t>(w)].z;
@@ -87,12 +87,12 @@ std::string min_z_text(const Plan& plan, const sim::Segment& segment) {
 
 std::string segments_table(const MotionTimeline& timeline, const Body& body) {
   const Plan& plan = timeline.plan();
-  const std::vector<sim::Segment>& segments = timeline.schedule().segments();
+  const std::vector<motion::Segment>& segments = timeline.schedule().segments();
   HtmlTable table({"segment", "action", "time [s]", "waypoints", "fingers (face, u, v)", "modes",
                    "commanded force", "min z"},
                   "numbers");
   for (std::size_t i = 0; i < segments.size(); ++i) {
-    const sim::Segment& segment = segments[i];
+    const motion::Segment& segment = segments[i];
     const std::vector<PlannedFinger>& fingers = segment_fingers(plan, segments, i);
     std::vector<std::string> places;
     std::vector<std::string> modes;
@@ -105,7 +105,7 @@ std::string segments_table(const MotionTimeline& timeline, const Body& body) {
                                       : std::to_string(segment.first_waypoint) + "&ndash;" +
                                             std::to_string(segment.last_waypoint);
     table.add_row(
-        {std::to_string(segment.index), sim::to_string(segment.kind),
+        {std::to_string(segment.index), motion::to_string(segment.kind),
          format_fixed(segment.start_time, 2) + "&ndash;" + format_fixed(segment.end_time, 2),
          waypoints, join(places, "<br>"), join(modes, "<br>"), command_text(plan, segment, fingers),
          min_z_text(plan, segment)});
@@ -253,7 +253,7 @@ std::string planner_section(const Plan& plan) {
 }
 
 std::string replay_section(const MotionTimeline& timeline) {
-  const sim::Trace* trace = timeline.trace();
+  const motion::Trace* trace = timeline.trace();
   if (trace == nullptr) {
     return section(
         "replay", "Replay",

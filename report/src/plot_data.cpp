@@ -23,19 +23,19 @@ const char* const kFingerColors[] = {"#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
 // One row of plot data: what the plots show at one instant.
 struct PlotSample {
   double time = 0.0;
-  sim::Pose6 planned;
-  std::optional<sim::Pose6> simulated;
+  motion::Pose6 planned;
+  std::optional<motion::Pose6> simulated;
   std::vector<double> normal_force{};  // NaN while a slot is empty or unknown (planned motion)
   std::vector<double> command{};       // NaN unless force-controlled
 };
 
-std::vector<PlotSample> replay_samples(const sim::Trace& trace) {
+std::vector<PlotSample> replay_samples(const motion::Trace& trace) {
   std::vector<PlotSample> rows;
   rows.reserve(trace.samples.size());
-  for (const sim::TraceSample& sample : trace.samples) {
+  for (const motion::TraceSample& sample : trace.samples) {
     PlotSample row{.time = sample.time, .planned = sample.planned, .simulated = sample.simulated};
-    for (const sim::FingerSample& finger : sample.fingers) {
-      const bool present = finger.phase != sim::FingerPhase::kAbsent;
+    for (const motion::FingerSample& finger : sample.fingers) {
+      const bool present = finger.phase != motion::FingerPhase::kAbsent;
       row.normal_force.push_back(present ? finger.normal_force : kNaN);
       row.command.push_back(finger.commanded_force.value_or(kNaN));
     }
@@ -63,8 +63,8 @@ std::vector<PlotSample> planned_samples(const MotionTimeline& timeline) {
 
 std::vector<PlotBand> regrasp_bands(const MotionTimeline& timeline) {
   std::vector<PlotBand> bands;
-  for (const sim::Segment& segment : timeline.segments()) {
-    if (segment.kind == sim::SegmentKind::kRegrasp) {
+  for (const motion::Segment& segment : timeline.segments()) {
+    if (segment.kind == motion::SegmentKind::kRegrasp) {
       bands.push_back({segment.start_time, segment.end_time});
     }
   }
@@ -153,7 +153,7 @@ std::vector<Plot> error_plots(const std::vector<PlotSample>& rows,
   PlotSeries heading_series{
       .label = "heading error", .color = kSimulatedColor, .dashed = false, .x = {}, .y = {}};
   for (const PlotSample& row : rows) {
-    const sim::Pose6& s = *row.simulated;
+    const motion::Pose6& s = *row.simulated;
     position_series.x.push_back(row.time);
     position_series.y.push_back(std::hypot(s.x - row.planned.x, s.y - row.planned.y));
     heading_series.x.push_back(row.time);

@@ -15,7 +15,7 @@ namespace {
 double lerp(double a, double b, double s) { return a + (b - a) * s; }
 double lerp_angle(double a, double b, double s) { return a + wrap_angle(b - a) * s; }
 
-sim::Pose6 interpolate(const sim::Pose6& a, const sim::Pose6& b, double s) {
+motion::Pose6 interpolate(const motion::Pose6& a, const motion::Pose6& b, double s) {
   return {lerp(a.x, b.x, s),
           lerp(a.y, b.y, s),
           lerp(a.z, b.z, s),
@@ -27,23 +27,23 @@ sim::Pose6 interpolate(const sim::Pose6& a, const sim::Pose6& b, double s) {
 // Continuous quantities are interpolated. Discrete ones (phase, mode) are those of the last sample
 // at or before the time: the next sample may already belong to the next segment. Forces are
 // averages over the interval before a sample, so they come from the later one.
-FingerState interpolate(const sim::FingerSample& a, const sim::FingerSample& b, double s) {
-  const sim::FingerSample& known = s < 1.0 ? a : b;
+FingerState interpolate(const motion::FingerSample& a, const motion::FingerSample& b, double s) {
+  const motion::FingerSample& known = s < 1.0 ? a : b;
   FingerState state;
   state.phase = known.phase;
-  state.present = known.phase != sim::FingerPhase::kAbsent;
+  state.present = known.phase != motion::FingerPhase::kAbsent;
   const bool both_present =
-      a.phase != sim::FingerPhase::kAbsent && b.phase != sim::FingerPhase::kAbsent;
+      a.phase != motion::FingerPhase::kAbsent && b.phase != motion::FingerPhase::kAbsent;
   state.center =
       both_present ? Eigen::Vector3d(a.center + (b.center - a.center) * s) : known.center;
   state.mode = known.mode;
-  state.on_face = known.phase == sim::FingerPhase::kEngaged;
+  state.on_face = known.phase == motion::FingerPhase::kEngaged;
   state.normal_force = b.normal_force;
   state.commanded_force = known.commanded_force ? b.commanded_force : std::nullopt;
   return state;
 }
 
-void check_trace_matches_plan(const sim::Trace& trace, const sim::Schedule& schedule) {
+void check_trace_matches_plan(const motion::Trace& trace, const motion::Schedule& schedule) {
   const auto& planned = schedule.segments();
   const std::size_t count = trace.segments.size();
   bool matches = count <= planned.size();
@@ -62,17 +62,17 @@ void check_trace_matches_plan(const sim::Trace& trace, const sim::Schedule& sche
 // The segment running at time t: the last one starting at or before t (a segment's end time
 // belongs to the next one). The samples cannot say this: the sample after t may be the next
 // segment's first.
-std::optional<int> segment_containing(const std::vector<sim::Segment>& segments, double t) {
+std::optional<int> segment_containing(const std::vector<motion::Segment>& segments, double t) {
   const auto after = std::upper_bound(
       segments.begin(), segments.end(), t,
-      [](double time, const sim::Segment& segment) { return time < segment.start_time; });
+      [](double time, const motion::Segment& segment) { return time < segment.start_time; });
   if (after == segments.begin()) return std::nullopt;
   return (after - 1)->index;
 }
 
 }  // namespace
 
-Eigen::Isometry3d pose6_transform(const sim::Pose6& pose) {
+Eigen::Isometry3d pose6_transform(const motion::Pose6& pose) {
   Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
   transform.translate(Eigen::Vector3d(pose.x, pose.y, pose.z));
   transform.rotate(Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ()) *
@@ -112,14 +112,14 @@ double video_frame_time(int index, double duration_s, int fps) {
   return std::clamp(static_cast<double>(index) / fps, 0.0, std::max(duration_s, 0.0));
 }
 
-MotionTimeline::MotionTimeline(const Plan& plan, const sim::Trace* trace)
+MotionTimeline::MotionTimeline(const Plan& plan, const motion::Trace* trace)
     : plan_(&plan),
       trace_(trace != nullptr && !trace->samples.empty() ? trace : nullptr),
-      schedule_(plan, trace != nullptr ? trace->schedule : sim::ScheduleOptions{}) {
+      schedule_(plan, trace != nullptr ? trace->schedule : motion::ScheduleOptions{}) {
   if (trace_ == nullptr) return;
   check_trace_matches_plan(*trace_, schedule_);
   const double spacing = 2e-3 * plan.scene.field.maxCoeff();
-  for (const sim::TraceSample& sample : trace_->samples) {
+  for (const motion::TraceSample& sample : trace_->samples) {
     const Eigen::Vector2d point(sample.simulated.x, sample.simulated.y);
     if (path_points_.empty() || (point - path_points_.back()).norm() >= spacing) {
       path_points_.push_back(point);
@@ -128,7 +128,7 @@ MotionTimeline::MotionTimeline(const Plan& plan, const sim::Trace* trace)
   }
 }
 
-const std::vector<sim::Segment>& MotionTimeline::segments() const {
+const std::vector<motion::Segment>& MotionTimeline::segments() const {
   return trace_ != nullptr && !trace_->segments.empty() ? trace_->segments : schedule_.segments();
 }
 
@@ -145,16 +145,16 @@ MotionState MotionTimeline::planned_state(double t) const {
   MotionState state;
   state.time = t;
   state.segment = schedule_.segment_at(t);
-  state.planned = sim::Pose6::planar(schedule_.planned_pose(t));
+  state.planned = motion::Pose6::planar(schedule_.planned_pose(t));
   state.object = state.planned;
   for (int slot = 0; slot < schedule_.slot_count(); ++slot) {
-    const sim::FingerTarget target = schedule_.finger_target(slot, t);
+    const motion::FingerTarget target = schedule_.finger_target(slot, t);
     FingerState finger;
     finger.phase = target.phase;
-    finger.present = target.phase != sim::FingerPhase::kAbsent && target.finger.has_value();
+    finger.present = target.phase != motion::FingerPhase::kAbsent && target.finger.has_value();
     finger.center = target.center;
     if (target.finger) finger.mode = target.finger->control.mode;
-    finger.on_face = target.phase == sim::FingerPhase::kEngaged;
+    finger.on_face = target.phase == motion::FingerPhase::kEngaged;
     finger.normal_force = target.normal_force;
     if (target.force_controlled()) finger.commanded_force = target.normal_force;
     state.fingers.push_back(finger);
@@ -163,12 +163,13 @@ MotionState MotionTimeline::planned_state(double t) const {
 }
 
 MotionState MotionTimeline::replayed_state(double t) const {
-  const std::vector<sim::TraceSample>& samples = trace_->samples;
+  const std::vector<motion::TraceSample>& samples = trace_->samples;
   const auto later = std::lower_bound(
       samples.begin(), samples.end(), t,
-      [](const sim::TraceSample& sample, double time) { return sample.time < time; });
-  const sim::TraceSample& b = later == samples.end() ? samples.back() : *later;
-  const sim::TraceSample& a = later == samples.begin() || later == samples.end() ? b : *(later - 1);
+      [](const motion::TraceSample& sample, double time) { return sample.time < time; });
+  const motion::TraceSample& b = later == samples.end() ? samples.back() : *later;
+  const motion::TraceSample& a =
+      later == samples.begin() || later == samples.end() ? b : *(later - 1);
   const double span = b.time - a.time;
   const double s = span > 0.0 ? std::clamp((t - a.time) / span, 0.0, 1.0) : 1.0;
 
@@ -189,17 +190,17 @@ std::vector<Eigen::Vector2d> MotionTimeline::simulated_path_until(double t) cons
   std::vector<Eigen::Vector2d> points(path_points_.begin(),
                                       path_points_.begin() + (end - path_times_.begin()));
   if (trace_ != nullptr && !points.empty()) {
-    const sim::Pose6 now = at(t).object;
+    const motion::Pose6 now = at(t).object;
     points.emplace_back(now.x, now.y);
   }
   return points;
 }
 
 std::string MotionTimeline::action_at(double t) const {
-  const std::vector<sim::Segment>& all = segments();
+  const std::vector<motion::Segment>& all = segments();
   if (all.empty()) return "start";
   const int index = at(t).segment;
-  return sim::to_string(
+  return motion::to_string(
       all[static_cast<std::size_t>(std::clamp<int>(index, 0, static_cast<int>(all.size()) - 1))]
           .kind);
 }

@@ -88,6 +88,7 @@ struct BulletWorld::Impl {
   FrictionGains finger_friction_gains;
   // The footprint's corners (object frame, on the floor) and their ties to the floor.
   std::vector<Eigen::Vector3d> corners;
+  std::vector<Eigen::Vector2d> footprint;  // the same corners, in the floor plane
   std::vector<FloorFriction> corner_friction;
   Eigen::Vector3d floor_friction_on_object = Eigen::Vector3d::Zero();  // in the last step
   Eigen::Vector3d gravity;
@@ -186,7 +187,8 @@ void BulletWorld::Impl::add_floor_friction(const Body& body, const WorldSettings
   const double share = body.mass() / static_cast<double>(body.footprint().size());
   const FrictionGains gains = friction_gains(share, world_settings.contact_friction_bandwidth,
                                              world_settings.contact_friction_damping_ratio);
-  for (const Eigen::Vector2d& corner : body.footprint()) {
+  footprint = body.footprint();
+  for (const Eigen::Vector2d& corner : footprint) {
     corners.emplace_back(corner.x(), corner.y(), 0.0);
     corner_friction.emplace_back(gains, object_floor_friction);
   }
@@ -196,6 +198,7 @@ btRigidBody& BulletWorld::Impl::add_static_box(const Eigen::Vector3d& half_exten
                                                const Eigen::Isometry3d& pose, double friction,
                                                int user_index) {
   auto shape = std::make_unique<btBoxShape>(to_bt(half_extents));
+  shape->initializePolyhedralFeatures();  // see add_object()
   btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get(), btVector3(0, 0, 0));
   info.m_startWorldTransform = to_bt(pose);
   auto body = std::make_unique<btRigidBody>(info);
@@ -240,6 +243,9 @@ void BulletWorld::Impl::add_object(const Scene& scene, const Body& body, const P
     hull->recalcLocalAabb();
     // The hull was shrunk by the margin that Bullet adds back around it, so faces are exact.
     hull->setMargin(geometry.hull_margin);
+    // Face clipping against the (equally prepared) ground: the whole bottom face touches at
+    // once, where a distance query would report one point a step.
+    hull->initializePolyhedralFeatures();
     shape = std::move(hull);
   }
   btRigidBody::btRigidBodyConstructionInfo info(body.mass(), nullptr, shape.get(),
@@ -474,8 +480,8 @@ void BulletWorld::Impl::apply_finger_friction(const ObjectState& state) {
   }
 }
 
-// What each footprint corner pressed on the floor with in the last step: every contact point of
-// the object on the ground counts for the corner nearest to it.
+// What each footprint corner pressed on the floor with in the last step: each contact point of
+// the object on the ground is shared among the corners with its resultant and moments kept.
 std::vector<double> BulletWorld::Impl::corner_normal_forces(const ObjectState& state) const {
   std::vector<double> forces(corners.size(), 0.0);
   const Eigen::Isometry3d world_to_object = state.object_to_world.inverse();
@@ -490,13 +496,8 @@ std::vector<double> BulletWorld::Impl::corner_normal_forces(const ObjectState& s
       const Eigen::Vector3d on_object =
           world_to_object *
           to_eigen(object_is_body0 ? point.getPositionWorldOnA() : point.getPositionWorldOnB());
-      std::size_t nearest = 0;
-      for (std::size_t c = 1; c < corners.size(); ++c) {
-        if ((corners[c] - on_object).squaredNorm() < (corners[nearest] - on_object).squaredNorm()) {
-          nearest = c;
-        }
-      }
-      forces[nearest] += point.getAppliedImpulse() / settings.time_step;
+      add_to_footprint_vertices(footprint, on_object.head<2>(),
+                                point.getAppliedImpulse() / settings.time_step, forces);
     }
   }
   return forces;
@@ -545,6 +546,7 @@ EnvironmentContact BulletWorld::environment_contact() const {
     accumulate_manifold(manifold, object_is_body0, impl_->settings.time_step, contact);
   }
   contact.force_on_object += impl_->floor_friction_on_object;
+  contact.vertex_loads = impl_->corner_normal_forces(object_state());
   return contact;
 }
 

@@ -1,6 +1,7 @@
 #include "contact_friction.hpp"
 
 #include <algorithm>
+#include <cassert>
 
 namespace graspless::sim {
 namespace {
@@ -62,6 +63,46 @@ Eigen::Vector3d FloorFriction::force(const Eigen::Vector3d& corner,
   // Sliding: the floor's end of the tie follows the corner.
   if (sliding) anchor_on_floor_ = tangential(corner, up) + force / gains_.stiffness;
   return force;
+}
+
+namespace {
+
+double cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+  return u.x() * v.y() - u.y() * v.x();
+}
+
+// Barycentric weights of `p` in the triangle (a, b, c); negative outside it.
+Eigen::Vector3d barycentric(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                            const Eigen::Vector2d& c, const Eigen::Vector2d& p) {
+  const double area = cross(b - a, c - a);
+  return {cross(b - p, c - p) / area, cross(c - p, a - p) / area, cross(a - p, b - p) / area};
+}
+
+}  // namespace
+
+void add_to_footprint_vertices(const std::vector<Eigen::Vector2d>& footprint,
+                               const Eigen::Vector2d& point, double load,
+                               std::vector<double>& vertex_loads) {
+  assert(footprint.size() >= 3 && vertex_loads.size() == footprint.size());
+  // The fan triangle whose weights are least negative holds the point (or is nearest to it).
+  std::size_t best = 1;
+  Eigen::Vector3d best_weights = Eigen::Vector3d::Zero();
+  double best_deficit = 1e300;
+  for (std::size_t i = 1; i + 1 < footprint.size(); ++i) {
+    const Eigen::Vector3d w = barycentric(footprint[0], footprint[i], footprint[i + 1], point);
+    const double deficit = -w.cwiseMin(0.0).sum();
+    if (deficit < best_deficit) {
+      best_deficit = deficit;
+      best = i;
+      best_weights = w;
+    }
+  }
+  // Outside the footprint: clamped to it, keeping the whole load.
+  best_weights = best_weights.cwiseMax(0.0);
+  best_weights /= best_weights.sum();
+  vertex_loads[0] += load * best_weights[0];
+  vertex_loads[best] += load * best_weights[1];
+  vertex_loads[best + 1] += load * best_weights[2];
 }
 
 }  // namespace graspless::sim

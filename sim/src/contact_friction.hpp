@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "graspless/sim/bullet_world.hpp"
 
@@ -79,5 +80,15 @@ class FloorFriction {
   double mu_;
   std::optional<Eigen::Vector3d> anchor_on_floor_;
 };
+
+// Adds a floor contact's `load` at `point` (object frame, on the floor) to the footprint's
+// vertices (convex, counter-clockwise), in shares with the same resultant and the same tilting
+// moments: the barycentric weights of the point in the fan triangle (vertex 0, i, i + 1) that
+// holds it. A point outside the footprint counts where it projects onto it. Bullet may report a
+// face contact at points between the vertices; the floor friction acts at the vertices, and a
+// share by nearest vertex would shift the load and so the friction's moment.
+void add_to_footprint_vertices(const std::vector<Eigen::Vector2d>& footprint,
+                               const Eigen::Vector2d& point, double load,
+                               std::vector<double>& vertex_loads);
 
 }  // namespace graspless::sim

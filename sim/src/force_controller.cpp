@@ -30,10 +30,10 @@ ForceController::ForceController(const Body& body, double radius, double mass,
       max_normal_force_(max_normal_force),
       press_depth_(2 * std::max(max_normal_force, 1e-9) / normal_stiffness_) {}
 
-double ForceController::normal_force(const FingerTarget& target,
+double ForceController::normal_force(const motion::FingerTarget& target,
                                      const FaceRelation& relation) const {
   // Positive values push the finger into the face.
-  if (target.phase == FingerPhase::kApproach) {
+  if (target.phase == motion::FingerPhase::kApproach) {
     const double pd =
         normal_stiffness_ * (relation.gap - target.gap) + normal_damping_ * relation.gap_rate;
     return std::clamp(pd, -max_normal_force_, max_normal_force_);
@@ -43,8 +43,8 @@ double ForceController::normal_force(const FingerTarget& target,
   return std::clamp(pd, 0.0, std::min(target.normal_force, max_normal_force_));
 }
 
-Eigen::Vector3d ForceController::force(const FingerTarget& target, const FingerState& finger,
-                                       const ObjectState& object) const {
+Eigen::Vector3d ForceController::force(const motion::FingerTarget& target,
+                                       const FingerState& finger, const ObjectState& object) const {
   const FaceRelation relation =
       relate_to_face(*body_, target.finger->location.face, radius_, finger, object);
   const Eigen::Vector3d& n = relation.normal;

@@ -3,9 +3,9 @@
 #include <Eigen/Core>
 
 #include "graspless/model/body.hpp"
+#include "graspless/motion/schedule.hpp"
 #include "graspless/sim/bullet_world.hpp"
 #include "graspless/sim/replay.hpp"
-#include "graspless/sim/schedule.hpp"
 
 namespace graspless::sim {
 
@@ -28,11 +28,11 @@ class ForceController {
   ForceController(const Body& body, double radius, double mass, const Eigen::Vector3d& gravity,
                   const ForceFingerGains& gains, double max_normal_force);
 
-  Eigen::Vector3d force(const FingerTarget& target, const FingerState& finger,
+  Eigen::Vector3d force(const motion::FingerTarget& target, const FingerState& finger,
                         const ObjectState& object) const;
 
  private:
-  double normal_force(const FingerTarget& target, const FaceRelation& relation) const;
+  double normal_force(const motion::FingerTarget& target, const FaceRelation& relation) const;
 
   const Body* body_;
   double radius_;

@@ -7,14 +7,16 @@
 namespace graspless::sim {
 namespace {
 
-// Largest margin that still leaves the shrunk hull a healthy solid.
+// Bullet's distance queries (fingertips) add the margin around the shrunk hull, its face clipping
+// (the floor) uses the shrunk hull itself; a margin this thin keeps both within a thousandth of a
+// unit of the true faces. Capped so that the shrunk hull of a tiny prism stays a healthy solid.
 double hull_margin_for(const std::vector<Eigen::Vector2d>& polygon, double height) {
   double shortest_edge = height;
   for (std::size_t i = 0; i < polygon.size(); ++i) {
     shortest_edge =
         std::min(shortest_edge, (polygon[(i + 1) % polygon.size()] - polygon[i]).norm());
   }
-  return std::min(0.04, 0.05 * shortest_edge);
+  return std::min(0.001, 0.05 * shortest_edge);
 }
 
 }  // namespace

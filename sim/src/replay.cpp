@@ -17,24 +17,24 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-FingerBodyMode body_mode_for(const FingerTarget& target) {
+FingerBodyMode body_mode_for(const motion::FingerTarget& target) {
   switch (target.phase) {
-    case FingerPhase::kAbsent:
-    case FingerPhase::kTravel:
+    case motion::FingerPhase::kAbsent:
+    case motion::FingerPhase::kTravel:
       return FingerBodyMode::kGhost;
-    case FingerPhase::kLift:
+    case motion::FingerPhase::kLift:
       return FingerBodyMode::kKinematic;
-    case FingerPhase::kApproach:
-    case FingerPhase::kEngaged:
+    case motion::FingerPhase::kApproach:
+    case motion::FingerPhase::kEngaged:
       return target.force_controlled() ? FingerBodyMode::kDynamic : FingerBodyMode::kKinematic;
   }
   return FingerBodyMode::kGhost;
 }
 
-Pose6 pose6_of(const Eigen::Isometry3d& object_to_world) {
+motion::Pose6 pose6_of(const Eigen::Isometry3d& object_to_world) {
   const Eigen::Matrix3d r = object_to_world.linear();
   const Eigen::Vector3d p = object_to_world.translation();
-  Pose6 pose;
+  motion::Pose6 pose;
   pose.x = p.x();
   pose.y = p.y();
   pose.z = p.z();
@@ -49,7 +49,7 @@ bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 // Per finger slot: the body's current mode, what the schedule asks of it, and what has been
 // measured since the last trace sample.
 struct Slot {
-  FingerTarget target;
+  motion::FingerTarget target;
   // A finger that switches from force to position control starts its kinematic path where it
   // actually is and blends onto the planned path, so the switch gives the object no kick.
   Eigen::Vector3d handover_offset = Eigen::Vector3d::Zero();
@@ -82,7 +82,7 @@ struct Slot {
 class Replayer {
  public:
   Replayer(const Plan& plan, const ReplayOptions& options, const ProgressCallback& progress);
-  Trace run();
+  motion::Trace run();
 
  private:
   void prepare_tick(double t_next);
@@ -95,19 +95,19 @@ class Replayer {
   void apply_forces();
   void measure_contacts();
   std::optional<std::string> blow_up_reason() const;
-  TraceSample take_sample(double t);
-  FingerSample sample_finger(int slot, int segment, const ObjectState& object);
+  motion::TraceSample take_sample(double t);
+  motion::FingerSample sample_finger(int slot, int segment, const ObjectState& object);
   void report_progress(double t, Clock::time_point started);
 
   const Plan& plan_;
   ReplayOptions options_;
   const ProgressCallback& progress_;
   Body body_;
-  Schedule schedule_;
+  motion::Schedule schedule_;
   BulletWorld world_;
   ForceController controller_;
   std::vector<Slot> slots_;
-  std::vector<GuardedStop> guarded_stops_;
+  std::vector<motion::GuardedStop> guarded_stops_;
 };
 
 Replayer::Replayer(const Plan& plan, const ReplayOptions& options, const ProgressCallback& progress)
@@ -205,16 +205,16 @@ void Replayer::guarded_approach(int s, double t, const Pose& planned, const Obje
 void Replayer::guard_target(int s, double t, const Pose& planned, const ObjectState& object,
                             const Eigen::Vector3d& height) {
   Slot& slot = slots_[static_cast<std::size_t>(s)];
-  const FingerTarget& target = slot.target;
-  const bool on_face = target.finger && (target.phase == FingerPhase::kApproach ||
-                                         target.phase == FingerPhase::kEngaged ||
-                                         target.phase == FingerPhase::kLift);
+  const motion::FingerTarget& target = slot.target;
+  const bool on_face = target.finger && (target.phase == motion::FingerPhase::kApproach ||
+                                         target.phase == motion::FingerPhase::kEngaged ||
+                                         target.phase == motion::FingerPhase::kLift);
   if (!on_face || (slot.guard && !(slot.guard->location == target.finger->location))) {
     slot.guard.reset();
     slot.guarding = false;
   }
   if (!on_face) return;
-  if (target.phase == FingerPhase::kApproach && !target.force_controlled()) {
+  if (target.phase == motion::FingerPhase::kApproach && !target.force_controlled()) {
     guarded_approach(s, t, planned, object, height);
     return;
   }
@@ -242,7 +242,7 @@ void Replayer::prepare_tick(double t_next) {
     }
     if (mode == FingerBodyMode::kDynamic) continue;
     const double blend_time = std::max(options_.schedule.lift_time, 0.05);
-    const double remaining = 1.0 - smoothstep((t_next - slot.handover_start) / blend_time);
+    const double remaining = 1.0 - motion::smoothstep((t_next - slot.handover_start) / blend_time);
     world_.set_finger_center(s, slot.target.center + remaining * slot.handover_offset);
   }
 }
@@ -321,9 +321,9 @@ std::optional<std::string> Replayer::blow_up_reason() const {
   return std::nullopt;
 }
 
-FingerSample Replayer::sample_finger(int s, int segment, const ObjectState& object) {
+motion::FingerSample Replayer::sample_finger(int s, int segment, const ObjectState& object) {
   Slot& slot = slots_[static_cast<std::size_t>(s)];
-  FingerSample sample;
+  motion::FingerSample sample;
   sample.phase = slot.target.phase;
   sample.center = world_.finger_state(s).center;
   sample.in_contact = slot.in_contact;
@@ -344,7 +344,7 @@ FingerSample Replayer::sample_finger(int s, int segment, const ObjectState& obje
     slot.reference_location = finger.location;
     slot.reference_uv.reset();
   }
-  if (slot.target.phase != FingerPhase::kEngaged || !slot.in_contact) return sample;
+  if (slot.target.phase != motion::FingerPhase::kEngaged || !slot.in_contact) return sample;
   const Face& face = body_.face(finger.location.face);
   const Eigen::Vector3d p = object.object_to_world.inverse() * sample.center - face.center;
   const Eigen::Vector2d uv(p.dot(face.t1), p.dot(face.t2));
@@ -353,11 +353,11 @@ FingerSample Replayer::sample_finger(int s, int segment, const ObjectState& obje
   return sample;
 }
 
-TraceSample Replayer::take_sample(double t) {
-  TraceSample sample;
+motion::TraceSample Replayer::take_sample(double t) {
+  motion::TraceSample sample;
   sample.time = t;
   sample.segment = schedule_.segment_at(t);
-  sample.planned = Pose6::planar(schedule_.planned_pose(t));
+  sample.planned = motion::Pose6::planar(schedule_.planned_pose(t));
   const ObjectState object = world_.object_state();
   sample.simulated = pose6_of(object.object_to_world);
   for (int s = 0; s < schedule_.slot_count(); ++s) {
@@ -377,7 +377,7 @@ void Replayer::report_progress(double t, Clock::time_point started) {
   progress_(report);
 }
 
-Trace Replayer::run() {
+motion::Trace Replayer::run() {
   const auto started = Clock::now();
   const double cpu_started = thread_cpu_seconds();
   const double dt = options_.time_step;
@@ -387,7 +387,7 @@ Trace Replayer::run() {
   const auto ticks_per_report = std::max<std::int64_t>(
       1, static_cast<std::int64_t>(std::llround(options_.progress_interval_s / dt)));
 
-  Trace trace;
+  motion::Trace trace;
   trace.time_step = dt;
   trace.sample_rate = 1.0 / (static_cast<double>(ticks_per_sample) * dt);
   trace.solver_iterations = options_.solver_iterations;
@@ -405,7 +405,7 @@ Trace Replayer::run() {
     ++tick;
     measure_contacts();
     if (const auto reason = blow_up_reason()) {
-      trace.blow_up = BlowUp{t_next, schedule_.segment_at(t_next), *reason};
+      trace.blow_up = motion::BlowUp{t_next, schedule_.segment_at(t_next), *reason};
       trace.stop_reason = "blow_up";
       break;
     }
@@ -432,8 +432,8 @@ Trace Replayer::run() {
 
 }  // namespace
 
-Trace replay_plan(const Plan& plan, const ReplayOptions& options,
-                  const ProgressCallback& progress) {
+motion::Trace replay_plan(const Plan& plan, const ReplayOptions& options,
+                          const ProgressCallback& progress) {
   if (plan.path.empty()) throw InputError("plan: \"path\" is empty; nothing to replay");
   // A force controller limited to max_normal_force would press with less than the command and
   // replay some other plan; such a command is refused, never clamped.
@@ -451,7 +451,7 @@ Trace replay_plan(const Plan& plan, const ReplayOptions& options,
     }
   }
   Replayer replayer(plan, options, progress);
-  Trace trace = replayer.run();
+  motion::Trace trace = replayer.run();
   trace.plan_digest = plan_digest(plan);
   return trace;
 }

@@ -5,7 +5,7 @@
 namespace graspless {
 namespace {
 
-using sim::SegmentKind;
+using motion::SegmentKind;
 
 const std::vector<FingerLocation> kFirstFingers = {{1, 0.0, 0.0}, {3, 0.0, 0.0}};
 const std::vector<FingerLocation> kSecondFingers = {{2, 0.0, 0.0}, {4, 0.0, 0.0}};
@@ -28,7 +28,7 @@ struct Fixture {
     for (double x : {12.0, 12.5}) add(WaypointAction::kMove, x, kSecondFingers);
     plan.reached = true;
     const auto segment = [&](int index, SegmentKind kind, int first, int last) {
-      sim::Segment s;
+      motion::Segment s;
       s.index = index;
       s.kind = kind;
       s.first_waypoint = first;
@@ -54,7 +54,8 @@ struct Fixture {
     validate::Diagnosis diagnosis;
     diagnosis.check = "max_slip";
     diagnosis.segment = segment;
-    diagnosis.segment_kind = sim::to_string(trace.segments[static_cast<std::size_t>(segment)].kind);
+    diagnosis.segment_kind =
+        motion::to_string(trace.segments[static_cast<std::size_t>(segment)].kind);
     diagnosis.waypoint = waypoint;
     diagnosis.time = 3.5;
     validation.diagnosis = diagnosis;
@@ -66,7 +67,7 @@ struct Fixture {
   }
 
   Plan plan;
-  sim::Trace trace;
+  motion::Trace trace;
 };
 
 TEST(PhysicsCheckBans, AMoveFailureBansItsSegmentUpToTheFailingStep) {

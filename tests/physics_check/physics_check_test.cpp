@@ -24,7 +24,7 @@ void expect_consistent(const PhysicsChecked& checked, int max_replays) {
   ASSERT_TRUE(plan.physics_check.has_value());
   const PhysicsCheckRecord& record = *plan.physics_check;
   ASSERT_TRUE(checked.trace && checked.validation);
-  EXPECT_EQ(record.trace_digest, sim::trace_digest(*checked.trace));
+  EXPECT_EQ(record.trace_digest, motion::trace_digest(*checked.trace));
   EXPECT_EQ(checked.trace->plan_digest, plan_digest(plan));
   EXPECT_EQ(record.passed, checked.validation->passed);
   if (plan.reached) {

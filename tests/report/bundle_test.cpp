@@ -67,7 +67,7 @@ void expect_no_temporaries(const TestDirectory& directory) {
 TEST(Bundle, WritesSnapshotsVideoAndReportOfAReplay) {
   TestDirectory directory;
   const Plan plan = push_regrasp_push_plan();
-  const sim::Trace trace = synthetic_trace(plan);
+  const motion::Trace trace = synthetic_trace(plan);
   const validate::Validation validation = validate::validate_trace(plan, trace);
   const BundleResult result =
       write_report_bundle(plan, &trace, &validation, directory.path(), small_bundle());

@@ -79,7 +79,7 @@ TEST(HtmlReport, PlannedMotionHasEverySectionAndNoScripts) {
 
 TEST(HtmlReport, ReplayShowsVerdictChecksAndErrorPlots) {
   const Plan plan = push_regrasp_push_plan();
-  const sim::Trace trace = synthetic_trace(plan, 0.8);
+  const motion::Trace trace = synthetic_trace(plan, 0.8);
   const validate::Validation validation = validate::validate_trace(plan, trace);
   const MotionTimeline timeline(plan, &trace);
   ReportContent content;

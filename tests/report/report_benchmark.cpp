@@ -12,9 +12,9 @@
 
 #include "frame_painter.hpp"
 #include "graspless/model/plan.hpp"
+#include "graspless/motion/trace.hpp"
 #include "graspless/report/timeline.hpp"
 #include "graspless/report/video.hpp"
-#include "graspless/sim/trace.hpp"
 #include "report_fixtures.hpp"
 
 namespace {
@@ -65,12 +65,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   const Plan plan = load_plan(argv[1]);
-  std::optional<sim::Trace> trace;
+  std::optional<motion::Trace> trace;
   const std::string trace_argument = argc > 2 ? argv[2] : "-";
   if (trace_argument == "synthetic") {
     trace = report::testing::synthetic_trace(plan);
   } else if (trace_argument != "-") {
-    trace = sim::load_trace(trace_argument);
+    trace = motion::load_trace(trace_argument);
   }
   const double seconds = argc > 3 ? std::stod(argv[3]) : 60.0;
   if (trace) {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "graspless/sim/schedule.hpp"
+#include "graspless/motion/schedule.hpp"
 #include "test_plans.hpp"
 
 namespace graspless::report::testing {
@@ -20,29 +20,29 @@ Plan push_regrasp_push_plan() {
   return plan;
 }
 
-sim::Trace synthetic_trace(const Plan& plan, double lag) {
-  sim::Trace trace;
+motion::Trace synthetic_trace(const Plan& plan, double lag) {
+  motion::Trace trace;
   trace.plan_digest = plan_digest(plan);
-  const sim::Schedule schedule(plan, trace.schedule);
+  const motion::Schedule schedule(plan, trace.schedule);
   trace.segments = schedule.segments();
   trace.finger_count = schedule.slot_count();
   const double duration = schedule.duration();
   const int count = static_cast<int>(std::floor(duration * trace.sample_rate)) + 1;
   for (int i = 0; i < count; ++i) {
     const double t = i / trace.sample_rate;
-    sim::TraceSample sample;
+    motion::TraceSample sample;
     sample.time = t;
     sample.segment = schedule.segment_at(t);
-    sample.planned = sim::Pose6::planar(schedule.planned_pose(t));
+    sample.planned = motion::Pose6::planar(schedule.planned_pose(t));
     sample.simulated = sample.planned;
     sample.simulated.x -= lag * t / duration;
     for (int slot = 0; slot < schedule.slot_count(); ++slot) {
-      const sim::FingerTarget target = schedule.finger_target(slot, t);
-      sim::FingerSample finger;
+      const motion::FingerTarget target = schedule.finger_target(slot, t);
+      motion::FingerSample finger;
       finger.phase = target.phase;
       if (target.finger) finger.mode = target.finger->control.mode;
       finger.center = target.center;
-      finger.in_contact = target.phase == sim::FingerPhase::kEngaged;
+      finger.in_contact = target.phase == motion::FingerPhase::kEngaged;
       finger.contact_fraction = finger.in_contact ? 1.0 : 0.0;
       if (target.force_controlled()) {
         finger.commanded_force = target.normal_force;

@@ -1,7 +1,7 @@
 #pragma once
 
 #include "graspless/model/plan.hpp"
-#include "graspless/sim/trace.hpp"
+#include "graspless/motion/trace.hpp"
 
 namespace graspless::report::testing {
 
@@ -12,6 +12,6 @@ Plan push_regrasp_push_plan();
 // A trace as a replay would record it at 100 Hz, made from the plan's schedule without physics:
 // the simulated object trails the plan by `lag` in x (growing linearly to it by the end) and
 // every finger presses with the commanded force (force control) or 4 (position control).
-sim::Trace synthetic_trace(const Plan& plan, double lag = 0.2);
+motion::Trace synthetic_trace(const Plan& plan, double lag = 0.2);
 
 }  // namespace graspless::report::testing

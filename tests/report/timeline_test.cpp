@@ -50,14 +50,14 @@ TEST(Timeline, PlannedMotionRunsFromStartToGoalAtTheReplayTiming) {
 
 TEST(Timeline, ReplayInterpolatesBetweenTraceSamples) {
   const Plan plan = push_regrasp_push_plan();
-  const sim::Trace trace = synthetic_trace(plan);
+  const motion::Trace trace = synthetic_trace(plan);
   const MotionTimeline timeline(plan, &trace);
   EXPECT_TRUE(timeline.replayed());
   EXPECT_DOUBLE_EQ(timeline.duration(), trace.samples.back().time);
 
   const std::size_t i = trace.samples.size() / 3;
-  const sim::TraceSample& a = trace.samples[i];
-  const sim::TraceSample& b = trace.samples[i + 1];
+  const motion::TraceSample& a = trace.samples[i];
+  const motion::TraceSample& b = trace.samples[i + 1];
   const MotionState middle = timeline.at((a.time + b.time) / 2);
   EXPECT_NEAR(middle.object.x, (a.simulated.x + b.simulated.x) / 2, 1e-9);
   EXPECT_NEAR(middle.planned.x, (a.planned.x + b.planned.x) / 2, 1e-9);
@@ -74,7 +74,7 @@ TEST(Timeline, TraceOfAnotherPlanIsRejected) {
   const Plan plan = push_regrasp_push_plan();
   Plan other = plan;
   other.path.resize(5);  // the first push only
-  const sim::Trace trace = synthetic_trace(other);
+  const motion::Trace trace = synthetic_trace(other);
   EXPECT_THROW(MotionTimeline(plan, &trace), InputError);
 }
 
@@ -90,7 +90,7 @@ TEST(Moments, StartEachRegraspAndGoal) {
   const Plan plan = push_regrasp_push_plan();
   for (const bool replayed : {false, true}) {
     SCOPED_TRACE(replayed ? "replay" : "planned motion");
-    const sim::Trace trace = synthetic_trace(plan);
+    const motion::Trace trace = synthetic_trace(plan);
     const MotionTimeline timeline(plan, replayed ? &trace : nullptr);
     const std::vector<Moment> moments = snapshot_moments(timeline);
     EXPECT_EQ(slugs(moments), (std::vector<std::string>{"start", "regrasp-1", "goal"}));
@@ -104,7 +104,7 @@ TEST(Moments, StartEachRegraspAndGoal) {
 
 TEST(Moments, ReplayThatStoppedEarlyEndsWithoutTheGoal) {
   const Plan plan = push_regrasp_push_plan();
-  sim::Trace trace = synthetic_trace(plan);
+  motion::Trace trace = synthetic_trace(plan);
   trace.samples.resize(trace.samples.size() / 3);  // before the regrasp
   trace.completed = false;
   trace.stop_reason = "blow-up";

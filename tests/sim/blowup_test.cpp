@@ -18,10 +18,10 @@ namespace {
 const std::vector<FingerLocation> kLowPair = {{1, -1.5, -3.0}, {1, 1.5, -3.0}};
 
 // Replays `plan` and checks what every blow-up must give; returns the trace.
-Trace expect_blow_up(const Plan& plan, const ReplayOptions& options,
-                     const std::string& reason_start) {
+motion::Trace expect_blow_up(const Plan& plan, const ReplayOptions& options,
+                             const std::string& reason_start) {
   const auto start = std::chrono::steady_clock::now();
-  const Trace trace = replay_plan(plan, options);
+  const motion::Trace trace = replay_plan(plan, options);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LT(wall, 60.0) << "the replay should stop at the blow-up, not run on";
@@ -38,7 +38,7 @@ Trace expect_blow_up(const Plan& plan, const ReplayOptions& options,
   EXPECT_LT(trace.blow_up->segment, static_cast<int>(trace.segments.size()));
   EXPECT_LE(trace.stats.sim_time_s, trace.blow_up->time + 1e-9);
   // Every recorded sample precedes the blow-up, and none holds a non-finite pose.
-  for (const TraceSample& sample : trace.samples) {
+  for (const motion::TraceSample& sample : trace.samples) {
     EXPECT_LE(sample.time, trace.blow_up->time);
     EXPECT_TRUE(std::isfinite(sample.simulated.x) && std::isfinite(sample.simulated.y) &&
                 std::isfinite(sample.simulated.yaw));
@@ -72,7 +72,11 @@ TEST(BlowUp, RunawayObjectStopsTheReplay) {
 // inside the object, which the replay must notice rather than simulate on.
 TEST(BlowUp, FingerPushingThroughTheObjectStopsTheReplay) {
   Scene scene = test::reference_box_scene();
+  // A pocket: the wall ahead and one on each side, so that the squeezed box cannot shoot out
+  // sideways first (how it would escape depends on the smallest details of its contacts).
   scene.obstacles.push_back({{36.0, 30.0}, {2.0, 20.0, 10.0}, 0.0});
+  scene.obstacles.push_back({{33.0, 33.1}, {4.0, 1.0, 10.0}, 0.0});
+  scene.obstacles.push_back({{33.0, 26.9}, {4.0, 1.0, 10.0}, 0.0});
   const Plan plan = test::straight_plan(scene, {30.0, 30.0, 0.0}, {5.0, 0.0, 0.0}, kLowPair);
   ReplayOptions options;
   // Lifted too: otherwise the squeezed object shoots off first and stops the replay as a runaway.

@@ -93,5 +93,52 @@ TEST(ContactFriction, GainsAreASpringOnTheMass) {
   EXPECT_NEAR(gains.damping, 2 * 0.7 * 0.1 * 300.0, 1e-9);
 }
 
+// The load's resultant and its moments about the footprint's axes, from per-vertex loads.
+Eigen::Vector3d resultant_and_moments(const std::vector<Eigen::Vector2d>& footprint,
+                                      const std::vector<double>& loads) {
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < footprint.size(); ++i) {
+    total += loads[i] * Eigen::Vector3d(1.0, footprint[i].x(), footprint[i].y());
+  }
+  return total;
+}
+
+TEST(FootprintLoads, APointInsideKeepsTheResultantAndTheMoments) {
+  // A regular hexagon: the point falls in one of four fan triangles.
+  std::vector<Eigen::Vector2d> hexagon;
+  for (int i = 0; i < 6; ++i) {
+    hexagon.emplace_back(3 * std::cos(i * kPi / 3), 3 * std::sin(i * kPi / 3));
+  }
+  for (const Eigen::Vector2d& point :
+       {Eigen::Vector2d(0.3, -0.2), Eigen::Vector2d(-2.0, 1.1), Eigen::Vector2d(1.0, 2.4)}) {
+    std::vector<double> loads(6, 0.0);
+    add_to_footprint_vertices(hexagon, point, 5.0, loads);
+    const Eigen::Vector3d expected(5.0, 5.0 * point.x(), 5.0 * point.y());
+    EXPECT_NEAR((resultant_and_moments(hexagon, loads) - expected).norm(), 0.0, 1e-12);
+    for (const double load : loads) EXPECT_GE(load, 0.0);
+  }
+}
+
+TEST(FootprintLoads, AVertexOrAnEdgeKeepsTheLoadOnItsOwnVertices) {
+  const std::vector<Eigen::Vector2d> square = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
+  std::vector<double> loads(4, 0.0);
+  add_to_footprint_vertices(square, {-1, -1}, 2.0, loads);
+  EXPECT_NEAR(loads[2], 2.0, 1e-12);
+  add_to_footprint_vertices(square, {1, 0.5}, 4.0, loads);  // on the edge from vertex 3 to 0
+  EXPECT_NEAR(loads[0], 3.0, 1e-12);
+  EXPECT_NEAR(loads[3], 1.0, 1e-12);
+  EXPECT_NEAR(loads[1], 0.0, 1e-12);
+}
+
+TEST(FootprintLoads, APointJustOutsideCountsOnTheNearestEdgeWithTheWholeLoad) {
+  const std::vector<Eigen::Vector2d> triangle = {{4, 0}, {-2, 3.464102}, {-2, -3.464102}};
+  std::vector<double> loads(3, 0.0);
+  add_to_footprint_vertices(triangle, {-2.001, 0.0}, 3.0, loads);
+  EXPECT_NEAR(loads[0], 0.0, 1e-3);
+  EXPECT_NEAR(loads[1], 1.5, 1e-3);
+  EXPECT_NEAR(loads[2], 1.5, 1e-3);
+  EXPECT_NEAR(loads[0] + loads[1] + loads[2], 3.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace graspless::sim

@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "graspless/motion/trace.hpp"
 #include "graspless/sim/replay.hpp"
-#include "graspless/sim/trace.hpp"
 #include "test_plans.hpp"
 
 namespace graspless::sim {
@@ -35,19 +35,19 @@ Plan displaced_regrasp_plan(double error) {
   return plan;
 }
 
-int regrasp_segment(const Trace& trace) {
-  for (const Segment& segment : trace.segments) {
-    if (segment.kind == SegmentKind::kRegrasp) return segment.index;
+int regrasp_segment(const motion::Trace& trace) {
+  for (const motion::Segment& segment : trace.segments) {
+    if (segment.kind == motion::SegmentKind::kRegrasp) return segment.index;
   }
   return -1;
 }
 
 // The largest finger normal force sampled during the segment (averaged over each sample).
-double largest_force(const Trace& trace, int segment) {
+double largest_force(const motion::Trace& trace, int segment) {
   double largest = 0.0;
-  for (const TraceSample& sample : trace.samples) {
+  for (const motion::TraceSample& sample : trace.samples) {
     if (sample.segment != segment) continue;
-    for (const FingerSample& finger : sample.fingers) {
+    for (const motion::FingerSample& finger : sample.fingers) {
       largest = std::max(largest, finger.normal_force);
     }
   }
@@ -63,7 +63,7 @@ ReplayOptions open_loop() {
 
 TEST(GuardedApproach, OpenLoopApproachOntoADisplacedObjectHitsIt) {
   const Plan plan = displaced_regrasp_plan(0.2);
-  const Trace trace = replay_plan(plan, open_loop());
+  const motion::Trace trace = replay_plan(plan, open_loop());
   const int segment = regrasp_segment(trace);
   ASSERT_GE(segment, 0);
   const bool blew_up_there = trace.blow_up && trace.blow_up->segment == segment;
@@ -75,7 +75,7 @@ TEST(GuardedApproach, OpenLoopApproachOntoADisplacedObjectHitsIt) {
 
 TEST(GuardedApproach, StopsAtFirstContactUnderTheForceLimit) {
   const Plan plan = displaced_regrasp_plan(0.2);
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_FALSE(trace.blow_up) << trace.blow_up->reason;
   EXPECT_TRUE(trace.completed);
   const int segment = regrasp_segment(trace);
@@ -84,7 +84,7 @@ TEST(GuardedApproach, StopsAtFirstContactUnderTheForceLimit) {
   EXPECT_LE(largest_force(trace, segment), 0.2 * plan.scene.fingers.max_normal_force);
   // Both fingers stopped that much short of the planned face, touching the real one.
   int stops = 0;
-  for (const GuardedStop& stop : trace.guarded_stops) {
+  for (const motion::GuardedStop& stop : trace.guarded_stops) {
     if (stop.segment != segment) continue;
     ++stops;
     EXPECT_TRUE(stop.contact);
@@ -93,7 +93,7 @@ TEST(GuardedApproach, StopsAtFirstContactUnderTheForceLimit) {
   }
   EXPECT_EQ(stops, 2);
   // The stops survive the trace file.
-  const Trace read = parse_trace(trace_to_json(trace), "trace");
+  const motion::Trace read = motion::parse_trace(motion::trace_to_json(trace), "trace");
   ASSERT_EQ(read.guarded_stops.size(), trace.guarded_stops.size());
   for (std::size_t i = 0; i < read.guarded_stops.size(); ++i) {
     EXPECT_EQ(read.guarded_stops[i].finger, trace.guarded_stops[i].finger);
@@ -105,11 +105,11 @@ TEST(GuardedApproach, StopsAtFirstContactUnderTheForceLimit) {
 
 TEST(GuardedApproach, ReachesAnObjectThatStandsBack) {
   const Plan plan = displaced_regrasp_plan(-0.2);
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_FALSE(trace.blow_up) << trace.blow_up->reason;
   const int segment = regrasp_segment(trace);
   int stops = 0;
-  for (const GuardedStop& stop : trace.guarded_stops) {
+  for (const motion::GuardedStop& stop : trace.guarded_stops) {
     if (stop.segment != segment) continue;
     ++stops;
     EXPECT_TRUE(stop.contact);
@@ -117,10 +117,10 @@ TEST(GuardedApproach, ReachesAnObjectThatStandsBack) {
   }
   EXPECT_EQ(stops, 2);
   // Pressed on where they stopped, the fingers are in contact when the next move starts.
-  const Segment& move = trace.segments[static_cast<std::size_t>(segment) + 1];
-  for (const TraceSample& sample : trace.samples) {
+  const motion::Segment& move = trace.segments[static_cast<std::size_t>(segment) + 1];
+  for (const motion::TraceSample& sample : trace.samples) {
     if (sample.time < move.start_time || sample.time > move.start_time + 0.05) continue;
-    for (const FingerSample& finger : sample.fingers) EXPECT_TRUE(finger.in_contact);
+    for (const motion::FingerSample& finger : sample.fingers) EXPECT_TRUE(finger.in_contact);
   }
 }
 

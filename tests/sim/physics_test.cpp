@@ -20,48 +20,49 @@ constexpr double kDegrees = 180.0 / kPi;
 const std::vector<FingerLocation> kLowPair = {{1, -1.5, -3.0}, {1, 1.5, -3.0}};
 
 // Samples of the move segments' cruise, away from the speed ramps at either end.
-std::vector<const TraceSample*> cruise_samples(const Trace& trace) {
-  std::vector<const TraceSample*> samples;
-  for (const Segment& segment : trace.segments) {
-    if (segment.kind != SegmentKind::kMove) continue;
+std::vector<const motion::TraceSample*> cruise_samples(const motion::Trace& trace) {
+  std::vector<const motion::TraceSample*> samples;
+  for (const motion::Segment& segment : trace.segments) {
+    if (segment.kind != motion::SegmentKind::kMove) continue;
     const double from = segment.start_time + trace.schedule.ramp_time + 0.2;
     const double to = segment.end_time - trace.schedule.ramp_time - 0.2;
-    for (const TraceSample& s : trace.samples) {
+    for (const motion::TraceSample& s : trace.samples) {
       if (s.time >= from && s.time <= to) samples.push_back(&s);
     }
   }
   return samples;
 }
 
-double mean_push_force(const Trace& trace) {
+double mean_push_force(const motion::Trace& trace) {
   const auto samples = cruise_samples(trace);
   double sum = 0.0;
-  for (const TraceSample* s : samples) {
-    for (const FingerSample& f : s->fingers) sum += f.normal_force;
+  for (const motion::TraceSample* s : samples) {
+    for (const motion::FingerSample& f : s->fingers) sum += f.normal_force;
   }
   return samples.empty() ? 0.0 : sum / static_cast<double>(samples.size());
 }
 
-double max_tilt_deg(const Trace& trace) {
+double max_tilt_deg(const motion::Trace& trace) {
   double tilt = 0.0;
-  for (const TraceSample& s : trace.samples) tilt = std::max(tilt, s.simulated.tilt() * kDegrees);
+  for (const motion::TraceSample& s : trace.samples)
+    tilt = std::max(tilt, s.simulated.tilt() * kDegrees);
   return tilt;
 }
 
-double max_position_error(const Trace& trace) {
+double max_position_error(const motion::Trace& trace) {
   double error = 0.0;
-  for (const TraceSample& s : trace.samples) {
+  for (const motion::TraceSample& s : trace.samples) {
     error = std::max(error, std::hypot(s.simulated.x - s.planned.x, s.simulated.y - s.planned.y));
   }
   return error;
 }
 
 // The largest pose change over a segment, position and heading.
-std::pair<double, double> drift_over(const Trace& trace, const Segment& segment) {
-  const TraceSample* first = nullptr;
+std::pair<double, double> drift_over(const motion::Trace& trace, const motion::Segment& segment) {
+  const motion::TraceSample* first = nullptr;
   double position = 0.0;
   double heading = 0.0;
-  for (const TraceSample& s : trace.samples) {
+  for (const motion::TraceSample& s : trace.samples) {
     if (s.time < segment.start_time || s.time > segment.end_time) continue;
     if (!first) first = &s;
     position = std::max(position, std::hypot(s.simulated.x - first->simulated.x,
@@ -71,7 +72,7 @@ std::pair<double, double> drift_over(const Trace& trace, const Segment& segment)
   return {position, heading};
 }
 
-std::string why_stopped(const Trace& trace) {
+std::string why_stopped(const motion::Trace& trace) {
   return trace.blow_up ? trace.blow_up->reason : trace.stop_reason;
 }
 
@@ -84,7 +85,7 @@ TEST_P(PushAtHeading, PushForceIsMuMg) {
   const double yaw = GetParam() / kDegrees;
   const Plan plan = straight_plan(reference_box_scene(), {30.0, 30.0, yaw},
                                   {5.0 * std::cos(yaw), 5.0 * std::sin(yaw), 0.0}, kLowPair);
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_TRUE(trace.completed) << why_stopped(trace);
   const double push = mean_push_force(trace);
   std::printf(
@@ -104,15 +105,15 @@ TEST(ForceControl, TopFingerHoldsItsCommand) {
   const Plan plan = straight_plan(reference_box_scene(), {30.0, 30.0, 0.0}, {5.0, 0.0, 0.0},
                                   {{4, 0.0, 0.0}, {1, 0.0, -3.0}});
   ASSERT_EQ(plan.path[1].fingers[0].control.mode, ControlMode::kForce);
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_TRUE(trace.completed) << why_stopped(trace);
   double worst = 0.0;
   double squared = 0.0;
   double command_mean = 0.0;
   double push = 0.0;
   const auto samples = cruise_samples(trace);
-  for (const TraceSample* s : samples) {
-    const FingerSample& top = s->fingers[0];
+  for (const motion::TraceSample* s : samples) {
+    const motion::FingerSample& top = s->fingers[0];
     ASSERT_TRUE(top.commanded_force);
     const double error = top.normal_force - *top.commanded_force;
     worst = std::max(worst, std::abs(error) / *top.commanded_force);
@@ -137,12 +138,12 @@ TEST(Pinch, DragsTheBoxSideways) {
   const Plan plan = straight_plan(reference_box_scene(), {30.0, 30.0, 0.0}, {0.0, 5.0, 0.0},
                                   {{0, 0.0, -2.0}, {1, 0.0, -2.0}});
   ASSERT_EQ(plan.path[1].fingers[0].control.mode, ControlMode::kForce);
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_TRUE(trace.completed) << why_stopped(trace);
-  const TraceSample& last = trace.samples.back();
+  const motion::TraceSample& last = trace.samples.back();
   double worst_force = 0.0;
-  for (const TraceSample* s : cruise_samples(trace)) {
-    const FingerSample& f = s->fingers[0];
+  for (const motion::TraceSample* s : cruise_samples(trace)) {
+    const motion::FingerSample& f = s->fingers[0];
     worst_force = std::max(worst_force, std::abs(f.normal_force / *f.commanded_force - 1));
   }
   std::printf(
@@ -155,24 +156,24 @@ TEST(Pinch, DragsTheBoxSideways) {
   EXPECT_LT(max_tilt_deg(trace), 1.0);
 }
 
-double max_heading_error_deg(const Trace& trace) {
+double max_heading_error_deg(const motion::Trace& trace) {
   double error = 0.0;
-  for (const TraceSample& s : trace.samples) {
+  for (const motion::TraceSample& s : trace.samples) {
     error = std::max(error, std::abs(wrap_angle(s.simulated.yaw - s.planned.yaw)) * kDegrees);
   }
   return error;
 }
 
-double max_slip(const Trace& trace) {
+double max_slip(const motion::Trace& trace) {
   double slip = 0.0;
-  for (const TraceSample& s : trace.samples) {
-    for (const FingerSample& f : s.fingers) slip = std::max(slip, f.slip.norm());
+  for (const motion::TraceSample& s : trace.samples) {
+    for (const motion::FingerSample& f : s.fingers) slip = std::max(slip, f.slip.norm());
   }
   return slip;
 }
 
 void expect_tracks(const Plan& plan, const char* label) {
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_TRUE(trace.completed) << why_stopped(trace);
   std::printf("%s: max heading error %.3f deg, position error %.4f, tilt %.3f deg, slip %.4f\n",
               label, max_heading_error_deg(trace), max_position_error(trace), max_tilt_deg(trace),
@@ -221,11 +222,11 @@ TEST(Corner, RightAngleCornerGivesNoKnock) {
   const Plan second =
       straight_plan(scene, plan.path.back().pose, {0.0, 2.0, 0.0}, corner_pushers, pushing);
   plan.path.insert(plan.path.end(), second.path.begin() + 1, second.path.end());
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_TRUE(trace.completed) << why_stopped(trace);
   double worst = 0.0;
-  for (const TraceSample& s : trace.samples) {
-    for (const FingerSample& f : s.fingers) worst = std::max(worst, f.normal_force);
+  for (const motion::TraceSample& s : trace.samples) {
+    for (const motion::FingerSample& f : s.fingers) worst = std::max(worst, f.normal_force);
   }
   std::printf("right-angle corner: largest finger force %.3f (mu m g %.2f)\n", worst, kMuMg);
   EXPECT_LT(worst, 1.5 * kMuMg);
@@ -233,11 +234,11 @@ TEST(Corner, RightAngleCornerGivesNoKnock) {
 }
 
 void expect_regrasp_in_place(const Plan& plan, const char* label) {
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_TRUE(trace.completed) << why_stopped(trace);
   int regrasps = 0;
-  for (const Segment& segment : trace.segments) {
-    if (segment.kind != SegmentKind::kRegrasp) continue;
+  for (const motion::Segment& segment : trace.segments) {
+    if (segment.kind != motion::SegmentKind::kRegrasp) continue;
     ++regrasps;
     const auto [position, heading] = drift_over(trace, segment);
     std::printf("%s: regrasp %d moved the object by %.2e (heading %.2e rad)\n", label,
@@ -247,7 +248,7 @@ void expect_regrasp_in_place(const Plan& plan, const char* label) {
   }
   EXPECT_GE(regrasps, 1);
   const Pose& goal = plan.path.back().pose;
-  const TraceSample& last = trace.samples.back();
+  const motion::TraceSample& last = trace.samples.back();
   EXPECT_NEAR(std::hypot(last.simulated.x - goal.x, last.simulated.y - goal.y), 0.0, 0.05);
 }
 
@@ -292,7 +293,7 @@ TEST(Prism, SquarePrismPushesLikeTheBox) {
   // Edges in order: 0 is +x, 1 is +y, 2 is -x, 3 is -y.
   const Plan plan =
       straight_plan(scene, {30.0, 30.0, 0.0}, {5.0, 0.0, 0.0}, {{2, -1.5, -3.0}, {2, 1.5, -3.0}});
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_TRUE(trace.completed) << why_stopped(trace);
   const double push = mean_push_force(trace);
   std::printf("square prism: push force %.4f (mu m g %.2f), max tilt %.2e deg\n", push, kMuMg,
@@ -308,7 +309,7 @@ TEST(BlowUp, PushIntoAWallStopsTheReplay) {
   Scene scene = reference_box_scene();
   scene.obstacles.push_back({{36.0, 30.0}, {2.0, 20.0, 10.0}, 0.0});
   const Plan plan = straight_plan(scene, {30.0, 30.0, 0.0}, {5.0, 0.0, 0.0}, kLowPair);
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_TRUE(trace.blow_up);
   std::printf("push into a wall: %s at t = %.3f s (segment %d)\n", trace.blow_up->reason.c_str(),
               trace.blow_up->time, trace.blow_up->segment);
@@ -322,7 +323,7 @@ TEST(BlowUp, LeavingTheFieldStopsTheReplay) {
   Scene scene = reference_box_scene();
   scene.field = {40.0, 40.0};
   const Plan plan = straight_plan(scene, {34.0, 20.0, 0.0}, {12.0, 0.0, 0.0}, kLowPair);
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_TRUE(trace.blow_up);
   EXPECT_EQ(trace.blow_up->reason, "object left the field");
   EXPECT_FALSE(trace.completed);
@@ -334,7 +335,7 @@ TEST(Replay, ReportsProgressUpToTheEnd) {
   std::vector<ReplayProgress> reports;
   ReplayOptions options;
   options.progress_interval_s = 0.5;
-  const Trace trace =
+  const motion::Trace trace =
       replay_plan(plan, options, [&](const ReplayProgress& p) { reports.push_back(p); });
   ASSERT_GE(reports.size(), 3u);
   for (std::size_t i = 1; i < reports.size(); ++i) {
@@ -350,7 +351,7 @@ TEST(Replay, SamplesAtTheRequestedRate) {
       straight_plan(reference_box_scene(), {30.0, 30.0, 0.0}, {1.0, 0.0, 0.0}, kLowPair);
   ReplayOptions options;
   options.sample_rate = 50.0;
-  const Trace trace = replay_plan(plan, options);
+  const motion::Trace trace = replay_plan(plan, options);
   ASSERT_GE(trace.samples.size(), 3u);
   EXPECT_NEAR(trace.samples[1].time - trace.samples[0].time, 0.02, 1e-12);
   EXPECT_NEAR(trace.samples.back().time, trace.segments.back().end_time, 1e-3);

@@ -14,14 +14,14 @@ constexpr double kMuMg = 0.5 * 1.0 * 9.8;
 
 // Mean over the samples of a move segment's cruise (away from its speed ramps) of `value`.
 template <typename Value>
-double cruise_mean(const Trace& trace, Value value) {
+double cruise_mean(const motion::Trace& trace, Value value) {
   double sum = 0.0;
   int count = 0;
-  for (const Segment& segment : trace.segments) {
-    if (segment.kind != SegmentKind::kMove) continue;
+  for (const motion::Segment& segment : trace.segments) {
+    if (segment.kind != motion::SegmentKind::kMove) continue;
     const double from = segment.start_time + trace.schedule.ramp_time + 0.2;
     const double to = segment.end_time - trace.schedule.ramp_time - 0.2;
-    for (const TraceSample& sample : trace.samples) {
+    for (const motion::TraceSample& sample : trace.samples) {
       if (sample.time < from || sample.time > to) continue;
       sum += value(sample);
       ++count;
@@ -35,19 +35,20 @@ TEST(Push, TwoLowFingersPushWithMuMg) {
   const Scene scene = test::reference_box_scene();
   const Plan plan = test::straight_plan(scene, {20.0, 20.0, 0.0}, {3.0, 0.0, 0.0},
                                         {{1, -1.5, -3.0}, {1, 1.5, -3.0}});
-  const Trace trace = replay_plan(plan);
+  const motion::Trace trace = replay_plan(plan);
   ASSERT_TRUE(trace.completed) << (trace.blow_up ? trace.blow_up->reason : trace.stop_reason);
-  const double push = cruise_mean(trace, [](const TraceSample& s) {
+  const double push = cruise_mean(trace, [](const motion::TraceSample& s) {
     return s.fingers[0].normal_force + s.fingers[1].normal_force;
   });
   std::printf("push force %.4f (mu m g %.4f), speed %.1f sim s per wall s\n", push, kMuMg,
               trace.stats.speed());
   EXPECT_NEAR(push, kMuMg, 0.05 * kMuMg);
-  const TraceSample& last = trace.samples.back();
+  const motion::TraceSample& last = trace.samples.back();
   EXPECT_NEAR(last.simulated.x, plan.path.back().pose.x, 0.1);
   EXPECT_NEAR(last.simulated.y, plan.path.back().pose.y, 0.1);
   double max_tilt = 0.0;
-  for (const TraceSample& s : trace.samples) max_tilt = std::max(max_tilt, s.simulated.tilt());
+  for (const motion::TraceSample& s : trace.samples)
+    max_tilt = std::max(max_tilt, s.simulated.tilt());
   EXPECT_LT(max_tilt, 1.0 * kPi / 180);
 }
 

@@ -1,13 +1,11 @@
 # Fast validator tests (default run): synthetic traces, the file format, and one short replay
 # checked against a plan shifted by 2 units.
 graspless_add_test(validate_tests
-  SOURCES validate_test.cpp ../sim/test_plans.cpp
-  LIBS validate sim
-  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../sim)
+  SOURCES validate_test.cpp ../common/test_plans.cpp
+  LIBS validate sim)
 
 # Deliberately wrong plans replayed in Bullet (nightly).
 graspless_add_test(validate_physics_tests
-  SOURCES wrong_plans_test.cpp ../sim/test_plans.cpp
+  SOURCES wrong_plans_test.cpp ../common/test_plans.cpp
   LIBS validate sim
-  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../sim
   LABELS nightly)

@@ -8,19 +8,19 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "graspless/motion/schedule.hpp"
 #include "graspless/sim/replay.hpp"
-#include "graspless/sim/schedule.hpp"
 #include "test_plans.hpp"
 
 namespace graspless::validate {
 namespace {
 
-using sim::FingerPhase;
-using sim::FingerSample;
-using sim::Schedule;
-using sim::SegmentKind;
-using sim::Trace;
-using sim::TraceSample;
+using motion::FingerPhase;
+using motion::FingerSample;
+using motion::Schedule;
+using motion::SegmentKind;
+using motion::Trace;
+using motion::TraceSample;
 
 const std::vector<FingerLocation> kPinch = {{0, 0.0, -2.0}, {1, 0.0, -2.0}};
 
@@ -32,7 +32,7 @@ Plan pinch_plan() {
 // The trace of a perfect replay: the object exactly on the plan, fingers in contact with their
 // commanded forces. `edit` may spoil each sample.
 Trace perfect_trace(const Plan& plan, const std::function<void(TraceSample&)>& edit = {}) {
-  const sim::ScheduleOptions options;
+  const motion::ScheduleOptions options;
   const Schedule schedule(plan, options);
   Trace trace;
   trace.plan_digest = plan_digest(plan);
@@ -46,10 +46,10 @@ Trace perfect_trace(const Plan& plan, const std::function<void(TraceSample&)>& e
     TraceSample s;
     s.time = i * period;
     s.segment = schedule.segment_at(s.time);
-    s.planned = sim::Pose6::planar(schedule.planned_pose(s.time));
+    s.planned = motion::Pose6::planar(schedule.planned_pose(s.time));
     s.simulated = s.planned;
     for (int slot = 0; slot < schedule.slot_count(); ++slot) {
-      const sim::FingerTarget target = schedule.finger_target(slot, s.time);
+      const motion::FingerTarget target = schedule.finger_target(slot, s.time);
       FingerSample f;
       f.phase = target.phase;
       f.center = target.center;
@@ -92,7 +92,7 @@ bool has(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
-const sim::Segment& move_segment(const Trace& trace) {
+const motion::Segment& move_segment(const Trace& trace) {
   for (const auto& s : trace.segments) {
     if (s.kind == SegmentKind::kMove) return s;
   }
@@ -207,7 +207,7 @@ TEST(Validate, BlowUpAndEarlyStopFail) {
   while (trace.samples.back().time > stop) trace.samples.pop_back();
   trace.completed = false;
   trace.stop_reason = "blow_up";
-  trace.blow_up = sim::BlowUp{stop, move_segment(trace).index, "runaway object speed 30"};
+  trace.blow_up = motion::BlowUp{stop, move_segment(trace).index, "runaway object speed 30"};
   const Validation v = validate_trace(plan, trace);
   EXPECT_FALSE(v.passed);
   const Check* blow_up = find_check(v, "blow_up");

@@ -13,7 +13,7 @@ namespace {
 using Modes = std::vector<ControlMode>;
 
 Validation replay_and_validate(const Plan& plan, const char* label) {
-  const sim::Trace trace = sim::replay_plan(plan);
+  const motion::Trace trace = sim::replay_plan(plan);
   const Validation v = validate_trace(plan, trace);
   std::printf("%s: %s\n%s", label, v.passed ? "passed" : "failed", describe_failures(v).c_str());
   return v;

@@ -12,9 +12,9 @@
 namespace graspless::validate {
 namespace {
 
-using sim::FingerSample;
-using sim::SegmentKind;
-using sim::TraceSample;
+using motion::FingerSample;
+using motion::SegmentKind;
+using motion::TraceSample;
 
 constexpr double kNearMiss = 1.2;         // value within 20 % of its threshold
 constexpr double kRangeTolerance = 0.05;  // of the finger limit
@@ -33,7 +33,7 @@ const Check& first_failure(std::span<const Check> checks) {
 }
 
 // The sample at or just after `time`.
-const TraceSample& sample_at(const sim::Trace& trace, double time) {
+const TraceSample& sample_at(const motion::Trace& trace, double time) {
   const auto it = std::lower_bound(trace.samples.begin(), trace.samples.end(), time - 1e-9,
                                    [](const TraceSample& s, double t) { return s.time < t; });
   return it == trace.samples.end() ? trace.samples.back() : *it;
@@ -45,7 +45,7 @@ double pose_gap(const Pose& a, const Pose& b) {
 
 // The move waypoint whose step (from the waypoint before it) holds the planned pose at a time:
 // the one the pose lies between, by the triangle inequality.
-int waypoint_at(const Plan& plan, const sim::Segment& segment, const Pose& planned) {
+int waypoint_at(const Plan& plan, const motion::Segment& segment, const Pose& planned) {
   if (segment.kind != SegmentKind::kMove) return -1;
   int best = -1;
   double best_detour = std::numeric_limits<double>::infinity();
@@ -63,8 +63,8 @@ int waypoint_at(const Plan& plan, const sim::Segment& segment, const Pose& plann
 
 // The segment a failure belongs to: where it first went over, except for the final-pose checks,
 // which are measured at the end but accumulate over the last move.
-const sim::Segment& failure_segment(const sim::Schedule& schedule, const Check& check,
-                                    int sampled_segment) {
+const motion::Segment& failure_segment(const motion::Schedule& schedule, const Check& check,
+                                       int sampled_segment) {
   const auto& segments = schedule.segments();
   if (check.name.rfind("final_", 0) == 0) {
     for (auto it = segments.rbegin(); it != segments.rend(); ++it) {
@@ -89,7 +89,7 @@ double outside(double force, const std::array<double, 2>& range) {
 // Whether the planned motion between two samples runs at least half the cruise speed. While a
 // move speeds up from rest or slows to it, static floor friction leaves the finger forces free,
 // so they are not compared with the sliding prediction.
-bool cruising(const Plan& plan, const sim::Trace& trace, const TraceSample& a,
+bool cruising(const Plan& plan, const motion::Trace& trace, const TraceSample& a,
               const TraceSample& b) {
   const Eigen::Vector3d& w = plan.scene.planner.weights;
   const double dx = b.planned.x - a.planned.x;
@@ -108,9 +108,9 @@ struct Departure {
   std::array<double, 2> range{};
 };
 
-std::optional<Departure> first_departure(const Plan& plan, const sim::Trace& trace,
-                                         const sim::Schedule& schedule, const sim::Segment& segment,
-                                         double until) {
+std::optional<Departure> first_departure(const Plan& plan, const motion::Trace& trace,
+                                         const motion::Schedule& schedule,
+                                         const motion::Segment& segment, double until) {
   const double tolerance = kRangeTolerance * plan.scene.fingers.max_normal_force;
   const TraceSample* previous = nullptr;
   for (const TraceSample& s : trace.samples) {
@@ -122,7 +122,7 @@ std::optional<Departure> first_departure(const Plan& plan, const sim::Trace& tra
     const int waypoint = waypoint_at(plan, segment, schedule.planned_pose(s.time));
     for (std::size_t slot = 0; slot < s.fingers.size(); ++slot) {
       const FingerSample& f = s.fingers[slot];
-      if (f.phase != sim::FingerPhase::kEngaged) continue;
+      if (f.phase != motion::FingerPhase::kEngaged) continue;
       const auto range = predicted_range(plan, waypoint, static_cast<int>(slot));
       if (range && outside(f.normal_force, *range) > tolerance) {
         return Departure{s.time, static_cast<int>(slot), f.normal_force, *range};
@@ -133,8 +133,8 @@ std::optional<Departure> first_departure(const Plan& plan, const sim::Trace& tra
 }
 
 // A finger that struck the object right after a move began: far over its predicted highest.
-std::optional<Departure> impact(const Plan& plan, const sim::Trace& trace,
-                                const sim::Schedule& schedule, const sim::Segment& segment) {
+std::optional<Departure> impact(const Plan& plan, const motion::Trace& trace,
+                                const motion::Schedule& schedule, const motion::Segment& segment) {
   for (const TraceSample& s : trace.samples) {
     if (s.segment != segment.index || s.time <= segment.start_time) continue;
     if (s.time > segment.start_time + kImpactWindowS) break;
@@ -157,9 +157,9 @@ std::string describe(const char* format, const Departure& d) {
   return text;
 }
 
-void classify(const Plan& plan, const sim::Trace& trace, const sim::Schedule& schedule,
+void classify(const Plan& plan, const motion::Trace& trace, const motion::Schedule& schedule,
               const Check& check, Diagnosis& diagnosis) {
-  const sim::Segment& segment = failure_segment(schedule, check, diagnosis.segment);
+  const motion::Segment& segment = failure_segment(schedule, check, diagnosis.segment);
   if (trace.blow_up && trace.blow_up->reason.find("jammed") != std::string::npos) {
     diagnosis.classification = FailureClass::kExecution;
     diagnosis.evidence = "the replay stopped: " + trace.blow_up->reason;
@@ -167,7 +167,7 @@ void classify(const Plan& plan, const sim::Trace& trace, const sim::Schedule& sc
   }
   if (segment.kind != SegmentKind::kMove) {
     diagnosis.classification = FailureClass::kExecution;
-    diagnosis.evidence = std::string("it failed during a ") + sim::to_string(segment.kind) +
+    diagnosis.evidence = std::string("it failed during a ") + motion::to_string(segment.kind) +
                          " segment, where no step check applies";
     return;
   }
@@ -225,7 +225,7 @@ std::optional<FailureClass> failure_class_from_string(std::string_view text) {
   return std::nullopt;
 }
 
-Diagnosis diagnose(const Plan& plan, const sim::Trace& trace, const sim::Schedule& schedule,
+Diagnosis diagnose(const Plan& plan, const motion::Trace& trace, const motion::Schedule& schedule,
                    std::span<const Check> checks) {
   const Check& check = first_failure(checks);
   Diagnosis diagnosis;
@@ -234,13 +234,13 @@ Diagnosis diagnose(const Plan& plan, const sim::Trace& trace, const sim::Schedul
   const TraceSample& sample = sample_at(trace, diagnosis.time);
   diagnosis.segment =
       std::clamp(sample.segment, 0, static_cast<int>(schedule.segments().size()) - 1);
-  const sim::Segment& segment = schedule.segments()[static_cast<std::size_t>(diagnosis.segment)];
-  diagnosis.segment_kind = sim::to_string(segment.kind);
+  const motion::Segment& segment = schedule.segments()[static_cast<std::size_t>(diagnosis.segment)];
+  diagnosis.segment_kind = motion::to_string(segment.kind);
   diagnosis.waypoint = waypoint_at(plan, segment, schedule.planned_pose(sample.time));
   for (std::size_t slot = 0; slot < sample.fingers.size(); ++slot) {
     const FingerSample& f = sample.fingers[slot];
     FingerAtFailure finger;
-    finger.phase = sim::to_string(f.phase);
+    finger.phase = motion::to_string(f.phase);
     finger.mode = f.mode;
     finger.in_contact = f.in_contact;
     finger.measured_normal_force = f.normal_force;

@@ -12,17 +12,17 @@
 #include "graspless/model/json_reader.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/model/version.hpp"
-#include "graspless/sim/schedule.hpp"
+#include "graspless/motion/schedule.hpp"
 #include "graspless/validate/diagnosis.hpp"
 
 namespace graspless::validate {
 
+using motion::FingerSample;
+using motion::Segment;
+using motion::SegmentKind;
+using motion::Trace;
+using motion::TraceSample;
 using nlohmann::json;
-using sim::FingerSample;
-using sim::Segment;
-using sim::SegmentKind;
-using sim::Trace;
-using sim::TraceSample;
 
 namespace {
 
@@ -84,7 +84,7 @@ class Validator {
   const Plan& plan_;
   const Trace& trace_;
   const Thresholds& thresholds_;
-  sim::Schedule schedule_;
+  motion::Schedule schedule_;
   Validation result_;
 };
 
@@ -358,7 +358,7 @@ void Validator::check_trace_physics() {
       const FingerSample& f = s.fingers[slot];
       negative_force.offer(std::max(-f.normal_force, -f.tangential_force), s.segment, s.time);
       if (f.commanded_force) negative_force.offer(-*f.commanded_force, s.segment, s.time);
-      const sim::FingerTarget target = schedule_.finger_target(static_cast<int>(slot), s.time);
+      const motion::FingerTarget target = schedule_.finger_target(static_cast<int>(slot), s.time);
       std::optional<ControlMode> planned_mode;
       if (target.finger) planned_mode = target.finger->control.mode;
       // The value is the count; the place is the first mismatch's, the one a reader needs.
@@ -441,7 +441,7 @@ Validation validate_trace(const Plan& plan, const Trace& trace, const Thresholds
   Validator validator(plan, trace, thresholds);
   Validation validation = validator.run();
   validation.plan_digest = plan_digest(plan);
-  validation.trace_digest = sim::trace_digest(trace);
+  validation.trace_digest = motion::trace_digest(trace);
   return validation;
 }
 

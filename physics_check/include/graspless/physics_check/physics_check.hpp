@@ -7,10 +7,10 @@
 
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
+#include "graspless/motion/trace.hpp"
 #include "graspless/planner/gmrrt.hpp"
 #include "graspless/planner/move_checker.hpp"
 #include "graspless/sim/replay.hpp"
-#include "graspless/sim/trace.hpp"
 #include "graspless/validate/validate.hpp"
 
 // Plans that are returned only after their physics replay passed validation.
@@ -47,7 +47,7 @@ struct PhysicsChecked {
   // "physics_check_budget" (every replay allowed failed, or a failure left nothing to ban) the
   // path is the last one replayed, kept for inspection; the planner's reasons come without one.
   Plan plan;
-  std::optional<sim::Trace> trace;  // of the last replay
+  std::optional<motion::Trace> trace;  // of the last replay
   std::optional<validate::Validation> validation;
 };
 
@@ -61,7 +61,7 @@ PhysicsChecked plan_with_physics_check(const Scene& scene, const PlannerOptions&
 // it happened on and the one before it during a move; every step leaving the pose with the
 // fingers that were being placed after a failed settle or regrasp; the last move's last step for
 // a failure at the final hold. Each ban's radius is half the planner's step Delta.
-std::vector<StepBan> bans_for_failure(const Plan& plan, const sim::Trace& trace,
+std::vector<StepBan> bans_for_failure(const Plan& plan, const motion::Trace& trace,
                                       const validate::Validation& validation);
 
 // "slip (max_slip = 0.31 > 0.25) in segment 3 (move) at t = 4.21 s": the first failing check.

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "graspless/model/plan.hpp"
-#include "graspless/sim/trace.hpp"
+#include "graspless/motion/trace.hpp"
 #include "graspless/validate/validate.hpp"
 
 namespace graspless::report {
@@ -60,7 +60,7 @@ struct BundleResult {
 // ffmpeg or OpenGL is a warning, not an error. Throws InputError when the plan cannot be scheduled
 // (e.g. an empty path) or the trace belongs to another plan, std::invalid_argument for a size
 // below 2x2, std::runtime_error when the directory or a file cannot be written.
-BundleResult write_report_bundle(const Plan& plan, const sim::Trace* trace,
+BundleResult write_report_bundle(const Plan& plan, const motion::Trace* trace,
                                  const validate::Validation* validation,
                                  const std::filesystem::path& directory,
                                  const BundleOptions& options = {});

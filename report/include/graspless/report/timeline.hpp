@@ -8,15 +8,15 @@
 
 #include "graspless/model/mechanics.hpp"
 #include "graspless/model/plan.hpp"
-#include "graspless/sim/schedule.hpp"
-#include "graspless/sim/trace.hpp"
+#include "graspless/motion/schedule.hpp"
+#include "graspless/motion/trace.hpp"
 
 namespace graspless::report {
 
 // One finger slot at one instant, as the pictures show it.
 struct FingerState {
   bool present = false;  // false: the slot holds no finger (nothing is drawn)
-  sim::FingerPhase phase = sim::FingerPhase::kAbsent;
+  motion::FingerPhase phase = motion::FingerPhase::kAbsent;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   std::optional<ControlMode> mode;
   // On its face (position-controlled or pressing), as opposed to lifting, travelling or
@@ -30,27 +30,27 @@ struct FingerState {
 struct MotionState {
   double time = 0.0;
   int segment = 0;
-  sim::Pose6 object;   // what is shown: the simulated pose of a replay, else the planned one
-  sim::Pose6 planned;  // the plan's pose at this time
+  motion::Pose6 object;   // what is shown: the simulated pose of a replay, else the planned one
+  motion::Pose6 planned;  // the plan's pose at this time
   std::vector<FingerState> fingers;  // one per finger slot
 };
 
 // The motion a video shows, as a function of time: the replay of a trace (interpolated between its
-// samples), or, without a trace, the planned motion at the replay's timing (sim::Schedule: moves at
-// 1 d-unit per second of the scene's planner.weights metric with smooth starts and stops, regrasps
-// lifting, carrying and pressing the fingers on). Keeps references to the plan and the trace,
-// which must outlive it.
+// samples), or, without a trace, the planned motion at the replay's timing (motion::Schedule: moves
+// at 1 d-unit per second of the scene's planner.weights metric with smooth starts and stops,
+// regrasps lifting, carrying and pressing the fingers on). Keeps references to the plan and the
+// trace, which must outlive it.
 class MotionTimeline {
  public:
   // Throws InputError when the plan cannot be scheduled or the trace does not belong to it.
-  MotionTimeline(const Plan& plan, const sim::Trace* trace);
+  MotionTimeline(const Plan& plan, const motion::Trace* trace);
 
   bool replayed() const { return trace_ != nullptr; }
   const Plan& plan() const { return *plan_; }
-  const sim::Trace* trace() const { return trace_; }
-  const sim::Schedule& schedule() const { return schedule_; }
+  const motion::Trace* trace() const { return trace_; }
+  const motion::Schedule& schedule() const { return schedule_; }
   // The trace's segments for a replay (which may have stopped early), else the schedule's.
-  const std::vector<sim::Segment>& segments() const;
+  const std::vector<motion::Segment>& segments() const;
   double duration() const;
 
   // The state at time t (clamped to [0, duration()]).
@@ -66,15 +66,15 @@ class MotionTimeline {
   MotionState replayed_state(double t) const;
 
   const Plan* plan_;
-  const sim::Trace* trace_;
-  sim::Schedule schedule_;
+  const motion::Trace* trace_;
+  motion::Schedule schedule_;
   // Thinned simulated path and the time of each point.
   std::vector<Eigen::Vector2d> path_points_;
   std::vector<double> path_times_;
 };
 
 // Object frame to world of a 6-D pose (ZYX Euler angles).
-Eigen::Isometry3d pose6_transform(const sim::Pose6& pose);
+Eigen::Isometry3d pose6_transform(const motion::Pose6& pose);
 
 // Bounds on a video, checked before its first frame is drawn. Speeds outside [1e-3, 1e3] seconds
 // of motion per second of video are no use to anyone watching (and the frame count of the slow

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "graspless/model/body.hpp"
 #include "graspless/model/pose.hpp"
@@ -50,6 +51,9 @@ struct FingerContact {
 struct EnvironmentContact {
   int points = 0;
   double normal_force = 0.0;
+  // The floor's normal force on each footprint vertex (Body::footprint order): every ground
+  // contact point counts for the vertex nearest to it.
+  std::vector<double> vertex_loads;
   Eigen::Vector3d force_on_object = Eigen::Vector3d::Zero();
 };
 

@@ -3,8 +3,8 @@
 #include <functional>
 
 #include "graspless/model/plan.hpp"
-#include "graspless/sim/schedule.hpp"
-#include "graspless/sim/trace.hpp"
+#include "graspless/motion/schedule.hpp"
+#include "graspless/motion/trace.hpp"
 
 // Replay of a plan in Bullet.
 //
@@ -54,7 +54,7 @@ struct ReplayOptions {
   // shifted by where they stopped. Off, they approach the planned face open-loop.
   bool guarded_approach = true;
   double guard_tolerance = 1e-4;
-  ScheduleOptions schedule;
+  motion::ScheduleOptions schedule;
   ForceFingerGains gains;
   BlowUpLimits limits;
   double max_wall_time_s = 0.0;      // stop (recorded) after this long; 0 means no limit
@@ -73,7 +73,7 @@ using ProgressCallback = std::function<void(const ReplayProgress&)>;
 
 // Replays a plan in Bullet and records the trace. A blow-up stops the replay and is
 // recorded in the trace; a plan that cannot be replayed (e.g. an empty path) throws InputError.
-Trace replay_plan(const Plan& plan, const ReplayOptions& options = {},
-                  const ProgressCallback& progress = {});
+motion::Trace replay_plan(const Plan& plan, const ReplayOptions& options = {},
+                          const ProgressCallback& progress = {});
 
 }  // namespace graspless::sim

@@ -5,8 +5,8 @@
 
 #include "graspless/model/json_reader.hpp"
 #include "graspless/model/plan.hpp"
-#include "graspless/sim/schedule.hpp"
-#include "graspless/sim/trace.hpp"
+#include "graspless/motion/schedule.hpp"
+#include "graspless/motion/trace.hpp"
 #include "graspless/validate/validate.hpp"
 
 namespace graspless::validate {
@@ -21,7 +21,7 @@ namespace graspless::validate {
 // - model: otherwise; the evidence names the finger whose force left its predicted range first,
 //   or says that the forces stayed as predicted while the object drifted.
 // `checks` must hold at least one failed check.
-Diagnosis diagnose(const Plan& plan, const sim::Trace& trace, const sim::Schedule& schedule,
+Diagnosis diagnose(const Plan& plan, const motion::Trace& trace, const motion::Schedule& schedule,
                    std::span<const Check> checks);
 
 nlohmann::json diagnosis_to_json(const Diagnosis& diagnosis);

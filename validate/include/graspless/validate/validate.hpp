@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "graspless/model/plan.hpp"
-#include "graspless/sim/trace.hpp"
+#include "graspless/motion/trace.hpp"
 #include "graspless/validate/diagnosis_types.hpp"
 
 namespace graspless::validate {
@@ -68,11 +68,11 @@ struct Validation {
 // throws InputError. A well-formed trace that is incomplete or physically impossible (negative
 // forces, modes other than the plan's), a blow-up, or a replay of an unchecked plan is a failed
 // check: neither is ever a pass.
-Validation validate_trace(const Plan& plan, const sim::Trace& trace,
+Validation validate_trace(const Plan& plan, const motion::Trace& trace,
                           const Thresholds& thresholds = {});
 
 // Throws InputError, naming both digests, unless `trace` was replayed from `plan`.
-void require_trace_of_plan(const Plan& plan, const sim::Trace& trace);
+void require_trace_of_plan(const Plan& plan, const motion::Trace& trace);
 
 // validation.json: the verdict, the metrics, every check, and the digests compared.
 nlohmann::json validation_to_json(const Validation& validation);

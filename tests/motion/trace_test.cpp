@@ -1,4 +1,4 @@
-#include "graspless/sim/trace.hpp"
+#include "graspless/motion/trace.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include "graspless/model/scene.hpp"
 
-namespace graspless::sim {
+namespace graspless::motion {
 namespace {
 
 Trace small_trace() {
@@ -169,4 +169,4 @@ TEST(Pose6, TiltCombinesRollAndPitch) {
 }
 
 }  // namespace
-}  // namespace graspless::sim
+}  // namespace graspless::motion

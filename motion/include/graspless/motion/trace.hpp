@@ -12,9 +12,9 @@
 
 #include "graspless/model/mechanics.hpp"
 #include "graspless/model/pose.hpp"
-#include "graspless/sim/schedule.hpp"
+#include "graspless/motion/schedule.hpp"
 
-namespace graspless::sim {
+namespace graspless::motion {
 
 // A full 3-D pose: position of the object frame's origin and ZYX Euler angles (yaw about z, then
 // pitch about y, then roll about x).
@@ -115,4 +115,4 @@ Trace load_trace(const std::filesystem::path& path);
 // Written atomically.
 void save_trace(const Trace& trace, const std::filesystem::path& path);
 
-}  // namespace graspless::sim
+}  // namespace graspless::motion

@@ -9,7 +9,7 @@
 #include "graspless/model/plan.hpp"
 #include "graspless/model/pose.hpp"
 
-namespace graspless::sim {
+namespace graspless::motion {
 
 // Timing of a replay. Everything the validator needs to recompute the planned motion at a trace
 // time; it is stored in the trace.
@@ -187,4 +187,4 @@ class MotionProfile {
 // Smoothstep 3x^2 - 2x^3 of x clamped to [0, 1].
 double smoothstep(double x);
 
-}  // namespace graspless::sim
+}  // namespace graspless::motion

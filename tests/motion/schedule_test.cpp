@@ -1,4 +1,4 @@
-#include "graspless/sim/schedule.hpp"
+#include "graspless/motion/schedule.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include "graspless/model/body.hpp"
 #include "test_plans.hpp"
 
-namespace graspless::sim {
+namespace graspless::motion {
 namespace {
 
 using test::reference_box_scene;
@@ -292,4 +292,4 @@ TEST(Schedule, RejectsPlansItCannotReplay) {
 }
 
 }  // namespace
-}  // namespace graspless::sim
+}  // namespace graspless::motion

@@ -1,4 +1,4 @@
-#include "graspless/sim/schedule.hpp"
+#include "graspless/motion/schedule.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "graspless/model/scene.hpp"
 
-namespace graspless::sim {
+namespace graspless::motion {
 
 using Slots = std::vector<std::optional<PlannedFinger>>;
 
@@ -611,4 +611,4 @@ std::optional<PlannedFinger> Schedule::move_finger(int segment, int slot) const 
   return motion.fingers.at(static_cast<std::size_t>(slot));
 }
 
-}  // namespace graspless::sim
+}  // namespace graspless::motion

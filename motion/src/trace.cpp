@@ -1,4 +1,4 @@
-#include "graspless/sim/trace.hpp"
+#include "graspless/motion/trace.hpp"
 
 #include <algorithm>
 #include <climits>
@@ -14,7 +14,7 @@
 #include "graspless/model/scene.hpp"
 #include "graspless/model/version.hpp"
 
-namespace graspless::sim {
+namespace graspless::motion {
 
 using nlohmann::json;
 
@@ -375,4 +375,4 @@ void save_trace(const Trace& trace, const std::filesystem::path& path) {
   write_file_atomically(path, trace_to_json(trace).dump() + "\n");
 }
 
-}  // namespace graspless::sim
+}  // namespace graspless::motion
