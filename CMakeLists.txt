@@ -74,6 +74,7 @@ if(GRASPLESS_FUZZ)
 endif()
 
 add_subdirectory(model)
+add_subdirectory(mechanics)
 add_subdirectory(planner)
 # Optional: Debian's libompl-dev ships a CMake config (variables, no imported target).
 if(GRASPLESS_WITH_OMPL)

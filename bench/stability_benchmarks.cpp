@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/model/scene.hpp"
 #include "reference_stability.hpp"
 
@@ -62,7 +62,8 @@ void step_check_along_move(benchmark::State& state, const std::vector<FingerLoca
     std::vector<FingerControl> previous;
     Pose pose = kPose;
     for (int i = 0; i < kMoveSteps; ++i) {
-      StabilityResult result = f.evaluator.evaluate_step(pose, step, fingers, kZMin, previous);
+      mechanics::StabilityResult result =
+          f.evaluator.evaluate_step(pose, step, fingers, kZMin, previous);
       if (!(result.z >= kZMin)) state.SkipWithError("the benchmark move must stay stable");
       previous = std::move(result.controls);
       pose = pose_plus(pose, step);
@@ -151,8 +152,8 @@ void register_pair(const std::string& name, BenchmarkFunction fast, BenchmarkFun
   benchmark::RegisterBenchmark((name + "_Glpk").c_str(), glpk)->Unit(benchmark::kMicrosecond);
 }
 
-using Fast = StabilityEvaluator;
-using Glpk = ReferenceStabilityEvaluator;
+using Fast = mechanics::StabilityEvaluator;
+using Glpk = mechanics::ReferenceStabilityEvaluator;
 
 void register_all() {
   register_pair("BM_StepCheckTwoPushers", step_check_two_pushers<Fast>,

@@ -3,12 +3,12 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(GRASPLESS_LIBRARIES model planner motion sim validate physics_check render render_scene report regress)
+set(GRASPLESS_LIBRARIES model mechanics planner motion sim validate physics_check render render_scene report regress)
 foreach(library IN LISTS GRASPLESS_LIBRARIES)
   # Installed side by side with other software: names that say whose they are.
   set_target_properties(${library} PROPERTIES OUTPUT_NAME graspless_${library} EXPORT_NAME ${library})
 endforeach()
-foreach(module model planner motion sim validate physics_check render report regress)
+foreach(module model mechanics planner motion sim validate physics_check render report regress)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${module}/include/ TYPE INCLUDE)
 endforeach()
 install(TARGETS ${GRASPLESS_LIBRARIES} graspless_build_flags EXPORT grasplessTargets

@@ -2,25 +2,18 @@
 configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
 set(GRASPLESS_VERSION_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
 
-# Scene model, object geometry, collision and the quasi-static mechanics (stability LP).
+# The shared vocabulary: scenes, object geometry and faces, candidates, collision, finger controls,
+# plan files and digests, atomic writes, the worker pool and the version.
 add_library(model
   src/atomic_file.cpp
   src/body.cpp
   src/candidates.cpp
   src/collision.cpp
-  src/command_search.cpp
-  src/contact_model.cpp
-  src/corner_solver.cpp
-  src/dense_simplex.cpp
+  src/control.cpp
   src/digest.cpp
-  src/force_spread.cpp
-  src/glpk_lp.cpp
   src/json_reader.cpp
-  src/mechanics.cpp
-  src/partial_modes.cpp
   src/plan.cpp
   src/pose.cpp
-  src/reference_stability.cpp
   src/scene.cpp
   src/step_outcome.cpp
   src/worker_pool.cpp
@@ -32,4 +25,4 @@ target_include_directories(model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE
 target_compile_features(model PUBLIC cxx_std_20)
 target_link_libraries(model
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE graspless_build_flags fcl GLPK::GLPK OpenSSL::Crypto Threads::Threads)
+  PRIVATE graspless_build_flags fcl OpenSSL::Crypto Threads::Threads)

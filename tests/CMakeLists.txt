@@ -1,5 +1,11 @@
 include(GoogleTest)
 
+# Small scenes and hand-made plans (the paper's box, straight pushes and pinches) that the motion,
+# sim, validate and report tests share.
+add_library(test_plans STATIC common/test_plans.cpp)
+target_include_directories(test_plans PUBLIC common)
+target_link_libraries(test_plans PUBLIC mechanics model PRIVATE graspless_build_flags)
+
 # graspless_add_test(NAME SOURCES ... LIBS ... [INCLUDES ...] [LABELS label] [RUNS_CLI])
 # Registers every GoogleTest case of one test binary with CTest, under one label: `unit` (the
 # default), `sweep` or `nightly`. `nightly` is the slow physics suite (ctest -L nightly); the fast
@@ -38,6 +44,7 @@ function(graspless_add_test name)
 endfunction()
 
 add_subdirectory(model)
+add_subdirectory(mechanics)
 add_subdirectory(planner)
 add_subdirectory(motion)
 add_subdirectory(sim)

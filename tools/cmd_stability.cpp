@@ -7,16 +7,17 @@
 
 #include "cli_support.hpp"
 #include "finger_argument.hpp"
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/model/scene.hpp"
 
 namespace graspless::cli {
 namespace {
 
 // Modes the user fixed are kept; the rules choose the others, keeping the largest z.
-StabilityResult evaluate(StabilityEvaluator& evaluator, const Pose& pose,
-                         const Eigen::Vector3d& step, const std::vector<FingerArgument>& fingers) {
+mechanics::StabilityResult evaluate(mechanics::StabilityEvaluator& evaluator, const Pose& pose,
+                                    const Eigen::Vector3d& step,
+                                    const std::vector<FingerArgument>& fingers) {
   std::vector<FingerLocation> locations;
   std::vector<std::optional<ControlMode>> modes;
   for (const auto& finger : fingers) {
@@ -32,7 +33,7 @@ StabilityResult evaluate(StabilityEvaluator& evaluator, const Pose& pose,
       print_error("warning: these modes break the control-mode rules of the planner");
     }
   }
-  auto result = evaluate_given_modes(evaluator, pose, step, locations, modes);
+  auto result = mechanics::evaluate_given_modes(evaluator, pose, step, locations, modes);
   if (!result) {
     throw InputError(
         "option --finger: the given modes leave no assignment the rules allow (top-face fingers "
@@ -42,7 +43,7 @@ StabilityResult evaluate(StabilityEvaluator& evaluator, const Pose& pose,
   return std::move(*result);
 }
 
-void print_text(const StabilityResult& result, const std::optional<ForceRange>& range,
+void print_text(const mechanics::StabilityResult& result, const std::optional<ForceRange>& range,
                 const std::vector<FingerArgument>& fingers) {
   if (result.feasible()) {
     std::printf("z = %.6g (feasible%s)\n", result.z, result.z >= kZCap ? ", capped" : "");
@@ -70,7 +71,7 @@ void print_text(const StabilityResult& result, const std::optional<ForceRange>& 
   }
 }
 
-void print_json(const StabilityResult& result, const std::optional<ForceRange>& range) {
+void print_json(const mechanics::StabilityResult& result, const std::optional<ForceRange>& range) {
   const bool ranged = range && range->equilibrium;
   nlohmann::json fingers = nlohmann::json::array();
   for (std::size_t i = 0; i < result.controls.size(); ++i) {
@@ -135,8 +136,8 @@ void add_stability_command(CLI::App& app, Action& action) {
       }
       const Pose pose{args->pose[0], args->pose[1], args->pose[2]};
       const Eigen::Vector3d step(args->step[0], args->step[1], args->step[2]);
-      StabilityEvaluator evaluator(scene, body);
-      const StabilityResult result = evaluate(evaluator, pose, step, fingers);
+      mechanics::StabilityEvaluator evaluator(scene, body);
+      const mechanics::StabilityResult result = evaluate(evaluator, pose, step, fingers);
       std::optional<ForceRange> range;
       if (result.feasible()) {
         std::vector<FingerLocation> locations;

@@ -4,7 +4,7 @@
 #include <string_view>
 
 #include "graspless/model/body.hpp"
-#include "graspless/model/mechanics.hpp"
+#include "graspless/model/control.hpp"
 #include "graspless/model/scene.hpp"
 
 namespace graspless::cli {

@@ -10,10 +10,10 @@
 #include <span>
 #include <vector>
 
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
 #include "graspless/model/candidates.hpp"
 #include "graspless/model/collision.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/planner/move_checker.hpp"
 #include "graspless/planner/random.hpp"
@@ -33,7 +33,7 @@ class ManipulationProblem {
   std::span<const FingerLocation> fingers(int finger_set) const;
   const CandidateSet& candidates() const { return candidates_; }
   const CollisionChecker& collision() const { return collision_; }
-  StabilityEvaluator& stability() { return stability_; }
+  mechanics::StabilityEvaluator& stability() { return stability_; }
   MoveChecker& mover() { return mover_; }
 
   bool configuration_free(const Pose& pose, int finger_set) const;
@@ -44,7 +44,7 @@ class ManipulationProblem {
   Scene scene_;
   Body body_;
   CollisionChecker collision_;
-  StabilityEvaluator stability_;
+  mechanics::StabilityEvaluator stability_;
   MoveChecker mover_;
   CandidateSet candidates_;
   std::vector<std::vector<FingerLocation>> finger_sets_;

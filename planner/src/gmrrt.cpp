@@ -5,10 +5,10 @@
 #include <chrono>
 #include <cmath>
 
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
 #include "graspless/model/candidates.hpp"
 #include "graspless/model/collision.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/model/thread_cpu_time.hpp"
 #include "graspless/planner/move_checker.hpp"
 #include "graspless/planner/path_simplifier.hpp"
@@ -125,7 +125,7 @@ class Gmrrt {
   PlannerOptions options_;
   Body body_;
   CollisionChecker collision_;
-  StabilityEvaluator stability_;
+  mechanics::StabilityEvaluator stability_;
   MoveChecker mover_;
   CandidateSet candidates_;
   Random random_;

@@ -79,7 +79,8 @@ bool MoveChecker::banned_nearby(const Pose& from, const Pose& to,
 }
 
 MoveChecker::MoveChecker(const Scene& scene, const Body& /*body*/,
-                         const CollisionChecker& collision, StabilityEvaluator& stability)
+                         const CollisionChecker& collision,
+                         mechanics::StabilityEvaluator& stability)
     : scene_(&scene), collision_(&collision), stability_(&stability) {}
 
 MoveResult MoveChecker::check(const Pose& from, const Pose& to,
@@ -110,7 +111,7 @@ MoveResult MoveChecker::check(const Pose& from, const Pose& to,
       result.stop = MoveStop::kFailedReplay;
       return result;
     }
-    StabilityResult stability =
+    mechanics::StabilityResult stability =
         stability_->evaluate_step(current, step, fingers, params.z_min, controls);
     ++outcomes_[stability.outcome];
     if (stability.outcome != StepOutcome::kAccepted) {

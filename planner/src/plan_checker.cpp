@@ -3,9 +3,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
 #include "graspless/model/collision.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/planner/move_checker.hpp"
 
 namespace graspless {
@@ -44,7 +44,7 @@ class Checker {
   const Scene& scene_;
   Body body_;
   CollisionChecker collision_;
-  StabilityEvaluator stability_;
+  mechanics::StabilityEvaluator stability_;
 };
 
 std::string Checker::check_configuration(const Waypoint& waypoint) const {

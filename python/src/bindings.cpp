@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "arrays.hpp"
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/model/version.hpp"
@@ -52,10 +52,10 @@ std::string stability(const Scene& scene, std::array<double, 3> pose, std::array
     locations.push_back({face, u, v});
     modes.push_back(mode_named(mode));
   }
-  StabilityEvaluator evaluator(scene, body);
+  mechanics::StabilityEvaluator evaluator(scene, body);
   const Pose at{pose[0], pose[1], pose[2]};
   const Eigen::Vector3d direction(step[0], step[1], step[2]);
-  const auto result = evaluate_given_modes(evaluator, at, direction, locations, modes);
+  const auto result = mechanics::evaluate_given_modes(evaluator, at, direction, locations, modes);
   if (!result) throw InputError("the given modes leave no assignment the mode rules allow");
   nlohmann::json out = {{"z", result->z}, {"feasible", result->feasible()}};
   nlohmann::json controls = nlohmann::json::array();

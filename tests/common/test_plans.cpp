@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
 
 namespace graspless::test {
@@ -23,13 +24,14 @@ Scene reference_box_scene() {
 
 namespace {
 
-std::vector<PlannedFinger> evaluate_step(StabilityEvaluator& evaluator, const Pose& pose,
+std::vector<PlannedFinger> evaluate_step(mechanics::StabilityEvaluator& evaluator, const Pose& pose,
                                          const Eigen::Vector3d& step,
                                          const std::vector<FingerLocation>& fingers,
                                          const std::optional<std::vector<ControlMode>>& modes,
                                          double fallback_force, double& z) {
-  const StabilityResult result = modes ? evaluator.evaluate_modes(pose, step, fingers, *modes)
-                                       : evaluator.evaluate_auto(pose, step, fingers);
+  const mechanics::StabilityResult result =
+      modes ? evaluator.evaluate_modes(pose, step, fingers, *modes)
+            : evaluator.evaluate_auto(pose, step, fingers);
   z = result.z;
   std::vector<PlannedFinger> planned;
   for (std::size_t i = 0; i < fingers.size(); ++i) {
@@ -50,7 +52,7 @@ void append_moves(Plan& plan, const std::vector<FingerLocation>& fingers,
                   const std::optional<std::vector<ControlMode>>& modes, double fallback_force) {
   const Scene& scene = plan.scene;
   const Body body(scene.object);
-  StabilityEvaluator evaluator(scene, body);
+  mechanics::StabilityEvaluator evaluator(scene, body);
   const Eigen::Vector3d& w = scene.planner.weights;
   const double length = std::sqrt(w.x() * displacement.x() * displacement.x() +
                                   w.y() * displacement.y() * displacement.y() +

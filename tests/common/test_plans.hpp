@@ -4,7 +4,7 @@
 #include <optional>
 #include <vector>
 
-#include "graspless/model/mechanics.hpp"
+#include "graspless/model/control.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
 

@@ -1,8 +1,7 @@
 graspless_add_test(model_tests
-  SOURCES mechanics_test.cpp geometry_test.cpp scene_test.cpp plan_io_test.cpp integrity_test.cpp
+  SOURCES geometry_test.cpp scene_test.cpp plan_io_test.cpp integrity_test.cpp
     preconditions_test.cpp
-  LIBS model GLPK::GLPK
-  INCLUDES ${PROJECT_SOURCE_DIR}/model/src)
+  LIBS mechanics model)
 
 # Bad scene and plan files, category by category.
 graspless_add_test(model_bad_input_tests SOURCES bad_input_test.cpp LIBS model)

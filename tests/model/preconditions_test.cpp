@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
 #include "graspless/model/candidates.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/model/scene.hpp"
 
 namespace graspless {
@@ -28,7 +28,7 @@ std::string invalid_argument_message(Call call) {
 TEST(Preconditions, OneControlOrModePerFinger) {
   const Scene scene;
   const Body body(scene.object);
-  StabilityEvaluator evaluator(scene, body);
+  mechanics::StabilityEvaluator evaluator(scene, body);
   const std::vector<FingerLocation> fingers{{2, 0, -2}, {3, 0, -2}};
   const std::vector<FingerControl> one_control{{ControlMode::kPosition, 0.0}};
   const std::vector<ControlMode> three_modes(3, ControlMode::kForce);

@@ -4,9 +4,9 @@
 
 #include <string>
 
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
 #include "graspless/model/collision.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/planner/gmrrt.hpp"
 #include "graspless/planner/plan_checker.hpp"
 #include "test_scenes.hpp"
@@ -25,7 +25,7 @@ struct Checkers {
   Scene scene;
   Body body;
   CollisionChecker collision;
-  StabilityEvaluator stability;
+  mechanics::StabilityEvaluator stability;
   MoveChecker mover;
 };
 

@@ -16,7 +16,7 @@ Plan pinch_drag_plan() {
   plan.reached = true;
   const Body body(plan.scene.object);
   const CollisionChecker collision(plan.scene, body);
-  StabilityEvaluator stability(plan.scene, body);
+  mechanics::StabilityEvaluator stability(plan.scene, body);
   MoveChecker mover(plan.scene, body, collision, stability);
   const std::vector<FingerLocation> pinch{{0, 0, -2}, {1, 0, -2}};
   const MoveResult move = mover.check(plan.scene.start, plan.scene.goal, pinch, {});

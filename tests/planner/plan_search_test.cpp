@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
 #include "graspless/model/collision.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/planner/gmrrt.hpp"
 #include "graspless/planner/move_checker.hpp"
 #include "graspless/planner/plan_checker.hpp"
@@ -94,7 +94,7 @@ TEST(StepBan, MoveCheckerRefusesBannedStepsAndCountsThem) {
   const PlanStep step = steps_of(plan).front();
   const Body body(plan.scene.object);
   const CollisionChecker collision(plan.scene, body);
-  StabilityEvaluator stability(plan.scene, body);
+  mechanics::StabilityEvaluator stability(plan.scene, body);
   MoveChecker mover(plan.scene, body, collision, stability);
   ASSERT_EQ(mover.check(step.from, step.to, step.fingers, {}).stop, MoveStop::kReached);
   mover.ban({step.from, step.to, step.fingers, 0.5 * plan.scene.planner.step, std::nullopt});

@@ -38,7 +38,7 @@ TEST(MoveChecker, ReportsHowFarAMoveGotAndWhy) {
   scene.obstacles.push_back({{40, 20}, {4, 20, 10}, 0.0});
   const Body body(scene.object);
   const CollisionChecker collision(scene, body);
-  StabilityEvaluator stability(scene, body);
+  mechanics::StabilityEvaluator stability(scene, body);
   MoveChecker mover(scene, body, collision, stability);
   const std::vector<FingerLocation> pinch{{2, 0, -2}, {3, 0, -2}};  // +y and -y faces
   // Dragging along +x towards the wall at x = 38: the object (half width 2.5) stops at 35.5.

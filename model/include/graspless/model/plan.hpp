@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "graspless/model/body.hpp"
-#include "graspless/model/mechanics.hpp"
+#include "graspless/model/control.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/model/step_outcome.hpp"
 

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "graspless/model/mechanics.hpp"
+#include "graspless/model/control.hpp"
 #include "graspless/model/pose.hpp"
 #include "graspless/motion/schedule.hpp"
 

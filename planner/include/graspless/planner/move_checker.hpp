@@ -4,9 +4,9 @@
 #include <span>
 #include <vector>
 
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
 #include "graspless/model/collision.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/model/step_outcome.hpp"
@@ -74,7 +74,7 @@ Eigen::Vector3d step_direction_in_object(const Eigen::Vector3d& weights, const P
 class MoveChecker {
  public:
   MoveChecker(const Scene& scene, const Body& body, const CollisionChecker& collision,
-              StabilityEvaluator& stability);
+              mechanics::StabilityEvaluator& stability);
 
   // Steps X_i = from + i s, s = (to - from) / n; the last step lands exactly on `to`.
   // `previous` are the controls in force before the move (empty when none).
@@ -95,7 +95,7 @@ class MoveChecker {
  private:
   const Scene* scene_;
   const CollisionChecker* collision_;
-  StabilityEvaluator* stability_;
+  mechanics::StabilityEvaluator* stability_;
   StepOutcomeCounts outcomes_;
   std::vector<StepBan> bans_;
 };

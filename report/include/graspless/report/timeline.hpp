@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "graspless/model/mechanics.hpp"
+#include "graspless/model/control.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/motion/schedule.hpp"
 #include "graspless/motion/trace.hpp"

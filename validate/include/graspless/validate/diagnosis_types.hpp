@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "graspless/model/mechanics.hpp"
+#include "graspless/model/control.hpp"
 
 namespace graspless::validate {
 

@@ -18,7 +18,7 @@
 #include "contact_model.hpp"
 #include "dense_simplex.hpp"
 
-namespace graspless {
+namespace graspless::mechanics {
 
 // Which resolutions of the free forces the spread ranges over.
 struct SpreadModel {
@@ -65,4 +65,4 @@ class ForceSpreadSolver {
   std::int64_t solves_ = 0;
 };
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

@@ -1,4 +1,4 @@
-#include "graspless/model/mechanics.hpp"
+#include "graspless/mechanics/stability.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,11 +17,7 @@
 // (corner_solver.hpp), and by cutting planes over the shared commands otherwise
 // (command_search.hpp). Whenever a solve fails the call is answered by the GLPK reference.
 
-namespace graspless {
-
-const char* to_string(ControlMode mode) {
-  return mode == ControlMode::kPosition ? "position" : "force";
-}
+namespace graspless::mechanics {
 
 namespace {
 
@@ -527,4 +523,4 @@ bool StabilityEvaluator::modes_admissible(std::span<const FingerLocation> finger
   return impl_->model.modes_admissible(fingers, modes);
 }
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

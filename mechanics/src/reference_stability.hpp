@@ -2,7 +2,7 @@
 
 // The reference formulation of docs/mechanics.md on GLPK: one LP per disturbance corner with the
 // commands fixed, and one coupled LP over all 16 corners when force commands are free. It is
-// the cross-check of the fast path in mechanics.cpp (tests, benchmarks) and its fallback.
+// the cross-check of the fast path in stability.cpp (tests, benchmarks) and its fallback.
 // Same contract as the matching StabilityEvaluator methods. Not thread-safe; GLPK objects must
 // be created, used and destroyed in one thread (see glpk_lp.hpp).
 
@@ -12,9 +12,9 @@
 
 #include "contact_model.hpp"
 #include "glpk_lp.hpp"
-#include "graspless/model/mechanics.hpp"
+#include "graspless/mechanics/stability.hpp"
 
-namespace graspless {
+namespace graspless::mechanics {
 
 class ReferenceStabilityEvaluator {
  public:
@@ -31,7 +31,8 @@ class ReferenceStabilityEvaluator {
   StabilityResult evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers, double z_min,
                                 std::span<const FingerControl> previous = {});
-  // The parts of evaluate_step (see mechanics.hpp): the controls, and the vertical-friction rule.
+  // The parts of evaluate_step (see graspless/mechanics/stability.hpp): the controls, and the
+  // vertical-friction rule.
   StabilityResult step_controls(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers, double z_min,
                                 std::span<const FingerControl> previous);
@@ -97,4 +98,4 @@ class ReferenceStabilityEvaluator {
   std::vector<Generator> generators_;  // scratch, rebuilt per query
 };
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

@@ -8,9 +8,9 @@
 
 #include "corner_solver.hpp"
 #include "dense_simplex.hpp"
-#include "graspless/model/mechanics.hpp"
+#include "graspless/mechanics/stability.hpp"
 
-namespace graspless {
+namespace graspless::mechanics {
 
 // What a search over the force fingers' commands found.
 struct CommandChoice {
@@ -106,4 +106,4 @@ class CommandSearch {
   std::int64_t evaluations_ = 0;
 };
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

@@ -7,9 +7,9 @@
 
 #include "contact_model.hpp"
 #include "dense_simplex.hpp"
-#include "graspless/model/mechanics.hpp"
+#include "graspless/mechanics/stability.hpp"
 
-namespace graspless {
+namespace graspless::mechanics {
 
 // What one set of corner solves found at fixed commands N.
 struct CornerEvaluation {
@@ -90,4 +90,4 @@ class CornerSolver {
   std::int64_t solves_ = 0;
 };
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

@@ -9,12 +9,12 @@
 #include <span>
 #include <vector>
 
+#include "graspless/mechanics/stability.hpp"
 #include "graspless/model/body.hpp"
-#include "graspless/model/mechanics.hpp"
 #include "graspless/model/pose.hpp"
 #include "graspless/model/scene.hpp"
 
-namespace graspless {
+namespace graspless::mechanics {
 
 using Wrench = Eigen::Matrix<double, 6, 1>;
 inline constexpr int kWrenchRows = 6;
@@ -77,7 +77,7 @@ class ContactModel {
   //   footprint's inradius: the pinch's couple N dh is then one the weight can hold by shifting
   //   the floor's normal forces, not one that needs the fingers to pull up and press down.
   // The ceilings depend on the fingers only, not on their modes, so that an assignment with more
-  // force fingers stays dominated (see mechanics.cpp's undominated()).
+  // force fingers stays dominated (see stability.cpp's undominated()).
   std::vector<double> planning_command_ceilings(std::span<const FingerLocation> fingers) const;
   // Whether controls (from an earlier step) obey the rules and those ceilings.
   bool planning_controls_admissible(std::span<const FingerLocation> fingers,
@@ -104,4 +104,4 @@ class ContactModel {
   std::vector<double> cone_sin_;
 };
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

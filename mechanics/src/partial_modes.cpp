@@ -1,8 +1,8 @@
 #include <optional>
 
-#include "graspless/model/mechanics.hpp"
+#include "graspless/mechanics/stability.hpp"
 
-namespace graspless {
+namespace graspless::mechanics {
 
 std::optional<StabilityResult> evaluate_given_modes(
     StabilityEvaluator& evaluator, const Pose& pose, const Eigen::Vector3d& step,
@@ -27,4 +27,4 @@ std::optional<StabilityResult> evaluate_given_modes(
   return best;
 }
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

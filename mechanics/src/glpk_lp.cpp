@@ -5,7 +5,7 @@
 #include <cassert>
 #include <cmath>
 
-namespace graspless {
+namespace graspless::mechanics {
 namespace {
 
 constexpr int kIterationLimit = 5000;
@@ -124,4 +124,4 @@ double LinearProgram::column_value(int column) const {
   return glp_get_col_prim(problem_, column + 1);
 }
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

@@ -7,35 +7,12 @@
 #include <vector>
 
 #include "graspless/model/body.hpp"
+#include "graspless/model/control.hpp"
 #include "graspless/model/pose.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/model/step_outcome.hpp"
 
-namespace graspless {
-
-enum class ControlMode { kPosition, kForce };
-
-const char* to_string(ControlMode mode);
-
-// A finger's control: mode and, for a force-controlled finger, its commanded normal force.
-struct FingerControl {
-  ControlMode mode = ControlMode::kPosition;
-  double normal_force = 0.0;  // meaningful only for kForce
-
-  friend bool operator==(const FingerControl&, const FingerControl&) = default;
-};
-
-inline constexpr double kInfeasibleZ = -1.0;
-inline constexpr double kZCap = 1000.0;
-
-// Per finger, the normal force over every undisturbed equilibrium of a step at fixed controls
-// (for a force finger, its command), and how far inside (0, Nmax) the position fingers stay.
-struct ForceRange {
-  bool equilibrium = false;  // false: no undisturbed equilibrium at these controls
-  double margin = kInfeasibleZ;
-  std::vector<double> lowest;
-  std::vector<double> highest;
-};
+namespace graspless::mechanics {
 
 struct StabilityResult {
   StabilityResult() = default;
@@ -140,4 +117,4 @@ std::optional<StabilityResult> evaluate_given_modes(
     StabilityEvaluator& evaluator, const Pose& pose, const Eigen::Vector3d& step,
     std::span<const FingerLocation> fingers, std::span<const std::optional<ControlMode>> modes);
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <limits>
 
-namespace graspless {
+namespace graspless::mechanics {
 namespace {
 
 std::array<Wrench, kCorners> disturbance_corners(double ell) {
@@ -233,4 +233,4 @@ bool ContactModel::modes_admissible(std::span<const FingerLocation> fingers,
   return true;
 }
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace graspless {
+namespace graspless::mechanics {
 
 // Preconditions of the public API that a caller can violate: they hold in every build, unlike
 // assert, and the message says what was passed.
@@ -15,4 +15,4 @@ inline void require_one_per_finger(std::size_t fingers, std::size_t given, const
   }
 }
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

@@ -5,7 +5,7 @@
 #include <span>
 #include <vector>
 
-namespace graspless {
+namespace graspless::mechanics {
 
 // A dense bounded-variable primal simplex for the tiny LPs of the stability measure:
 // maximise c^T x subject to A x = b, lower <= x <= upper, with a handful of rows.
@@ -116,4 +116,4 @@ class DenseSimplex {
   std::int64_t pivots_ = 0;
 };
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

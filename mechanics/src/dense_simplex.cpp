@@ -4,7 +4,7 @@
 #include <cassert>
 #include <cmath>
 
-namespace graspless {
+namespace graspless::mechanics {
 namespace {
 
 // The LPs here are scaled by the scene (forces ~1-50, levers ~1-10): absolute tolerances.
@@ -412,4 +412,4 @@ double DenseSimplex::infeasibility() const {
   return total;
 }
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

@@ -6,7 +6,7 @@
 
 struct glp_prob;
 
-namespace graspless {
+namespace graspless::mechanics {
 
 // The one place GLPK is used: a small RAII linear program "maximise c^T x subject to row and
 // column bounds". Rows and columns are 0-based here.
@@ -54,4 +54,4 @@ class LinearProgram {
   std::vector<double> values_;
 };
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

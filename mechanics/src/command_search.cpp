@@ -4,7 +4,7 @@
 #include <cassert>
 #include <cmath>
 
-namespace graspless {
+namespace graspless::mechanics {
 namespace {
 
 // Kelley's method ends in a few evaluations on these problems; running out means trouble.
@@ -329,4 +329,4 @@ CommandChoice CommandSearch::closest(CornerSolver& corners, std::span<const Cont
   return choice;
 }
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

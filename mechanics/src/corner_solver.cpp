@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cassert>
 
-namespace graspless {
+namespace graspless::mechanics {
 
 void CornerSolver::load_step(std::span<const Generator> generators, int finger_count) {
   generator_count_ = static_cast<int>(generators.size());
@@ -167,4 +167,4 @@ void CornerSolver::record_infeasibility() {
   }
 }
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cassert>
 
-namespace graspless {
+namespace graspless::mechanics {
 namespace {
 
 // Multipliers are normal forces; none of a feasible equilibrium comes near this, and a bound
@@ -121,4 +121,4 @@ const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generator
   return s;
 }
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

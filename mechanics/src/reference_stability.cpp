@@ -4,7 +4,7 @@
 #include <cassert>
 #include <cmath>
 
-namespace graspless {
+namespace graspless::mechanics {
 namespace {
 
 constexpr double kClosestCommandsMargin = 1e-9;  // relative, above z_min
@@ -481,4 +481,4 @@ StabilityResult ReferenceStabilityEvaluator::step_controls(
   return {z, closest};
 }
 
-}  // namespace graspless
+}  // namespace graspless::mechanics

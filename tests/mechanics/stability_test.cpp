@@ -1,4 +1,4 @@
-#include "graspless/model/mechanics.hpp"
+#include "graspless/mechanics/stability.hpp"
 
 #include <glpk.h>
 #include <gtest/gtest.h>
@@ -21,7 +21,7 @@
 #include "graspless/model/scene.hpp"
 #include "reference_stability.hpp"
 
-namespace graspless {
+namespace graspless::mechanics {
 namespace {
 
 constexpr auto P = ControlMode::kPosition;
@@ -73,9 +73,9 @@ INSTANTIATE_TEST_SUITE_P(
         ReferenceRow{{{1, -1.5, -3}, {3, 1.5, -3}}, {P, P}, {1, 0.5, 0.02}, 1.387, kNone}));
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::mechanics
 
-namespace graspless {
+namespace graspless::mechanics {
 namespace {
 
 // Analytic checks derived by hand (not from the reference table).
@@ -357,11 +357,11 @@ TEST_F(Analytic, TopFingerCommandsMayReachNmax) {
 }
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::mechanics
 
 // The fast path (StabilityEvaluator) against the GLPK reference formulation
 // (ReferenceStabilityEvaluator) on seeded random configurations.
-namespace graspless {
+namespace graspless::mechanics {
 namespace {
 
 constexpr double kAgreement = 1e-6;  // relative agreement on z
@@ -733,10 +733,10 @@ TEST_P(CrossCheck, FastPathMatchesGlpk) {
 INSTANTIATE_TEST_SUITE_P(Scenes, CrossCheck, ::testing::Range(0, 4));
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::mechanics
 
 // One evaluator of each kind per thread (the planner's bench runs trials that way).
-namespace graspless {
+namespace graspless::mechanics {
 namespace {
 
 struct ThreadResults {
@@ -903,4 +903,4 @@ TEST(DenseSimplex, ReplacesAColumnAndRestoresASnapshot) {
 }
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::mechanics
