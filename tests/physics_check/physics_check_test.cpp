@@ -63,10 +63,10 @@ TEST(PhysicsCheck, SeededRunsGiveTheSamePlanAndReplays) {
             runs[1].plan.physics_check->repair_iterations);
 }
 
-// The triangular prism is the scene the step check predicts worst: some of its first plans
-// fail their replay, so the repair and the budget are exercised for real.
+// A pentagon pushed along a wall is among the scenes the step check predicts worst: some of its
+// first plans fail their replay, so the repair and the budget are exercised for real.
 TEST(PhysicsCheck, FailedReplaysAreRepairedOrEndInTheBudgetReason) {
-  const Scene scene = scene_file("assets/regression/holdout/triangle_prism.json");
+  const Scene scene = scene_file("assets/regression/holdout/pentagon_wall.json");
   constexpr int kMaxReplays = 4;
   PhysicsCheckOptions options;
   options.max_replays = kMaxReplays;
