@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -25,17 +26,19 @@ void print_replay_summary(std::FILE* stream, const motion::Trace& trace) {
 }
 
 int report_validation(std::FILE* stream, const validate::Validation& validation) {
-  const auto metric = [&](const char* name) {
-    const auto found = validation.metrics.find(name);
-    return found == validation.metrics.end() ? 0.0 : found->second;
+  using validate::Metric;
+  // Every validation measures these; a trace that stopped early may leave some unmeasured (NaN).
+  const auto metric = [&](Metric m) {
+    const auto found = validation.metrics.find(m);
+    return found == validation.metrics.end() ? std::nan("") : found->second;
   };
   std::fprintf(
       stream,
       "validation %s: final position error %.4f, final heading error %.3f deg, max position error "
       "%.4f, max heading error %.3f deg, max tilt %.3f deg, max slip %.4f\n",
-      validation.passed ? "passed" : "FAILED", metric("final_position_error"),
-      metric("final_heading_error_deg"), metric("max_position_error"),
-      metric("max_heading_error_deg"), metric("max_tilt_deg"), metric("max_slip"));
+      validation.passed ? "passed" : "FAILED", metric(Metric::kFinalPositionError),
+      metric(Metric::kFinalHeadingErrorDeg), metric(Metric::kMaxPositionError),
+      metric(Metric::kMaxHeadingErrorDeg), metric(Metric::kMaxTiltDeg), metric(Metric::kMaxSlip));
   if (!validation.passed) {
     std::fprintf(stream, "%s", validate::describe_failures(validation).c_str());
   }

@@ -1,6 +1,7 @@
 # Comparison of a replay trace with its plan.
 add_library(validate
   src/diagnosis.cpp
+  src/metrics.cpp
   src/validate.cpp
 )
 add_library(graspless::validate ALIAS validate)

@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "arrays.hpp"
@@ -170,7 +171,14 @@ void bind_files(py::module_& m) {
 
   py::class_<validate::Validation>(m, "Validation", "A replay compared with its plan")
       .def_readonly("passed", &validate::Validation::passed)
-      .def_readonly("metrics", &validate::Validation::metrics)
+      .def_property_readonly("metrics",
+                             [](const validate::Validation& v) {
+                               std::map<std::string, double> named;
+                               for (const auto& [metric, value] : v.metrics) {
+                                 named[std::string(validate::metric_name(metric))] = value;
+                               }
+                               return named;
+                             })
       .def_property_readonly("failures", &validate::describe_failures)
       .def("to_json",
            [](const validate::Validation& v) { return validate::validation_to_json(v).dump(); });

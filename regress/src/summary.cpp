@@ -32,16 +32,16 @@ BenchSummary planning_statistics(const std::vector<const RunResult*>& runs) {
   return summarize(trials);
 }
 
-// Mean and worst of the validation metric `name` over the validated runs; nothing when none.
+// Mean and worst of a validation metric over the validated runs; nothing when none.
 struct Spread {
   int count = 0;
   double sum = 0.0;
   double worst = 0.0;
 };
-Spread spread_of(const std::vector<const RunResult*>& runs, const std::string& name) {
+Spread spread_of(const std::vector<const RunResult*>& runs, validate::Metric metric) {
   Spread spread;
   for (const RunResult* run : runs) {
-    const auto found = run->metrics.find(name);
+    const auto found = run->metrics.find(metric);
     if (!run->validated || found == run->metrics.end()) continue;
     spread.worst = spread.count == 0 ? found->second : std::max(spread.worst, found->second);
     spread.sum += found->second;
@@ -51,15 +51,15 @@ Spread spread_of(const std::vector<const RunResult*>& runs, const std::string& n
 }
 
 void add_error_metrics(const std::vector<const RunResult*>& runs, CaseSummary& summary) {
-  const Spread final_position = spread_of(runs, "final_position_error");
+  const Spread final_position = spread_of(runs, validate::Metric::kFinalPositionError);
   if (final_position.count > 0) {
     summary.metrics["mean_final_position_error"] = final_position.sum / final_position.count;
     summary.metrics["worst_final_position_error"] = final_position.worst;
   }
-  const std::pair<const char*, const char*> worst_of[] = {
-      {"final_heading_error_deg", "worst_final_heading_error_deg"},
-      {"max_position_error", "worst_position_error"},
-      {"max_heading_error_deg", "worst_heading_error_deg"},
+  const std::pair<validate::Metric, const char*> worst_of[] = {
+      {validate::Metric::kFinalHeadingErrorDeg, "worst_final_heading_error_deg"},
+      {validate::Metric::kMaxPositionError, "worst_position_error"},
+      {validate::Metric::kMaxHeadingErrorDeg, "worst_heading_error_deg"},
   };
   for (const auto& [source, target] : worst_of) {
     const Spread spread = spread_of(runs, source);

@@ -54,7 +54,7 @@ nlohmann::json run_to_json(const RunResult& run) {
           {"check_reason", run.check_reason},
           {"validated", run.validated},
           {"validation_passed", run.validation_passed},
-          {"metrics", run.metrics},
+          {"metrics", validate::metrics_to_json(run.metrics)},
           {"failed_checks", run.failed_checks},
           {"first_failure", run.first_failure},
           {"failure_class", run.failure_class},
@@ -110,11 +110,7 @@ RunResult parse_run(const JsonNode& node) {
   run.check_reason = node.child("check_reason").string();
   run.validated = node.child("validated").boolean();
   run.validation_passed = node.child("validation_passed").boolean();
-  const JsonNode metrics = node.child("metrics");
-  if (!metrics.raw().is_object()) metrics.fail("an object of validation metrics");
-  for (const auto& [name, unused] : metrics.raw().items()) {
-    run.metrics[name] = metrics.child(name).number();
-  }
+  run.metrics = validate::metrics_from_json(node.child("metrics"));
   const JsonNode failed = node.child("failed_checks");
   for (std::size_t i = 0; i < failed.array_size(); ++i) {
     run.failed_checks.push_back(failed.element(i).string());

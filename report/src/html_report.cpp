@@ -145,10 +145,11 @@ std::string summary_section(const MotionTimeline& timeline, const ReportContent&
         content.validation->passed
             ? "passed"
             : "failed (" + std::to_string(content.validation->failed_checks().size()) + " checks)");
-    for (const char* name : {"final_position_error", "final_heading_error_deg",
-                             "max_position_error", "max_heading_error_deg"}) {
-      if (const auto it = metrics.find(name); it != metrics.end()) {
-        table.add(name, format_number(it->second));
+    using validate::Metric;
+    for (const Metric metric : {Metric::kFinalPositionError, Metric::kFinalHeadingErrorDeg,
+                                Metric::kMaxPositionError, Metric::kMaxHeadingErrorDeg}) {
+      if (const auto it = metrics.find(metric); it != metrics.end()) {
+        table.add(std::string(validate::metric_name(metric)), format_number(it->second));
       }
     }
   }
@@ -182,8 +183,8 @@ std::string validation_section(const ReportContent& content) {
                    check.passed ? "" : "fail");
   }
   HtmlTable metrics({"metric", "value"}, "numbers");
-  for (const auto& [name, value] : validation->metrics) {
-    metrics.add_row({escape_html(name), format_number(value)});
+  for (const auto& [metric, value] : validation->metrics) {
+    metrics.add_row({std::string(validate::metric_name(metric)), format_number(value)});
   }
   body += "<div class=\"grid2\"><div><h3>Checks</h3>" + checks.html() +
           "</div><div><h3>Metrics</h3>" + metrics.html() + "</div></div>\n";

@@ -82,10 +82,10 @@ RunResult passing_run(int index, std::uint64_t seed) {
   run.planned = true;
   run.validated = true;
   run.validation_passed = true;
-  run.metrics = {{"final_position_error", 0.1},
-                 {"final_heading_error_deg", 0.2},
-                 {"max_position_error", 0.3},
-                 {"max_heading_error_deg", 0.4}};
+  run.metrics = {{graspless::validate::Metric::kFinalPositionError, 0.1},
+                 {graspless::validate::Metric::kFinalHeadingErrorDeg, 0.2},
+                 {graspless::validate::Metric::kMaxPositionError, 0.3},
+                 {graspless::validate::Metric::kMaxHeadingErrorDeg, 0.4}};
   run.folder = "a/seed-" + std::to_string(seed);
   return run;
 }

@@ -217,10 +217,10 @@ RunResult run_of(int index, const std::string& case_name, std::uint64_t seed, bo
   run.regrasps = index;
   run.validated = true;
   run.validation_passed = passes;
-  run.metrics = {{"final_position_error", final_error},
-                 {"final_heading_error_deg", 0.5},
-                 {"max_position_error", 2 * final_error},
-                 {"max_heading_error_deg", 1.0}};
+  run.metrics = {{validate::Metric::kFinalPositionError, final_error},
+                 {validate::Metric::kFinalHeadingErrorDeg, 0.5},
+                 {validate::Metric::kMaxPositionError, 2 * final_error},
+                 {validate::Metric::kMaxHeadingErrorDeg, 1.0}};
   if (!passes) run.failed_checks = {"max_tilt_deg = 4 > 1 (segment 2, t = 3.00 s)"};
   run.folder = case_name + "/seed-" + std::to_string(seed);
   run.report = run.folder + "/report.html";
@@ -332,9 +332,10 @@ TEST(Baseline, SameRunHasNoRegression) {
 TEST(Baseline, NamesWhatRegressedAndByHowMuch) {
   const RegressSummary reference = full_summary();
   RegressSummary now = full_summary();
-  now.runs[1].validation_passed = false;              // a: pass rate 1 -> 0.5
-  now.runs[0].metrics["final_position_error"] = 0.1;  // unchanged
-  now.runs[1].metrics["max_position_error"] = 5.0;    // a: worst position error 0.6 -> 5
+  now.runs[1].validation_passed = false;                             // a: pass rate 1 -> 0.5
+  now.runs[0].metrics[validate::Metric::kFinalPositionError] = 0.1;  // unchanged
+  now.runs[1].metrics[validate::Metric::kMaxPositionError] =
+      5.0;  // a: worst position error 0.6 -> 5
   const Comparison comparison = compare_with_baseline(summarize_cases(now), baseline_of(reference));
   ASSERT_TRUE(comparison.regressed());
   std::set<std::string> metrics;
@@ -356,8 +357,9 @@ TEST(Baseline, NamesWhatRegressedAndByHowMuch) {
 TEST(Baseline, TolerancesAndImprovements) {
   const RegressSummary reference = full_summary();
   RegressSummary now = full_summary();
-  now.runs[1].metrics["final_position_error"] = 0.4;  // worst 0.3 -> 0.4, allowed 0.05 + 0.15
-  now.runs[2].validation_passed = true;               // b: pass rate 0.5 -> 1
+  now.runs[1].metrics[validate::Metric::kFinalPositionError] =
+      0.4;                               // worst 0.3 -> 0.4, allowed 0.05 + 0.15
+  now.runs[2].validation_passed = true;  // b: pass rate 0.5 -> 1
   Baseline baseline = baseline_of(reference);
   Comparison comparison = compare_with_baseline(summarize_cases(now), baseline);
   EXPECT_TRUE(comparison.regressions.empty());
@@ -503,8 +505,8 @@ TEST(Runner, ResultsDoNotDependOnJobs) {
     // Everything but the replay's speed, which measures the machine.
     auto physics_one = one[i].metrics;
     auto physics_two = two[i].metrics;
-    EXPECT_EQ(physics_one.erase("replay_speed"), 1U);
-    physics_two.erase("replay_speed");
+    EXPECT_EQ(physics_one.erase(validate::Metric::kReplaySpeed), 1U);
+    physics_two.erase(validate::Metric::kReplaySpeed);
     EXPECT_EQ(physics_one, physics_two);
     EXPECT_EQ(one[i].folder, "slide/seed-" + std::to_string(i + 1));
     EXPECT_TRUE(fs::exists(folder.folder() / "two" / two[i].folder / "plan.json"));

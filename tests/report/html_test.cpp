@@ -99,7 +99,7 @@ TEST(HtmlReport, FailedChecksAreListedWithWhereTheyFailed) {
   const MotionTimeline timeline(plan, nullptr);
   validate::Validation validation;
   validation.passed = false;
-  validation.metrics["max_tilt_deg"] = 4.2;
+  validation.metrics[validate::Metric::kMaxTiltDeg] = 4.2;
   validation.checks.push_back({.name = "max_tilt_deg",
                                .value = 4.2,
                                .threshold = 1.0,

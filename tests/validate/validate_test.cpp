@@ -103,14 +103,12 @@ TEST(Validate, PerfectTracePassesWithEveryMetric) {
   const Plan plan = pinch_plan();
   const Validation v = validate_trace(plan, perfect_trace(plan));
   EXPECT_TRUE(v.passed) << describe_failures(v);
-  for (const char* name :
-       {"final_position_error", "final_heading_error_deg", "max_position_error",
-        "max_heading_error_deg", "max_tilt_deg", "max_slip", "max_lift", "max_contact_loss_s",
-        "max_force_tracking_rms", "max_friction_use", "max_position_finger_force", "blow_up"}) {
-    EXPECT_TRUE(v.metrics.count(name)) << name;
+  // Every metric is measured.
+  for (int m = 0; m < kMetricCount; ++m) {
+    EXPECT_TRUE(v.metrics.count(static_cast<Metric>(m))) << metric_name(static_cast<Metric>(m));
   }
-  EXPECT_NEAR(v.metrics.at("final_position_error"), 0.0, 1e-9);
-  EXPECT_NEAR(v.metrics.at("max_friction_use"), 0.1 / 0.7, 1e-9);
+  EXPECT_NEAR(v.metrics.at(Metric::kFinalPositionError), 0.0, 1e-9);
+  EXPECT_NEAR(v.metrics.at(Metric::kMaxFrictionUse), 0.1 / 0.7, 1e-9);
   ASSERT_TRUE(find_check(v, "contact_loss_s_finger_0"));
   ASSERT_TRUE(find_check(v, "force_tracking_rms_finger_0"));
   EXPECT_FALSE(find_check(v, "force_tracking_rms_finger_1"));  // a position finger
@@ -125,7 +123,7 @@ TEST(Validate, ShiftedObjectFailsPositionChecks) {
   EXPECT_TRUE(has(failed, "max_position_error"));
   EXPECT_TRUE(has(failed, "final_position_error"));
   EXPECT_FALSE(has(failed, "max_heading_error_deg"));
-  EXPECT_NEAR(v.metrics.at("max_position_error"), 2.0, 1e-9);
+  EXPECT_NEAR(v.metrics.at(Metric::kMaxPositionError), 2.0, 1e-9);
 }
 
 TEST(Validate, TiltLiftAndHeadingAreReportedWhereTheyHappen) {
@@ -350,6 +348,17 @@ TEST(ValidationFile, HasExactlyTheDocumentedKeysAndRoundTrips) {
     EXPECT_NE(std::string(error.what()).find("validation.json"), std::string::npos);
     EXPECT_NE(std::string(error.what()).find("checks[1].passed"), std::string::npos);
   }
+
+  // A metric no validation measures (here a misspelt one) is refused, naming it.
+  nlohmann::json misspelt = j;
+  misspelt["metrics"]["max_slipp"] = 0.1;
+  try {
+    parse_validation(misspelt, "validation.json");
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("metrics.max_slipp"), std::string::npos)
+        << error.what();
+  }
 }
 
 // Files of the first version (no format, version or digests) are still read, so reports of old
@@ -406,7 +415,7 @@ TEST(TraceChecks, NegativeForcesFail) {
   const Validation v = validate_trace(plan, trace);
   EXPECT_FALSE(v.passed);
   EXPECT_EQ(failed_names(v), std::vector<std::string>{"max_negative_force"});
-  EXPECT_DOUBLE_EQ(v.metrics.at("max_negative_force"), 12.0);
+  EXPECT_DOUBLE_EQ(v.metrics.at(Metric::kMaxNegativeForce), 12.0);
   EXPECT_GT(find_check(v, "max_negative_force")->time, 2.0);
 }
 
@@ -421,7 +430,7 @@ TEST(TraceChecks, SwappedModesFail) {
   const Validation v = validate_trace(plan, trace);
   EXPECT_FALSE(v.passed);
   EXPECT_TRUE(has(failed_names(v), "mode_mismatches"));
-  EXPECT_GT(v.metrics.at("mode_mismatches"), 100.0);
+  EXPECT_GT(v.metrics.at(Metric::kModeMismatches), 100.0);
 }
 
 TEST(TraceChecks, ATraceCutShortIsIncompleteEvenWhenItClaimsToBeComplete) {
@@ -434,7 +443,7 @@ TEST(TraceChecks, ATraceCutShortIsIncompleteEvenWhenItClaimsToBeComplete) {
   const auto failed = failed_names(v);
   EXPECT_TRUE(has(failed, "trace_uncovered_s"));
   EXPECT_TRUE(has(failed, "segments_without_samples"));
-  EXPECT_NEAR(v.metrics.at("trace_uncovered_s"), Schedule(plan, {}).duration() - 0.09, 1e-9);
+  EXPECT_NEAR(v.metrics.at(Metric::kTraceUncoveredS), Schedule(plan, {}).duration() - 0.09, 1e-9);
 }
 
 TEST(TraceChecks, AReplayOfAnUncheckedPlanNeverPasses) {
@@ -489,7 +498,7 @@ TEST(Validate, ReplayAgainstAShiftedPathFails) {
   const auto failed = failed_names(v);
   EXPECT_TRUE(has(failed, "max_position_error"));
   EXPECT_TRUE(has(failed, "final_position_error"));
-  EXPECT_NEAR(v.metrics.at("final_position_error"), 2.0, 0.01);
+  EXPECT_NEAR(v.metrics.at(Metric::kFinalPositionError), 2.0, 0.01);
 }
 
 }  // namespace

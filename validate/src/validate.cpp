@@ -150,12 +150,12 @@ void Validator::check_pose_tracking() {
     pitch.offer(std::abs(s.simulated.pitch) * kDegrees, s.segment, s.time);
     lift.offer(s.simulated.z, s.segment, s.time);
   }
-  result_.metrics["max_position_error"] = position.value;
-  result_.metrics["max_heading_error_deg"] = heading.value;
-  result_.metrics["max_tilt_deg"] = tilt.value;
-  result_.metrics["max_roll_deg"] = roll.value;
-  result_.metrics["max_pitch_deg"] = pitch.value;
-  result_.metrics["max_lift"] = lift.value;
+  result_.metrics[Metric::kMaxPositionError] = position.value;
+  result_.metrics[Metric::kMaxHeadingErrorDeg] = heading.value;
+  result_.metrics[Metric::kMaxTiltDeg] = tilt.value;
+  result_.metrics[Metric::kMaxRollDeg] = roll.value;
+  result_.metrics[Metric::kMaxPitchDeg] = pitch.value;
+  result_.metrics[Metric::kMaxLift] = lift.value;
   add_check("max_position_error", position, thresholds_.max_position_error);
   add_check("max_heading_error_deg", heading, thresholds_.max_heading_error_deg);
   add_check("max_tilt_deg", tilt, thresholds_.max_tilt_deg);
@@ -173,8 +173,8 @@ void Validator::check_final_pose() {
   // offer() keeps only values above zero; a perfect final pose still names its place.
   position.segment = heading.segment = last.segment;
   position.time = heading.time = last.time;
-  result_.metrics["final_position_error"] = position.value;
-  result_.metrics["final_heading_error_deg"] = heading.value;
+  result_.metrics[Metric::kFinalPositionError] = position.value;
+  result_.metrics[Metric::kFinalHeadingErrorDeg] = heading.value;
   add_check("final_position_error", position, thresholds_.final_position_error);
   add_check("final_heading_error_deg", heading, thresholds_.final_heading_error_deg);
 }
@@ -199,10 +199,10 @@ void Validator::check_fingers() {
       }
     }
   }
-  result_.metrics["max_slip"] = slip.value;
-  result_.metrics["max_friction_use"] = friction_use.value;
-  result_.metrics["max_position_finger_force"] = position_force.value;
-  result_.metrics["max_force_finger_force"] = force_finger_force.value;
+  result_.metrics[Metric::kMaxSlip] = slip.value;
+  result_.metrics[Metric::kMaxFrictionUse] = friction_use.value;
+  result_.metrics[Metric::kMaxPositionFingerForce] = position_force.value;
+  result_.metrics[Metric::kMaxForceFingerForce] = force_finger_force.value;
   add_check("max_slip", slip, thresholds_.max_slip);
   add_check("max_position_finger_force", position_force,
             thresholds_.position_force_factor * max_force);
@@ -259,8 +259,8 @@ void Validator::check_move_segments() {
       }
     }
   }
-  result_.metrics["max_contact_loss_s"] = worst_loss.value;
-  result_.metrics["max_force_tracking_rms"] = worst_tracking.value;
+  result_.metrics[Metric::kMaxContactLossS] = worst_loss.value;
+  result_.metrics[Metric::kMaxForceTrackingRms] = worst_tracking.value;
 }
 
 void Validator::check_replay_health() {
@@ -276,10 +276,10 @@ void Validator::check_replay_health() {
     incomplete.segment = trace_.samples.back().segment;
     incomplete.time = trace_.stats.sim_time_s;
   }
-  result_.metrics["blow_up"] = blow_up.value;
-  result_.metrics["replay_incomplete"] = incomplete.value;
-  result_.metrics["sim_time_s"] = trace_.stats.sim_time_s;
-  result_.metrics["replay_speed"] = trace_.stats.speed();
+  result_.metrics[Metric::kBlowUp] = blow_up.value;
+  result_.metrics[Metric::kReplayIncomplete] = incomplete.value;
+  result_.metrics[Metric::kSimTimeS] = trace_.stats.sim_time_s;
+  result_.metrics[Metric::kReplaySpeed] = trace_.stats.speed();
   add_check("blow_up", blow_up, 0.0);
   add_check("replay_incomplete", incomplete, 0.0);
 }
@@ -340,8 +340,8 @@ void Validator::check_trace_coverage() {
                     [&](const TraceSample& s) { return s.segment == segment.index; });
     if (!sampled) ++segments_without_samples;
   }
-  result_.metrics["trace_uncovered_s"] = uncovered.value;
-  result_.metrics["segments_without_samples"] = segments_without_samples;
+  result_.metrics[Metric::kTraceUncoveredS] = uncovered.value;
+  result_.metrics[Metric::kSegmentsWithoutSamples] = segments_without_samples;
   add_check("trace_uncovered_s", uncovered, sample_period());
   Worst missing;
   missing.offer(segments_without_samples, last.segment, last.time);
@@ -365,14 +365,14 @@ void Validator::check_trace_physics() {
       if (f.mode != planned_mode && ++mismatches == 1) wrong_mode.offer(1.0, s.segment, s.time);
     }
   }
-  result_.metrics["max_negative_force"] = negative_force.value;
-  result_.metrics["mode_mismatches"] = mismatches;
+  result_.metrics[Metric::kMaxNegativeForce] = negative_force.value;
+  result_.metrics[Metric::kModeMismatches] = mismatches;
   add_check("max_negative_force", negative_force, 0.0);
   wrong_mode.value = mismatches;
   add_check("mode_mismatches", wrong_mode, 0.0);
   Worst unchecked;
   if (trace_.unchecked) unchecked.offer(1.0, 0, 0.0);
-  result_.metrics["plan_unchecked"] = unchecked.value;
+  result_.metrics[Metric::kPlanUnchecked] = unchecked.value;
   add_check("plan_unchecked", unchecked, 0.0);
 }
 
@@ -445,9 +445,27 @@ Validation validate_trace(const Plan& plan, const Trace& trace, const Thresholds
   return validation;
 }
 
+json metrics_to_json(const std::map<Metric, double>& metrics) {
+  json out = json::object();
+  for (const auto& [metric, value] : metrics) {
+    out[std::string(metric_name(metric))] = number_or_null(value);
+  }
+  return out;
+}
+
+std::map<Metric, double> metrics_from_json(const JsonNode& node) {
+  if (!node.raw().is_object()) node.fail("an object of name: number");
+  std::map<Metric, double> metrics;
+  for (const auto& [name, value] : node.raw().items()) {
+    const std::optional<Metric> metric = metric_from_name(name);
+    if (!metric) node.child(name).fail("the name of a validation metric (docs/formats.md)");
+    metrics[*metric] = number_or_nan(node.child(name));
+  }
+  return metrics;
+}
+
 json validation_to_json(const Validation& validation) {
-  json metrics = json::object();
-  for (const auto& [name, value] : validation.metrics) metrics[name] = number_or_null(value);
+  const json metrics = metrics_to_json(validation.metrics);
   json checks = json::array();
   for (const Check& c : validation.checks) {
     checks.push_back({{"name", c.name},
@@ -485,11 +503,7 @@ Validation parse_validation(const json& document, std::string_view source) {
     validation.trace_digest = top.child("trace_digest").string();
   }
   validation.passed = top.child("passed").boolean();
-  const JsonNode metrics = top.child("metrics");
-  if (!metrics.raw().is_object()) metrics.fail("an object of name: number");
-  for (const auto& [name, value] : metrics.raw().items()) {
-    validation.metrics[name] = number_or_nan(metrics.child(name));
-  }
+  validation.metrics = metrics_from_json(top.child("metrics"));
   const JsonNode checks = top.child("checks");
   for (std::size_t i = 0; i < checks.array_size(); ++i) {
     validation.checks.push_back(check_from(checks.element(i)));

@@ -29,8 +29,8 @@ struct RunResult {
   // Replay and validation.
   bool validated = false;  // a replay ran and was validated
   bool validation_passed = false;
-  std::map<std::string, double> metrics;   // validation metrics (the documented names)
-  std::vector<std::string> failed_checks;  // one line per failed check, with where it failed
+  std::map<validate::Metric, double> metrics;  // of the validation
+  std::vector<std::string> failed_checks;      // one line per failed check, with where it failed
   // A failed validation's diagnosis: the check that failed first, its class (model, execution,
   // threshold) and the evidence; empty otherwise.
   std::string first_failure;

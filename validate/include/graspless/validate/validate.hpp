@@ -11,6 +11,7 @@
 #include "graspless/model/plan.hpp"
 #include "graspless/motion/trace.hpp"
 #include "graspless/validate/diagnosis_types.hpp"
+#include "graspless/validate/metrics.hpp"
 
 namespace graspless::validate {
 
@@ -55,7 +56,7 @@ struct Validation {
   // before digests were recorded.
   std::string plan_digest;
   std::string trace_digest;
-  std::map<std::string, double> metrics;
+  std::map<Metric, double> metrics;
   std::vector<Check> checks;
   std::optional<Diagnosis> diagnosis;  // of a failed validation: what failed first, and why
 
