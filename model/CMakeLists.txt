@@ -12,6 +12,7 @@ add_library(model
   src/control.cpp
   src/digest.cpp
   src/json_reader.cpp
+  src/json_text.cpp
   src/plan.cpp
   src/pose.cpp
   src/scene.cpp

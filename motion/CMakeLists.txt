@@ -3,11 +3,12 @@
 # validator and the report use it without linking Bullet.
 add_library(motion
   src/schedule.cpp
+  src/schedule_build.cpp
   src/trace.cpp
 )
 add_library(graspless::motion ALIAS motion)
 target_include_directories(motion PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(motion
   PUBLIC model
   PRIVATE graspless_build_flags)

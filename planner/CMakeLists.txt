@@ -2,6 +2,7 @@
 add_library(planner
   src/bench.cpp
   src/gmrrt.cpp
+  src/gmrrt_sampling.cpp
   src/move_checker.cpp
   src/path_simplifier.cpp
   src/plan_checker.cpp

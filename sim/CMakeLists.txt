@@ -1,6 +1,7 @@
 # Replay of a plan in Bullet: the world, the finger controllers and the replay loop, which
 # follows a motion::Schedule and records a motion::Trace.
 add_library(sim
+  src/bullet_contacts.cpp
   src/bullet_world.cpp
   src/contact_friction.cpp
   src/force_controller.cpp

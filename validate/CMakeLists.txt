@@ -3,6 +3,7 @@ add_library(validate
   src/diagnosis.cpp
   src/metrics.cpp
   src/validate.cpp
+  src/validation_file.cpp
 )
 add_library(graspless::validate ALIAS validate)
 target_include_directories(validate PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -5,58 +5,12 @@
 #include <chrono>
 #include <cmath>
 
-#include "graspless/mechanics/stability.hpp"
-#include "graspless/model/body.hpp"
-#include "graspless/model/candidates.hpp"
-#include "graspless/model/collision.hpp"
+#include "gmrrt_search.hpp"
 #include "graspless/model/thread_cpu_time.hpp"
-#include "graspless/planner/move_checker.hpp"
-#include "graspless/planner/path_simplifier.hpp"
-#include "graspless/planner/random.hpp"
 
 namespace graspless {
+namespace gmrrt {
 namespace {
-
-constexpr double kGoalTolerance = 1e-9;
-constexpr int kFingerDraws = 100;
-constexpr int kStateDraws = 100000;
-constexpr double kProgressPeriodS = 0.25;
-
-// The fast profile's knobs (the model allows profiles beyond the paper's).
-constexpr double kFastPinchProbability = 0.8;  // RANDOM_FINGER draws an opposed pair
-constexpr double kFastGoalBias = 0.2;
-constexpr int kFastRegraspCandidates = 6;  // finger sets compared by their first step
-// Where a shortcut joins the path, its force commands may jump by this share of the force limit
-// (2.5 of the default 50) without the steps after the junction being checked again.
-constexpr double kSimplifyCommandShare = 0.05;
-
-struct Node {
-  Pose pose;
-  std::vector<FingerLocation> fingers;
-  std::vector<FingerControl> controls;  // of the step that reached it; empty after start/regrasp
-  int parent = -1;
-  WaypointAction action = WaypointAction::kStart;
-  std::vector<MoveStep> steps;  // a move's steps from the parent's pose
-  // Cleared when a replay failed on the node's edge or on one it grew from: the search no longer
-  // extends it, and no path goes through it.
-  bool alive = true;
-};
-
-// Running average A of the connection failure rates C_k since the last candidate addition.
-class FailureAverage {
- public:
-  void add(double failure_rate) {
-    sum_ += failure_rate;
-    ++count_;
-  }
-  void restart() { *this = {}; }
-  int count() const { return count_; }
-  double mean() const { return count_ == 0 ? 0.0 : sum_ / count_; }
-
- private:
-  double sum_ = 0.0;
-  int count_ = 0;
-};
 
 Scene effective_scene(const Scene& scene, const PlannerOptions& options) {
   Scene effective = scene;
@@ -68,169 +22,7 @@ Scene effective_scene(const Scene& scene, const PlannerOptions& options) {
   return effective;
 }
 
-class Gmrrt {
- public:
-  Gmrrt(const Scene& scene, PlannerOptions options)
-      : scene_(scene),
-        params_(scene_.planner),
-        options_(std::move(options)),
-        body_(scene_.object),
-        collision_(scene_, body_),
-        stability_(scene_, body_),
-        mover_(scene_, body_, collision_, stability_),
-        candidates_(body_, scene_.fingers, params_.initial_candidates),
-        random_(params_.seed),
-        fast_(params_.profile == "fast") {
-    for (int i = 0; i < body_.face_count(); ++i) {
-      int opposite = -1;
-      for (int j = 0; j < body_.face_count() && opposite < 0; ++j) {
-        if (body_.face(i).normal.dot(body_.face(j).normal) <= -0.5 && !body_.face(j).is_bottom) {
-          opposite = j;
-        }
-      }
-      opposite_face_.push_back(
-          body_.face(i).is_bottom || body_.face(i).normal.z() >= 0.5 ? -1 : opposite);
-    }
-  }
-
-  // Searches until a path reaches the goal or this round's budget is spent.
-  Plan run();
-  void reject(std::span<const StepBan> bans);
-  std::int64_t iterations() const { return iterations_; }
-
- private:
-  bool edge_banned(const Node& node) const;
-  bool start_tree();
-  Pose random_state();
-  std::optional<std::vector<FingerLocation>> random_fingers(const Pose& pose,
-                                                            std::span<const FingerLocation> avoid);
-  std::vector<FingerLocation> draw_uniform_fingers();
-  std::vector<FingerLocation> draw_pinch_fingers();
-  std::optional<std::vector<FingerLocation>> best_regrasp_fingers(int near, const Pose& target);
-  int nearest_neighbor(const Pose& target);
-  void connect_to_goal(int node);
-  void grow_candidates();
-  int add_move_node(int parent, MoveResult move);
-  double extend(const Pose& target);
-  double extend_by_move(int near, const Pose& target);
-  double extend_by_regrasp(int near, const Pose& target);
-  void report_progress(std::chrono::steady_clock::time_point start);
-  Plan finish(bool reached, std::string reason);
-  void simplify(Plan& plan);
-  std::vector<Waypoint> read_path(int goal_node) const;
-  std::vector<FingerControl> default_controls(std::span<const FingerLocation> fingers) const;
-
-  Scene scene_;
-  const PlannerParams& params_;
-  PlannerOptions options_;
-  Body body_;
-  CollisionChecker collision_;
-  mechanics::StabilityEvaluator stability_;
-  MoveChecker mover_;
-  CandidateSet candidates_;
-  Random random_;
-  std::vector<Node> tree_;
-  FailureAverage average_;
-  std::int64_t samples_ = 0;
-  std::int64_t iterations_ = 0;
-  int goal_node_ = -1;
-  bool candidate_cap_reached_ = false;
-  bool fast_ = false;
-  std::vector<int> opposite_face_;   // per face: a face whose normal opposes it, or -1
-  double cpu_start_ = 0.0;           // of this round
-  double cpu_earlier_rounds_ = 0.0;  // searching before this round
-  std::chrono::steady_clock::time_point last_progress_{};
-};
-
-Pose Gmrrt::random_state() {
-  ++samples_;
-  if (random_.chance(fast_ ? kFastGoalBias : params_.goal_bias)) return scene_.goal;
-  for (int draw = 0; draw < kStateDraws; ++draw) {
-    const Pose pose{random_.uniform(0.0, scene_.field.x()), random_.uniform(0.0, scene_.field.y()),
-                    random_.uniform(-kPi, kPi)};
-    if (collision_.object_free(pose)) return pose;
-  }
-  return scene_.goal;  // a field almost filled by obstacles; the goal is free by validation
-}
-
-std::vector<FingerLocation> Gmrrt::draw_uniform_fingers() {
-  // `count` distinct candidates, uniformly: redraw duplicates (count is tiny, the set is not).
-  const auto& all = candidates_.all();
-  const auto count = static_cast<std::size_t>(scene_.fingers.count);
-  std::vector<std::size_t> chosen;
-  while (chosen.size() < count) {
-    const std::size_t index = random_.below(all.size());
-    if (std::find(chosen.begin(), chosen.end(), index) == chosen.end()) chosen.push_back(index);
-  }
-  std::vector<FingerLocation> fingers;
-  for (std::size_t index : chosen) fingers.push_back(all[index]);
-  return fingers;
-}
-
-// The paper's proposal for less variance: opposed locations that pinch. The first finger is a
-// random side-face candidate, the second the candidate on the opposite face most directly across
-// from it; any further fingers are uniform.
-std::vector<FingerLocation> Gmrrt::draw_pinch_fingers() {
-  std::vector<FingerLocation> fingers = draw_uniform_fingers();
-  const FingerLocation first = fingers.front();
-  const int opposite = opposite_face_[static_cast<std::size_t>(first.face)];
-  if (opposite < 0 || fingers.size() < 2) return fingers;
-  const Eigen::Vector3d normal = body_.face(first.face).normal;
-  const Eigen::Vector3d point = body_.location_point(first);
-  double best_offset = std::numeric_limits<double>::infinity();
-  for (const FingerLocation& candidate : candidates_.on_face(opposite)) {
-    const Eigen::Vector3d across = body_.location_point(candidate) - point;
-    const double offset = (across - across.dot(normal) * normal).norm();
-    if (offset < best_offset) {
-      best_offset = offset;
-      fingers[1] = candidate;
-    }
-  }
-  for (std::size_t i = 2; i < fingers.size(); ++i) {
-    if (fingers[i] == fingers[1]) fingers[i] = first;  // keep the set distinct
-  }
-  return fingers;
-}
-
-std::optional<std::vector<FingerLocation>> Gmrrt::random_fingers(
-    const Pose& pose, std::span<const FingerLocation> avoid) {
-  if (candidates_.all().size() < static_cast<std::size_t>(scene_.fingers.count)) {
-    return std::nullopt;
-  }
-  for (int draw = 0; draw < kFingerDraws; ++draw) {
-    const bool pinch = fast_ && random_.chance(kFastPinchProbability);
-    std::vector<FingerLocation> fingers = pinch ? draw_pinch_fingers() : draw_uniform_fingers();
-    bool distinct = true;
-    for (std::size_t i = 0; i < fingers.size(); ++i) {
-      distinct = distinct && std::find(fingers.begin() + static_cast<std::ptrdiff_t>(i) + 1,
-                                       fingers.end(), fingers[i]) == fingers.end();
-    }
-    const bool same = std::equal(fingers.begin(), fingers.end(), avoid.begin(), avoid.end());
-    if (distinct && !same && collision_.fingers_free(pose, fingers)) return fingers;
-  }
-  return std::nullopt;
-}
-
-// Fast profile: of a few drawn finger sets, the one whose first step towards the target is the
-// most stable.
-std::optional<std::vector<FingerLocation>> Gmrrt::best_regrasp_fingers(int near,
-                                                                       const Pose& target) {
-  const Node& from = tree_[static_cast<std::size_t>(near)];
-  std::optional<std::vector<FingerLocation>> best;
-  double best_z = -std::numeric_limits<double>::infinity();
-  for (int k = 0; k < kFastRegraspCandidates; ++k) {
-    auto fingers = random_fingers(from.pose, from.fingers);
-    if (!fingers) continue;
-    const Eigen::Vector3d direction = pose_difference(from.pose, target);
-    const double z =
-        direction.norm() == 0.0 ? 0.0 : stability_.evaluate_auto(from.pose, direction, *fingers).z;
-    if (z > best_z) {
-      best_z = z;
-      best = std::move(fingers);
-    }
-  }
-  return best;
-}
+}  // namespace
 
 int Gmrrt::nearest_neighbor(const Pose& target) {
   double best = std::numeric_limits<double>::infinity();
@@ -479,7 +271,9 @@ void Gmrrt::simplify(Plan& plan) {
   plan.stats.rotation = simplified.rotation;
 }
 
-}  // namespace
+}  // namespace gmrrt
+
+using gmrrt::Gmrrt;
 
 bool planner_profile_known(std::string_view profile) {
   return profile == "paper" || profile == "fast";
@@ -491,7 +285,7 @@ struct PlanSearch::Impl {
 };
 
 PlanSearch::PlanSearch(const Scene& scene, const PlannerOptions& options) {
-  const Scene effective = effective_scene(scene, options);
+  const Scene effective = gmrrt::effective_scene(scene, options);
   if (!planner_profile_known(effective.planner.profile)) {
     throw InputError("profile '" + effective.planner.profile +
                      "' is not available (accepted: \"paper\", \"fast\")");
