@@ -11,6 +11,7 @@ add_library(mechanics
   src/partial_modes.cpp
   src/reference_stability.cpp
   src/stability.cpp
+  src/step_rules.cpp
 )
 add_library(graspless::mechanics ALIAS mechanics)
 target_include_directories(mechanics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

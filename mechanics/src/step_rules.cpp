@@ -1,0 +1,172 @@
+// The planner's step rules beyond z (docs/mechanics.md, "What the planner requires beyond z"):
+// the horizontal fingertip friction, the determinate forces over the planned and strayed step
+// directions, and lighter commands when the chosen ones leave too much to chance.
+#include <algorithm>
+#include <array>
+
+#include "preconditions.hpp"
+#include "stability_impl.hpp"
+
+namespace graspless::mechanics {
+
+void StabilityEvaluator::Impl::load_planar(const Pose& pose, const Eigen::Vector3d& step,
+                                           std::span<const FingerLocation> fingers) {
+  const auto friction = scene.planner.rules.horizontal_finger_friction
+                            ? ContactModel::FingerFriction::kHorizontal
+                            : ContactModel::FingerFriction::kCone;
+  model.build_generators(pose, step, fingers, planar_generators, friction);
+  planar_finger_count = static_cast<int>(fingers.size());
+}
+
+std::optional<bool> StabilityEvaluator::Impl::planar_equilibrium(
+    std::span<const FingerControl> controls) {
+  planar_corners.load_step(planar_generators, planar_finger_count);
+  planar_corners.set_controls(controls);
+  const CornerEvaluation& e = planar_corners.evaluate(kZCap);
+  if (e.outcome == CornerEvaluation::Outcome::kFailed) return std::nullopt;
+  return e.outcome == CornerEvaluation::Outcome::kSolved;
+}
+
+ForceRange StabilityEvaluator::Impl::force_range(std::span<const FingerControl> controls,
+                                                 double stop_below) {
+  const ForceSpread& spread =
+      spread_solver.solve(planar_generators, controls, SpreadModel{}, stop_below);
+  ForceRange range;
+  range.equilibrium = spread.outcome == ForceSpread::Outcome::kSolved;
+  range.margin = range.equilibrium ? spread.margin : kInfeasibleZ;
+  if (range.equilibrium) {
+    range.lowest = spread.lowest;
+    range.highest = spread.highest;
+  }
+  return range;
+}
+
+ForceRange StabilityEvaluator::Impl::step_force_range(const Pose& pose, const Eigen::Vector3d& step,
+                                                      std::span<const FingerLocation> fingers,
+                                                      std::span<const FingerControl> controls,
+                                                      double stop_below) {
+  std::optional<ForceRange> combined;
+  for (const Eigen::Vector3d& strayed : model.strayed_steps(step)) {
+    load_planar(pose, strayed, fingers);
+    merge_force_ranges(combined, force_range(controls, stop_below));
+    if (combined->margin < stop_below) break;
+  }
+  load_planar(pose, step, fingers);
+  if (combined && combined->margin < stop_below) return *combined;
+  merge_force_ranges(combined, force_range(controls, stop_below));
+  return *combined;
+}
+
+bool StabilityEvaluator::Impl::lighter_commands(const Pose& pose, const Eigen::Vector3d& step,
+                                                std::span<const FingerLocation> fingers,
+                                                double z_min, StabilityResult& result,
+                                                ForceRange& range) {
+  constexpr std::array<double, 5> kScales = {0.7, 0.5, 0.35, 0.25, 0.15};
+  const bool any_force = std::any_of(result.controls.begin(), result.controls.end(),
+                                     [](const auto& c) { return c.mode == ControlMode::kForce; });
+  if (!any_force) return false;
+  load(pose, step, fingers);
+  for (const double scale : kScales) {
+    std::vector<FingerControl> lighter = result.controls;
+    for (FingerControl& c : lighter) c.normal_force *= scale;
+    const CornerEvaluation& e = fixed(lighter, z_min);
+    if (e.outcome != CornerEvaluation::Outcome::kSolved || !e.complete || e.z < z_min) continue;
+    const double z = e.z;
+    if (scene.planner.rules.horizontal_finger_friction && planar_equilibrium(lighter) != true) {
+      continue;
+    }
+    ForceRange lighter_range = step_force_range(pose, step, fingers, lighter, z_min);
+    if (lighter_range.margin < z_min) continue;
+    result = StabilityResult(z, std::move(lighter));
+    range = std::move(lighter_range);
+    return true;
+  }
+  return false;
+}
+
+bool StabilityEvaluator::Impl::ceilings_bind(std::span<const FingerLocation> fingers) const {
+  const auto ceilings = model.planning_command_ceilings(fingers);
+  return std::any_of(ceilings.begin(), ceilings.end(),
+                     [&](double c) { return c < model.max_normal_force(); });
+}
+
+bool StabilityEvaluator::Impl::reaches_without_ceilings(const Pose& pose,
+                                                        const Eigen::Vector3d& step,
+                                                        std::span<const FingerLocation> fingers,
+                                                        double z_min) {
+  load(pose, step, fingers);
+  const auto selection = select_modes(fingers, z_min, {}, {});
+  return selection.outcome == ModeSelection::Outcome::kBest && selection.result.z >= z_min;
+}
+
+StabilityResult StabilityEvaluator::evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
+                                                  std::span<const FingerLocation> fingers,
+                                                  double z_min,
+                                                  std::span<const FingerControl> previous) {
+  const StepRules& rules = impl_->scene.planner.rules;
+  StabilityResult result = step_controls(pose, step, fingers, z_min, previous);
+  if (result.z < z_min) {
+    result.outcome = result.z < 0.0 ? StepOutcome::kNoEquilibrium : StepOutcome::kBelowZMin;
+    if (impl_->ceilings_bind(fingers) &&
+        impl_->reaches_without_ceilings(pose, step, fingers, z_min)) {
+      result.outcome = StepOutcome::kPinchCeiling;
+    }
+    return result;
+  }
+  impl_->load_planar(pose, step, fingers);
+  if (rules.horizontal_finger_friction) {
+    std::optional<bool> holds = impl_->planar_equilibrium(result.controls);
+    if (!holds) {
+      holds = impl_->with_reference([&](ReferenceStabilityEvaluator& reference) {
+        return reference.holds_without_vertical_friction(pose, step, fingers, result.controls);
+      });
+    }
+    if (!*holds) {
+      result.z = kInfeasibleZ;
+      result.outcome = StepOutcome::kVerticalFriction;
+      return result;
+    }
+  }
+  if (rules.determinate_forces) {
+    ForceRange range = impl_->step_force_range(pose, step, fingers, result.controls, z_min);
+    if (range.margin < z_min &&
+        !impl_->lighter_commands(pose, step, fingers, z_min, result, range)) {
+      result.z = kInfeasibleZ;
+      result.outcome = StepOutcome::kIndeterminate;
+      return result;
+    }
+    result.forces = std::move(range);
+  }
+  return result;
+}
+StepOutcome StabilityEvaluator::check_rules(const Pose& pose, const Eigen::Vector3d& step,
+                                            std::span<const FingerLocation> fingers,
+                                            std::span<const FingerControl> controls, double z_min,
+                                            std::optional<ForceRange>& range) {
+  const StepRules& rules = impl_->scene.planner.rules;
+  range.reset();
+  if (!impl_->model.planning_controls_admissible(fingers, controls)) {
+    return StepOutcome::kPinchCeiling;
+  }
+  impl_->load_planar(pose, step, fingers);
+  if (rules.horizontal_finger_friction) {
+    std::optional<bool> holds = impl_->planar_equilibrium(controls);
+    if (!holds) {
+      holds = impl_->with_reference([&](ReferenceStabilityEvaluator& reference) {
+        return reference.holds_without_vertical_friction(pose, step, fingers, controls);
+      });
+    }
+    if (!*holds) return StepOutcome::kVerticalFriction;
+  }
+  if (!rules.determinate_forces) return StepOutcome::kAccepted;
+  range = impl_->step_force_range(pose, step, fingers, controls, -kZCap);
+  return range->margin < z_min ? StepOutcome::kIndeterminate : StepOutcome::kAccepted;
+}
+ForceRange StabilityEvaluator::force_range(const Pose& pose, const Eigen::Vector3d& step,
+                                           std::span<const FingerLocation> fingers,
+                                           std::span<const FingerControl> controls) {
+  require_one_per_finger(fingers.size(), controls.size(), "force_range: controls");
+  return impl_->step_force_range(pose, step, fingers, controls, -kZCap);
+}
+
+}  // namespace graspless::mechanics
