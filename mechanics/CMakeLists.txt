@@ -9,6 +9,7 @@ add_library(mechanics
   src/force_spread.cpp
   src/glpk_lp.cpp
   src/partial_modes.cpp
+  src/reference_rules.cpp
   src/reference_stability.cpp
   src/stability.cpp
   src/step_rules.cpp

@@ -6,6 +6,7 @@ add_library(sim
   src/contact_friction.cpp
   src/force_controller.cpp
   src/prism_geometry.cpp
+  src/guarded_approach.cpp
   src/replay.cpp
 )
 add_library(graspless::sim ALIAS sim)

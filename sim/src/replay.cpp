@@ -11,104 +11,9 @@
 #include "graspless/model/body.hpp"
 #include "graspless/model/thread_cpu_time.hpp"
 #include "graspless/sim/bullet_world.hpp"
+#include "replayer.hpp"
 
 namespace graspless::sim {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-FingerBodyMode body_mode_for(const motion::FingerTarget& target) {
-  switch (target.phase) {
-    case motion::FingerPhase::kAbsent:
-    case motion::FingerPhase::kTravel:
-      return FingerBodyMode::kGhost;
-    case motion::FingerPhase::kLift:
-      return FingerBodyMode::kKinematic;
-    case motion::FingerPhase::kApproach:
-    case motion::FingerPhase::kEngaged:
-      return target.force_controlled() ? FingerBodyMode::kDynamic : FingerBodyMode::kKinematic;
-  }
-  return FingerBodyMode::kGhost;
-}
-
-motion::Pose6 pose6_of(const Eigen::Isometry3d& object_to_world) {
-  const Eigen::Matrix3d r = object_to_world.linear();
-  const Eigen::Vector3d p = object_to_world.translation();
-  motion::Pose6 pose;
-  pose.x = p.x();
-  pose.y = p.y();
-  pose.z = p.z();
-  pose.yaw = std::atan2(r(1, 0), r(0, 0));
-  pose.pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
-  pose.roll = std::atan2(r(2, 1), r(2, 2));
-  return pose;
-}
-
-bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
-
-// Per finger slot: the body's current mode, what the schedule asks of it, and what has been
-// measured since the last trace sample.
-struct Slot {
-  motion::FingerTarget target;
-  // A finger that switches from force to position control starts its kinematic path where it
-  // actually is and blends onto the planned path, so the switch gives the object no kick.
-  Eigen::Vector3d handover_offset = Eigen::Vector3d::Zero();
-  double handover_start = 0.0;
-  // Slip reference: where on the face the finger first touched in the current segment (and at
-  // the current location: a regrasp changes it within its segment).
-  int reference_segment = -1;
-  FingerLocation reference_location;
-  std::optional<Eigen::Vector2d> reference_uv;
-  // Guarded approach: where the finger stopped, and its shift from the planned contact in the
-  // planned object frame. Both hold while the finger stays at this location on the object.
-  struct Guard {
-    FingerLocation location;
-    Eigen::Vector3d stop_center;
-    Eigen::Vector3d shift;
-  };
-  std::optional<Guard> guard;
-  bool guarding = false;  // creeping onto the face, no contact yet
-  int contact_points = 0;
-  double contact_distance = 1e300;
-  // Accumulated since the last sample.
-  double normal_sum = 0.0;
-  double tangential_sum = 0.0;
-  int contact_ticks = 0;
-  int ticks = 0;
-  bool in_contact = false;
-  double last_normal_force = 0.0;  // of the last step
-};
-
-class Replayer {
- public:
-  Replayer(const Plan& plan, const ReplayOptions& options, const ProgressCallback& progress);
-  motion::Trace run();
-
- private:
-  void prepare_tick(double t_next);
-  void guard_target(int slot, double t, const Pose& planned, const ObjectState& object,
-                    const Eigen::Vector3d& height);
-  void guarded_approach(int slot, double t, const Pose& planned, const ObjectState& object,
-                        const Eigen::Vector3d& height);
-  void stop_guard(int slot, double t, const Pose& planned, const Eigen::Vector3d& height,
-                  bool contact);
-  void apply_forces();
-  void measure_contacts();
-  std::optional<std::string> blow_up_reason() const;
-  motion::TraceSample take_sample(double t);
-  motion::FingerSample sample_finger(int slot, int segment, const ObjectState& object);
-  void report_progress(double t, Clock::time_point started);
-
-  const Plan& plan_;
-  ReplayOptions options_;
-  const ProgressCallback& progress_;
-  Body body_;
-  motion::Schedule schedule_;
-  BulletWorld world_;
-  ForceController controller_;
-  std::vector<Slot> slots_;
-  std::vector<motion::GuardedStop> guarded_stops_;
-};
 
 Replayer::Replayer(const Plan& plan, const ReplayOptions& options, const ProgressCallback& progress)
     : plan_(plan),
@@ -130,6 +35,8 @@ Replayer::Replayer(const Plan& plan, const ReplayOptions& options, const Progres
   world_.set_pre_tick_hook([this](BulletWorld&, double) { apply_forces(); });
 }
 
+namespace {
+
 // The plan fixes x, y and yaw; the rigid model puts the object's base exactly on the floor, but
 // Bullet's floor contact lets it ride some ten-thousandths above or below. Fingers that held the
 // planned height against that would stretch their stiff friction ties vertically and press the
@@ -146,81 +53,7 @@ Eigen::Vector3d height_offset(const ObjectState& object, const Body& body) {
   return {0.0, 0.0, lowest};
 }
 
-// Sphere centre at the planned contact, at the planned pose, riding with the object's height.
-Eigen::Vector3d planned_contact_center(const Body& body, double radius, const Pose& planned,
-                                       const FingerLocation& location,
-                                       const Eigen::Vector3d& height) {
-  const Face& face = body.face(location.face);
-  return to_world(planned, body.location_point(location) + radius * face.normal) + height;
-}
-
-void Replayer::stop_guard(int s, double t, const Pose& planned, const Eigen::Vector3d& height,
-                          bool contact) {
-  Slot& slot = slots_[static_cast<std::size_t>(s)];
-  slot.guarding = false;
-  const FingerLocation& location = slot.target.finger->location;
-  const Eigen::Vector3d center = world_.finger_state(s).center;
-  const Eigen::Vector3d shift =
-      center - planned_contact_center(body_, plan_.scene.fingers.radius, planned, location, height);
-  const Eigen::Matrix3d rotation = pose_transform(planned).linear();
-  slot.guard = Slot::Guard{location, center, rotation.transpose() * shift};
-  const double remaining = shift.dot(rotation * body_.face(location.face).normal);
-  guarded_stops_.push_back({t, s, schedule_.segment_at(t), remaining, shift.norm(), contact});
-}
-
-// Creeps along the normal of the simulated face (blending over from the planned approach line on
-// the way down to the guard distance) and holds where it first touches.
-void Replayer::guarded_approach(int s, double t, const Pose& planned, const ObjectState& object,
-                                const Eigen::Vector3d& height) {
-  Slot& slot = slots_[static_cast<std::size_t>(s)];
-  if (slot.guard) {
-    slot.target.center = slot.guard->stop_center;
-    return;
-  }
-  slot.guarding = true;
-  const FingerLocation& location = slot.target.finger->location;
-  const Face& face = body_.face(location.face);
-  const double radius = plan_.scene.fingers.radius;
-  // Aimed a hair inside the face, so that touching, not the end of the approach, stops it.
-  const double gap = slot.target.gap - 2 * options_.guard_tolerance;
-  const Eigen::Vector3d on_object =
-      object.object_to_world * (body_.location_point(location) + (radius + gap) * face.normal);
-  const double guard = schedule_.guard_distance();
-  const double descent = options_.schedule.approach_gap - guard;
-  const double blend =
-      descent > 0.0
-          ? std::clamp((options_.schedule.approach_gap - slot.target.gap) / descent, 0.0, 1.0)
-          : 1.0;
-  slot.target.center += blend * (on_object - slot.target.center);
-  const FaceRelation relation =
-      relate_to_face(body_, location.face, radius, world_.finger_state(s), object);
-  const bool touching =
-      slot.contact_points > 0 && slot.contact_distance <= options_.guard_tolerance;
-  if (touching || relation.gap <= options_.guard_tolerance) {
-    stop_guard(s, t, planned, height, true);
-    slot.target.center = slot.guard->stop_center;
-  }
-}
-
-void Replayer::guard_target(int s, double t, const Pose& planned, const ObjectState& object,
-                            const Eigen::Vector3d& height) {
-  Slot& slot = slots_[static_cast<std::size_t>(s)];
-  const motion::FingerTarget& target = slot.target;
-  const bool on_face = target.finger && (target.phase == motion::FingerPhase::kApproach ||
-                                         target.phase == motion::FingerPhase::kEngaged ||
-                                         target.phase == motion::FingerPhase::kLift);
-  if (!on_face || (slot.guard && !(slot.guard->location == target.finger->location))) {
-    slot.guard.reset();
-    slot.guarding = false;
-  }
-  if (!on_face) return;
-  if (target.phase == motion::FingerPhase::kApproach && !target.force_controlled()) {
-    guarded_approach(s, t, planned, object, height);
-    return;
-  }
-  if (slot.guarding) stop_guard(s, t, planned, height, false);  // the approach ran out of time
-  if (slot.guard) slot.target.center += pose_transform(planned).linear() * slot.guard->shift;
-}
+}  // namespace
 
 void Replayer::prepare_tick(double t_next) {
   const ObjectState object = world_.object_state();
@@ -429,8 +262,6 @@ motion::Trace Replayer::run() {
   report_progress(trace.stats.sim_time_s, started);
   return trace;
 }
-
-}  // namespace
 
 motion::Trace replay_plan(const Plan& plan, const ReplayOptions& options,
                           const ProgressCallback& progress) {
