@@ -2,6 +2,7 @@
 # replay failed (plan --physics-check). The planner itself stays free of Bullet.
 add_library(physics_check
   src/physics_check.cpp
+  src/pipeline.cpp
 )
 add_library(graspless::physics_check ALIAS physics_check)
 target_include_directories(physics_check PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

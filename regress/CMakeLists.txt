@@ -13,4 +13,4 @@ target_include_directories(regress PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOUR
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(regress
   PUBLIC model validate
-  PRIVATE planner physics_check sim report nlohmann_json::nlohmann_json graspless_build_flags)
+  PRIVATE physics_check report nlohmann_json::nlohmann_json graspless_build_flags)

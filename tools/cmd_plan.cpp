@@ -1,6 +1,8 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <utility>
 
 #include "cli_support.hpp"
 #include "graspless/model/plan.hpp"
@@ -62,13 +64,13 @@ void add_plan_command(CLI::App& app, Action& action) {
       const PlannerOptions options = args->planner.options();
       const InterruptGuard guard;
       Plan plan;
-      try {
-        plan = args->physics_check.enabled
-                   ? physics_checked_plan(scene, options, args->physics_check.max_replays, guard,
-                                          output.messages())
-                         .plan
-                   : plan_with_progress(scene, options, guard);
-      } catch (const ReplayInterrupted&) {
+      if (args->physics_check.enabled) {
+        PipelineResult run =
+            run_pipeline(scene, options, args->physics_check.max_replays, guard, output.messages());
+        if (run.outcome == PipelineOutcome::kReplayError) throw std::runtime_error(run.error);
+        plan = std::move(run.plan);
+      } else {
+        plan = plan_with_progress(scene, options, guard);
       }
       if (guard.interrupted()) {
         print_error("interrupted; no plan written");

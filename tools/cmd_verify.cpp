@@ -3,11 +3,11 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "cli_support.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
-#include "graspless/planner/gmrrt.hpp"
 #include "graspless/planner/plan_checker.hpp"
 #include "graspless/report/bundle.hpp"
 #include "graspless/sim/replay.hpp"
@@ -228,69 +228,68 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
           out, "--out", {args->scene},
           {"plan.json", "trace.json", "validation.json", "report.html", "replay.mp4"});
       const InterruptGuard guard;
-      const PlannerOptions options = args->planner.options();
-      std::optional<PhysicsChecked> checked;
-      try {
-        if (args->physics_check.enabled) {
-          checked =
-              physics_checked_plan(scene, options, args->physics_check.max_replays, guard, stdout);
-        } else {
-          checked = PhysicsChecked{plan_with_progress(scene, options, guard), {}, {}};
-        }
-      } catch (const ReplayInterrupted&) {
+      bool plan_saved = false;
+      const auto save_and_describe = [&](const Plan& plan) {
+        save_plan(plan, out / "plan.json");
+        plan_saved = true;
+        print_physics_check(stdout, plan, args->physics_check.max_replays);
+        if (plan.path.empty()) return;
+        std::printf("%s: %zu waypoints, %d regrasps, %.3f s CPU\n",
+                    plan.reached ? "planned" : "last plan tried", plan.path.size(),
+                    plan.stats.regrasps, plan.stats.cpu_time_s);
+      };
+      const int replays = args->physics_check.enabled ? args->physics_check.max_replays : 0;
+      PipelineResult run =
+          run_pipeline(scene, args->planner.options(), replays, guard, stdout, save_and_describe);
+      switch (run.outcome) {
+        case PipelineOutcome::kInterruptedPlanning:
+          print_error("interrupted while planning; nothing written");
+          return guard.exit_code();
+        case PipelineOutcome::kInterruptedReplay:
+          print_error("interrupted while replaying; plan.json kept, no trace written");
+          return guard.exit_code();
+        case PipelineOutcome::kReplayError:
+          throw std::runtime_error(run.error + (plan_saved ? " (plan.json kept)" : ""));
+        case PipelineOutcome::kNoPlan:
+        case PipelineOutcome::kPlanRejected:
+        case PipelineOutcome::kValidated:
+          break;
       }
-      if (guard.interrupted()) {
-        print_error("interrupted while planning; nothing written");
-        return guard.exit_code();
-      }
-      const Plan& plan = checked->plan;
-      save_plan(plan, out / "plan.json");
-      print_physics_check(stdout, plan, args->physics_check.max_replays);
-      if (plan.path.empty()) {
+      if (!plan_saved) save_and_describe(run.plan);
+      const Plan& plan = run.plan;
+      if (run.outcome == PipelineOutcome::kNoPlan) {
         std::printf("no plan found (%s); wrote %s\n", plan.reason.c_str(),
                     (out / "plan.json").c_str());
         return kNegative;
       }
-      std::printf("%s: %zu waypoints, %d regrasps, %.3f s CPU\n",
-                  plan.reached ? "planned" : "last plan tried", plan.path.size(),
-                  plan.stats.regrasps, plan.stats.cpu_time_s);
       // The planner's own plan is held to the check a plan from a file gets before replay: a
       // replay that passes must mean a valid plan passed.
-      if (const PlanCheck check = check_plan(plan); !check.valid) {
+      if (run.outcome == PipelineOutcome::kPlanRejected) {
         throw std::runtime_error("the planned path fails check-plan at waypoint " +
-                                 std::to_string(check.waypoint) + ": " + check.reason +
+                                 std::to_string(run.check.waypoint) + ": " + run.check.reason +
                                  " (plan.json kept for inspection)");
       }
-      try {
-        // The physics check has replayed the plan already; that replay is the evidence.
-        const motion::Trace trace =
-            checked->trace ? std::move(*checked->trace) : replay_with_progress(plan, guard);
-        motion::save_trace(trace, out / "trace.json");
-        print_replay_summary(stdout, trace);
-        if (!trace.completed) print_early_stop(stdout, trace);
-        const validate::Validation validation = checked->validation
-                                                    ? std::move(*checked->validation)
-                                                    : validate::validate_trace(plan, trace);
-        validate::save_validation(validation, out / "validation.json");
-        const int code = report_validation(stdout, validation);
-        std::printf("wrote %s/{plan,trace,validation}.json\n", out.c_str());
-        const std::size_t snapshots =
-            write_report(plan, trace, validation, out, args->scene, args->command_line, guard);
-        if (guard.interrupted()) {
-          print_error(
-              "interrupted while writing the report; kept plan.json, trace.json, "
-              "validation.json (validation " +
-              std::string(validation.passed ? "passed" : "FAILED") + ") and " +
-              std::to_string(snapshots) + " snapshots in " + out.string() +
-              "; the video and report.html are not "
-              "written (render can make them from the kept files)");
-          return guard.exit_code();
-        }
-        return plan.reached ? code : kNegative;
-      } catch (const ReplayInterrupted&) {
-        print_error("interrupted while replaying; plan.json kept, no trace written");
+      const motion::Trace& trace = *run.trace;
+      const validate::Validation& validation = *run.validation;
+      motion::save_trace(trace, out / "trace.json");
+      print_replay_summary(stdout, trace);
+      if (!trace.completed) print_early_stop(stdout, trace);
+      validate::save_validation(validation, out / "validation.json");
+      const int code = report_validation(stdout, validation);
+      std::printf("wrote %s/{plan,trace,validation}.json\n", out.c_str());
+      const std::size_t snapshots =
+          write_report(plan, trace, validation, out, args->scene, args->command_line, guard);
+      if (guard.interrupted()) {
+        print_error(
+            "interrupted while writing the report; kept plan.json, trace.json, "
+            "validation.json (validation " +
+            std::string(validation.passed ? "passed" : "FAILED") + ") and " +
+            std::to_string(snapshots) + " snapshots in " + out.string() +
+            "; the video and report.html are not "
+            "written (render can make them from the kept files)");
         return guard.exit_code();
       }
+      return run.passed() ? code : kNegative;
     };
   });
 }

@@ -1,6 +1,7 @@
 #include "planning.hpp"
 
 #include <cstdio>
+#include <utility>
 
 namespace graspless::cli {
 namespace {
@@ -17,9 +18,8 @@ std::function<void(const PlannerProgress&)> planner_progress(ProgressLine& progr
   };
 }
 
-sim::ProgressCallback replay_progress(ProgressLine& progress, const InterruptGuard& guard) {
-  return [&progress, &guard](const sim::ReplayProgress& p) {
-    if (guard.interrupted()) throw ReplayInterrupted{};
+sim::ProgressCallback replay_progress(ProgressLine& progress) {
+  return [&progress](const sim::ReplayProgress& p) {
     char line[160];
     std::snprintf(line, sizeof line, "replay: %.1f/%.1f s simulated, segment %d/%d, %.1f s wall",
                   p.sim_time, p.duration, p.segment + 1, p.segment_count, p.wall_time_s);
@@ -40,29 +40,41 @@ motion::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard
   ProgressLine progress;
   sim::ReplayOptions options;
   options.progress_interval_s = 0.25;
-  return sim::replay_plan(plan, options, replay_progress(progress, guard));
+  const sim::ProgressCallback show = replay_progress(progress);
+  return sim::replay_plan(plan, options, [&show, &guard](const sim::ReplayProgress& p) {
+    if (guard.interrupted()) throw ReplayInterrupted{};
+    show(p);
+  });
 }
 
-PhysicsChecked physics_checked_plan(const Scene& scene, PlannerOptions options, int max_replays,
-                                    const InterruptGuard& guard, std::FILE* messages) {
+PipelineResult run_pipeline(const Scene& scene, PlannerOptions options, int physics_check_replays,
+                            const InterruptGuard& guard, std::FILE* messages,
+                            const std::function<void(const Plan&)>& on_planned) {
   ProgressLine progress;
-  options.cancel = &guard.flag();
   options.on_progress = planner_progress(progress, scene);
-  PhysicsCheckOptions check;
-  check.max_replays = max_replays;
-  check.replay.progress_interval_s = 0.25;
-  check.on_replay_progress = replay_progress(progress, guard);
-  check.on_verdict = [&progress, messages, max_replays](const PhysicsCheckReplay& verdict) {
+  PipelineOptions pipeline;
+  pipeline.planner = std::move(options);
+  pipeline.physics_check_replays = physics_check_replays;
+  pipeline.replay.progress_interval_s = 0.25;
+  pipeline.cancel = &guard.flag();
+  pipeline.on_replay_progress = replay_progress(progress);
+  pipeline.on_verdict = [&progress, messages,
+                         physics_check_replays](const PhysicsCheckReplay& verdict) {
     progress.clear();
     if (verdict.passed) {
       std::fprintf(messages, "physics check: replay %d/%d passed validation\n", verdict.replay,
-                   max_replays);
+                   physics_check_replays);
     } else {
       std::fprintf(messages, "physics check: replay %d/%d failed: %s\n", verdict.replay,
-                   max_replays, verdict.failure.c_str());
+                   physics_check_replays, verdict.failure.c_str());
     }
   };
-  return plan_with_physics_check(scene, options, check);
+  // The progress line ends before the caller prints what the plan is.
+  pipeline.on_planned = [&progress, &on_planned](const Plan& plan) {
+    progress.clear();
+    if (on_planned) on_planned(plan);
+  };
+  return plan_replay_validate(scene, pipeline);
 }
 
 void print_physics_check(std::FILE* stream, const Plan& plan, int max_replays) {

@@ -1,13 +1,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
 #include "cli_support.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
-#include "graspless/physics_check/physics_check.hpp"
+#include "graspless/physics_check/pipeline.hpp"
 #include "graspless/planner/gmrrt.hpp"
 #include "graspless/sim/replay.hpp"
 
@@ -22,11 +23,12 @@ struct ReplayInterrupted {};
 Plan plan_with_progress(const Scene& scene, PlannerOptions options, const InterruptGuard& guard);
 motion::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard);
 
-// plan --physics-check and verify --physics-check: prints each replay's verdict on `messages`.
-// Throws ReplayInterrupted when interrupted during a replay; an interrupted search returns a plan
-// whose reason is "interrupted".
-PhysicsChecked physics_checked_plan(const Scene& scene, PlannerOptions options, int max_replays,
-                                    const InterruptGuard& guard, std::FILE* messages);
+// verify, and plan --physics-check: the plan-replay-validate pipeline with a progress line and
+// each physics-check verdict printed on `messages`. The guard's flag cancels it. `on_planned` is
+// PipelineOptions::on_planned.
+PipelineResult run_pipeline(const Scene& scene, PlannerOptions options, int physics_check_replays,
+                            const InterruptGuard& guard, std::FILE* messages,
+                            const std::function<void(const Plan&)>& on_planned = {});
 
 // "physics check: passed on replay 2 of at most 6 (first try failed: ...)" and the like.
 void print_physics_check(std::FILE* stream, const Plan& plan, int max_replays);

@@ -129,6 +129,7 @@ Plan Gmrrt::run() {
   const std::int64_t round_start = iterations_;
   if (tree_.empty() && !start_tree()) return finish(false, "no_usable_fingers");
   if (goal_node_ >= 0) return finish(true, "");
+  if (cancelled()) return finish(false, "interrupted");
   if (fast_ && tree_.size() == 1) connect_to_goal(0);
   while (true) {
     if (goal_node_ >= 0) return finish(true, "");
@@ -138,7 +139,7 @@ Plan Gmrrt::run() {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (elapsed >= params_.time_limit_s) return finish(false, "time_limit");
-    if (options_.cancel != nullptr && options_.cancel->load()) return finish(false, "interrupted");
+    if (cancelled()) return finish(false, "interrupted");
     ++iterations_;
     const double failure_rate = extend(random_state());
     if (goal_node_ >= 0) return finish(true, "");
@@ -150,6 +151,8 @@ Plan Gmrrt::run() {
     report_progress(start);
   }
 }
+
+bool Gmrrt::cancelled() const { return options_.cancel != nullptr && options_.cancel->load(); }
 
 bool Gmrrt::edge_banned(const Node& node) const {
   if (node.parent < 0) return false;

@@ -91,6 +91,7 @@ class Gmrrt {
   std::int64_t iterations() const { return iterations_; }
 
  private:
+  bool cancelled() const;
   bool edge_banned(const Node& node) const;
   bool start_tree();
   Pose random_state();

@@ -10,11 +10,8 @@
 
 #include "graspless/model/plan.hpp"
 #include "graspless/model/worker_pool.hpp"
-#include "graspless/physics_check/physics_check.hpp"
-#include "graspless/planner/gmrrt.hpp"
-#include "graspless/planner/plan_checker.hpp"
+#include "graspless/physics_check/pipeline.hpp"
 #include "graspless/report/bundle.hpp"
-#include "graspless/sim/replay.hpp"
 #include "graspless/validate/validate.hpp"
 
 namespace graspless::regress {
@@ -22,57 +19,47 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Thrown from the replay's progress callback when the run is cancelled; the Bullet world is an
-// RAII object, so unwinding releases it.
-struct ReplayCancelled {};
-
 // Snapshots are for a glance from index.html, so they are smaller and less antialiased than the
 // report's defaults: software rendering is a real share of a run's time.
 constexpr int kSnapshotWidth = 640;
 constexpr int kSnapshotHeight = 360;
 constexpr int kSnapshotSamples = 2;
 
-bool cancelled(const RunOptions& options) {
-  return options.cancel != nullptr && options.cancel->load();
+PipelineOptions pipeline_options(const RegressCase& regress_case, std::uint64_t seed,
+                                 const RunOptions& options) {
+  PipelineOptions pipeline;
+  pipeline.planner.seed = seed;
+  pipeline.planner.profile.emplace(regress_case.profile);
+  pipeline.planner.max_iterations = regress_case.max_iterations;
+  pipeline.planner.time_limit_s = regress_case.time_limit_s;
+  pipeline.physics_check_replays = options.physics_check_replays;
+  pipeline.replay.max_wall_time_s = regress_case.replay_time_limit_s;
+  pipeline.thresholds = regress_case.thresholds;
+  pipeline.cancel = options.cancel;
+  return pipeline;
 }
 
-PlannerOptions planner_options(const RegressCase& regress_case, std::uint64_t seed,
-                               const RunOptions& options) {
-  PlannerOptions planner{};
-  planner.seed = seed;
-  planner.profile.emplace(regress_case.profile);
-  planner.max_iterations = regress_case.max_iterations;
-  planner.time_limit_s = regress_case.time_limit_s;
-  planner.cancel = options.cancel;
-  return planner;
-}
-
-sim::ReplayOptions replay_options(const RegressCase& regress_case) {
-  sim::ReplayOptions replay;
-  replay.max_wall_time_s = regress_case.replay_time_limit_s;
-  return replay;
-}
-
-void record_physics_check(const PhysicsChecked& checked, RunResult& result) {
-  const auto& record = checked.plan.physics_check;
+void record_physics_check(const PipelineResult& run, RunResult& result) {
+  const auto& record = run.plan.physics_check;
   if (!record) return;
   result.replays = record->replays;
   result.first_try_passed = record->failures.empty() && record->passed;
   result.physics_check_cpu_s = record->cpu_time_s;
-  if (checked.trace) result.replay_cpu_s = checked.trace->stats.cpu_time_s;
+  if (run.trace) result.replay_cpu_s = run.trace->stats.cpu_time_s;
 }
 
-void record_plan(const Plan& plan, RunResult& result) {
+void record_plan(const PipelineResult& run, RunResult& result) {
+  const Plan& plan = run.plan;
   result.planned = plan.reached;
   result.plan_reason = plan.reason;
   result.cpu_time_s = plan.stats.cpu_time_s;
   result.regrasps = plan.stats.regrasps;
   result.waypoints = static_cast<int>(plan.path.size());
   if (!plan.reached) return;
-  const PlanCheck check = check_plan(plan);
-  result.plan_valid = check.valid;
-  if (!check.valid) {
-    result.check_reason = "waypoint " + std::to_string(check.waypoint) + ": " + check.reason;
+  result.plan_valid = run.check.valid;
+  if (!run.check.valid) {
+    result.check_reason =
+        "waypoint " + std::to_string(run.check.waypoint) + ": " + run.check.reason;
   }
 }
 
@@ -110,17 +97,27 @@ class RunExecutor {
     const fs::path folder = out_ / regress_case.name / ("seed-" + std::to_string(spec.seed));
     fs::create_directories(folder);
     result.folder = relative_to(folder, out_);
-    if (options_.physics_check_replays > 0) {
-      if (!run_physics_checked(regress_case, spec.seed, folder, result)) return std::nullopt;
-    } else {
-      const Plan plan =
-          plan_manipulation(regress_case.scene, planner_options(regress_case, spec.seed, options_));
-      if (plan.reason == "interrupted") return std::nullopt;
+    PipelineResult run = plan_replay_validate(regress_case.scene,
+                                              pipeline_options(regress_case, spec.seed, options_));
+    if (run.outcome == PipelineOutcome::kInterruptedPlanning ||
+        run.outcome == PipelineOutcome::kInterruptedReplay) {
+      return std::nullopt;
+    }
+    const Plan& plan = run.plan;
+    // A replay that threw inside the physics check leaves no plan to keep.
+    if (!plan.path.empty() || run.outcome != PipelineOutcome::kReplayError) {
       save_plan(plan, folder / "plan.json");
-      record_plan(plan, result);
-      if (plan.reached && !replay_and_report(regress_case, plan, folder, result)) {
-        return std::nullopt;
-      }
+    }
+    record_plan(run, result);
+    record_physics_check(run, result);
+    result.error = run.error;
+    if (run.validation) {
+      validate::save_validation(*run.validation, folder / "validation.json");
+      record_validation(*run.validation, result);
+    }
+    if (!plan.path.empty()) {
+      write_report(regress_case, plan, run.trace ? &*run.trace : nullptr,
+                   run.validation ? &*run.validation : nullptr, folder, result);
     }
     result.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -128,62 +125,6 @@ class RunExecutor {
   }
 
  private:
-  // The physics check replays as it plans; its last replay is the run's. False when cancelled.
-  bool run_physics_checked(const RegressCase& regress_case, std::uint64_t seed,
-                           const fs::path& folder, RunResult& result) const {
-    PhysicsCheckOptions check;
-    check.max_replays = options_.physics_check_replays;
-    check.replay = replay_options(regress_case);
-    check.thresholds = regress_case.thresholds;
-    check.on_replay_progress = [this](const sim::ReplayProgress&) {
-      if (cancelled(options_)) throw ReplayCancelled{};
-    };
-    std::optional<PhysicsChecked> checked;
-    try {
-      checked = plan_with_physics_check(regress_case.scene,
-                                        planner_options(regress_case, seed, options_), check);
-    } catch (const ReplayCancelled&) {
-      return false;
-    }
-    const Plan& plan = checked->plan;
-    if (plan.reason == "interrupted") return false;
-    save_plan(plan, folder / "plan.json");
-    record_plan(plan, result);
-    record_physics_check(*checked, result);
-    if (checked->validation) {
-      validate::save_validation(*checked->validation, folder / "validation.json");
-      record_validation(*checked->validation, result);
-    }
-    if (!plan.path.empty()) {
-      write_report(regress_case, plan, checked->trace ? &*checked->trace : nullptr,
-                   checked->validation ? &*checked->validation : nullptr, folder, result);
-    }
-    return true;
-  }
-
-  // False when cancelled mid-replay.
-  bool replay_and_report(const RegressCase& regress_case, const Plan& plan, const fs::path& folder,
-                         RunResult& result) const {
-    std::optional<motion::Trace> trace;
-    std::optional<validate::Validation> validation;
-    try {
-      trace =
-          sim::replay_plan(plan, replay_options(regress_case), [this](const sim::ReplayProgress&) {
-            if (cancelled(options_)) throw ReplayCancelled{};
-          });
-      validation = validate::validate_trace(plan, *trace, regress_case.thresholds);
-      validate::save_validation(*validation, folder / "validation.json");
-      record_validation(*validation, result);
-    } catch (const ReplayCancelled&) {
-      return false;
-    } catch (const std::exception& error) {
-      result.error = std::string("replay or validation: ") + error.what();
-    }
-    write_report(regress_case, plan, trace ? &*trace : nullptr, validation ? &*validation : nullptr,
-                 folder, result);
-    return true;
-  }
-
   // The report is a convenience: failing to draw it is recorded, never fatal to the run.
   void write_report(const RegressCase& regress_case, const Plan& plan, const motion::Trace* trace,
                     const validate::Validation* validation, const fs::path& folder,

@@ -1,0 +1,108 @@
+#include "graspless/physics_check/pipeline.hpp"
+
+#include <exception>
+#include <utility>
+
+namespace graspless {
+namespace {
+
+// Thrown from the replay's progress callback when `cancel` is set; the Bullet world is an RAII
+// object, so unwinding releases it.
+struct ReplayCancelled {};
+
+bool cancelled(const PipelineOptions& options) {
+  return options.cancel != nullptr && options.cancel->load();
+}
+
+sim::ProgressCallback cancellable(const PipelineOptions& options) {
+  return [&options](const sim::ReplayProgress& progress) {
+    if (cancelled(options)) throw ReplayCancelled{};
+    if (options.on_replay_progress) options.on_replay_progress(progress);
+  };
+}
+
+PlannerOptions planner_options(const PipelineOptions& options) {
+  PlannerOptions planner = options.planner;
+  planner.cancel = options.cancel;
+  return planner;
+}
+
+// The physics check has replayed and validated its last plan already.
+PipelineResult physics_checked(const Scene& scene, const PipelineOptions& options) {
+  PhysicsCheckOptions check;
+  check.max_replays = options.physics_check_replays;
+  check.replay = options.replay;
+  check.thresholds = options.thresholds;
+  check.on_replay_progress = cancellable(options);
+  check.on_verdict = options.on_verdict;
+  PipelineResult result;
+  try {
+    PhysicsChecked checked = plan_with_physics_check(scene, planner_options(options), check);
+    result.plan = std::move(checked.plan);
+    result.trace = std::move(checked.trace);
+    result.validation = std::move(checked.validation);
+  } catch (const ReplayCancelled&) {
+    result.outcome = PipelineOutcome::kInterruptedPlanning;
+    return result;
+  } catch (const std::exception& error) {
+    result.outcome = PipelineOutcome::kReplayError;
+    result.error = std::string("replay or validation: ") + error.what();
+    return result;
+  }
+  if (result.plan.reason == "interrupted") {
+    result.outcome = PipelineOutcome::kInterruptedPlanning;
+  } else if (result.plan.reached) {
+    result.check = check_plan(result.plan);
+    result.outcome = PipelineOutcome::kValidated;
+  } else {
+    result.outcome = result.validation ? PipelineOutcome::kValidated : PipelineOutcome::kNoPlan;
+  }
+  return result;
+}
+
+PipelineResult planned_then_replayed(const Scene& scene, const PipelineOptions& options) {
+  PipelineResult result;
+  result.plan = plan_manipulation(scene, planner_options(options));
+  if (result.plan.reason == "interrupted") {
+    result.outcome = PipelineOutcome::kInterruptedPlanning;
+    return result;
+  }
+  if (!result.plan.reached) {
+    result.outcome = PipelineOutcome::kNoPlan;
+    return result;
+  }
+  // A replay of a plan the checker refuses would test something other than a valid plan, and
+  // its passing would be a false green.
+  result.check = check_plan(result.plan);
+  if (!result.check.valid) {
+    result.outcome = PipelineOutcome::kPlanRejected;
+    return result;
+  }
+  if (options.on_planned) options.on_planned(result.plan);
+  try {
+    result.trace = sim::replay_plan(result.plan, options.replay, cancellable(options));
+    result.validation = validate::validate_trace(result.plan, *result.trace, options.thresholds);
+    result.outcome = PipelineOutcome::kValidated;
+  } catch (const ReplayCancelled&) {
+    result.trace.reset();
+    result.outcome = PipelineOutcome::kInterruptedReplay;
+  } catch (const std::exception& error) {
+    result.outcome = PipelineOutcome::kReplayError;
+    result.error = std::string("replay or validation: ") + error.what();
+  }
+  return result;
+}
+
+}  // namespace
+
+bool PipelineResult::passed() const {
+  return outcome == PipelineOutcome::kValidated && plan.reached && check.valid && validation &&
+         validation->passed;
+}
+
+PipelineResult plan_replay_validate(const Scene& scene, const PipelineOptions& options) {
+  return options.physics_check_replays > 0 ? physics_checked(scene, options)
+                                           : planned_then_replayed(scene, options);
+}
+
+}  // namespace graspless
