@@ -16,8 +16,8 @@ constexpr std::string_view kBaselineFormat = "graspless-regress-baseline";
 // Comparisons of values that went through JSON and back must not flag rounding noise.
 constexpr double kComparisonSlack = 1e-9;
 
-const MetricDefinition& known_metric(const JsonNode& node, const std::string& name) {
-  if (const MetricDefinition* metric = find_metric(name)) return *metric;
+CaseMetric known_metric(const JsonNode& node, const std::string& name) {
+  if (const MetricDefinition* metric = find_metric(name)) return metric->metric;
   std::string accepted;
   for (const MetricDefinition& metric : case_metrics()) {
     accepted += (accepted.empty() ? "" : ", ") + std::string(metric.name);
@@ -26,17 +26,17 @@ const MetricDefinition& known_metric(const JsonNode& node, const std::string& na
                    "' (accepted metrics: " + accepted + ")");
 }
 
-std::map<std::string, Tolerance> parse_tolerances(const JsonNode& node) {
+std::map<CaseMetric, Tolerance> parse_tolerances(const JsonNode& node) {
   if (!node.raw().is_object()) node.fail("an object of tolerances by metric");
-  std::map<std::string, Tolerance> tolerances;
+  std::map<CaseMetric, Tolerance> tolerances;
   for (const auto& [name, unused] : node.raw().items()) {
-    known_metric(node, name);
+    const CaseMetric metric = known_metric(node, name);
     const JsonNode entry = node.child(name);
     entry.require_object({"absolute", "relative"});
     Tolerance tolerance;
     if (auto v = entry.optional_child("absolute")) tolerance.absolute = v->non_negative();
     if (auto v = entry.optional_child("relative")) tolerance.relative = v->non_negative();
-    tolerances[name] = tolerance;
+    tolerances[metric] = tolerance;
   }
   return tolerances;
 }
@@ -47,17 +47,17 @@ Baseline::Case parse_case(const JsonNode& node) {
   const JsonNode metrics = node.child("metrics");
   if (!metrics.raw().is_object()) metrics.fail("an object of metric values");
   for (const auto& [name, unused] : metrics.raw().items()) {
-    known_metric(metrics, name);
-    result.metrics[name] = metrics.child(name).number();
+    result.metrics[known_metric(metrics, name)] = metrics.child(name).number();
   }
   if (auto v = node.optional_child("tolerances")) result.tolerances = parse_tolerances(*v);
   return result;
 }
 
-nlohmann::json tolerances_to_json(const std::map<std::string, Tolerance>& tolerances) {
+nlohmann::json tolerances_to_json(const std::map<CaseMetric, Tolerance>& tolerances) {
   nlohmann::json json = nlohmann::json::object();
-  for (const auto& [name, t] : tolerances) {
-    json[name] = {{"absolute", t.absolute}, {"relative", t.relative}};
+  for (const auto& [metric, t] : tolerances) {
+    json[std::string(case_metric_name(metric))] = {{"absolute", t.absolute},
+                                                   {"relative", t.relative}};
   }
   return json;
 }
@@ -70,15 +70,14 @@ std::string format_value(double value) {
 
 }  // namespace
 
-Tolerance Baseline::tolerance(const std::string& case_name, const std::string& metric) const {
+Tolerance Baseline::tolerance(const std::string& case_name, CaseMetric metric) const {
   if (const auto c = cases.find(case_name); c != cases.end()) {
     if (const auto t = c->second.tolerances.find(metric); t != c->second.tolerances.end()) {
       return t->second;
     }
   }
   if (const auto t = tolerances.find(metric); t != tolerances.end()) return t->second;
-  const MetricDefinition* definition = find_metric(metric);
-  return definition != nullptr ? definition->tolerance : Tolerance{};
+  return definition_of(metric).tolerance;
 }
 
 Baseline parse_baseline(const nlohmann::json& json, std::string_view source) {
@@ -104,7 +103,7 @@ Baseline load_baseline(const std::filesystem::path& path) {
 nlohmann::json baseline_to_json(const Baseline& baseline) {
   nlohmann::json cases = nlohmann::json::object();
   for (const auto& [name, c] : baseline.cases) {
-    nlohmann::json entry = {{"metrics", c.metrics}};
+    nlohmann::json entry = {{"metrics", case_metrics_to_json(c.metrics)}};
     if (!c.tolerances.empty()) entry["tolerances"] = tolerances_to_json(c.tolerances);
     cases[name] = entry;
   }
@@ -127,7 +126,7 @@ Baseline make_baseline(const std::string& suite, const std::vector<CaseSummary>&
   } else {
     // A first baseline spells the default tolerances out, so they can be tuned in the file.
     for (const MetricDefinition& metric : case_metrics()) {
-      baseline.tolerances[std::string(metric.name)] = metric.tolerance;
+      baseline.tolerances[metric.metric] = metric.tolerance;
     }
   }
   baseline.suite = suite;
@@ -140,12 +139,13 @@ Baseline make_baseline(const std::string& suite, const std::vector<CaseSummary>&
 
 std::string MetricChange::describe() const {
   if (!current) {
-    return case_name + ": " + metric + " was " + format_value(baseline) +
-           ", now there is nothing to measure (no run got that far)";
+    return case_name + ": " + std::string(case_metric_name(metric)) + " was " +
+           format_value(baseline) + ", now there is nothing to measure (no run got that far)";
   }
-  return case_name + ": " + metric + (*current > baseline ? " rose" : " fell") + " from " +
-         format_value(baseline) + " to " + format_value(*current) + " by " + format_value(by) +
-         " (tolerance " + format_value(allowed) + ")";
+  return case_name + ": " + std::string(case_metric_name(metric)) +
+         (*current > baseline ? " rose" : " fell") + " from " + format_value(baseline) + " to " +
+         format_value(*current) + " by " + format_value(by) + " (tolerance " +
+         format_value(allowed) + ")";
 }
 
 Comparison compare_with_baseline(const std::vector<CaseSummary>& cases, const Baseline& baseline) {
@@ -162,7 +162,7 @@ Comparison compare_with_baseline(const std::vector<CaseSummary>& cases, const Ba
       continue;
     }
     for (const MetricDefinition& metric : case_metrics()) {
-      const std::string name(metric.name);
+      const CaseMetric name = metric.metric;
       const auto base = reference->second.metrics.find(name);
       if (base == reference->second.metrics.end()) continue;
       MetricChange change;

@@ -26,7 +26,7 @@ struct CaseRow {
   bool failed = false;
 };
 
-std::string metric_text(const CaseSummary& c, const char* name, int digits = 3) {
+std::string metric_text(const CaseSummary& c, CaseMetric name, int digits = 3) {
   const auto found = c.metrics.find(name);
   return found == c.metrics.end() ? "-" : format_number(found->second, digits);
 }
@@ -61,16 +61,17 @@ CaseRow case_row(const SuiteReport& report, const CaseSummary& c) {
   row.runs = count_of(c.runs, c.runs_expected);
   row.planned = count_of(c.planned, c.runs) +
                 (c.invalid_plans > 0 ? " (" + std::to_string(c.invalid_plans) + " invalid)" : "");
-  row.cpu = metric_text(c, "cpu_time_p50_s") + " / " + metric_text(c, "cpu_time_p90_s");
-  row.regrasps = metric_text(c, "mean_regrasps");
+  row.cpu =
+      metric_text(c, CaseMetric::kCpuTimeP50) + " / " + metric_text(c, CaseMetric::kCpuTimeP90);
+  row.regrasps = metric_text(c, CaseMetric::kMeanRegrasps);
   const int passed_validation = static_cast<int>(std::count_if(
       report.summary.runs.begin(), report.summary.runs.end(),
       [&](const RunResult& run) { return run.case_name == c.info.name && run.validation_passed; }));
   row.validation = count_of(passed_validation, c.planned);
-  row.final_error = metric_text(c, "mean_final_position_error") + " / " +
-                    metric_text(c, "worst_final_position_error");
-  row.worst_error = metric_text(c, "worst_position_error") + " / " +
-                    metric_text(c, "worst_heading_error_deg") + "°";
+  row.final_error = metric_text(c, CaseMetric::kMeanFinalPositionError) + " / " +
+                    metric_text(c, CaseMetric::kWorstFinalPositionError);
+  row.worst_error = metric_text(c, CaseMetric::kWorstPositionError) + " / " +
+                    metric_text(c, CaseMetric::kWorstHeadingErrorDeg) + "°";
   row.status = case_status(report, c);
   row.failed = !c.all_passed() || case_regressed(report, c.info.name);
   return row;
@@ -230,7 +231,7 @@ nlohmann::json report_to_json(const SuiteReport& report) {
                      {"validated", c.validated},
                      {"passed", c.passed},
                      {"errors", c.errors},
-                     {"metrics", c.metrics},
+                     {"metrics", case_metrics_to_json(c.metrics)},
                      {"failure_causes", c.failure_causes}});
   }
   json["cases"] = cases;
@@ -240,7 +241,7 @@ nlohmann::json report_to_json(const SuiteReport& report) {
       nlohmann::json rows = nlohmann::json::array();
       for (const MetricChange& change : list) {
         rows.push_back({{"case", change.case_name},
-                        {"metric", change.metric},
+                        {"metric", case_metric_name(change.metric)},
                         {"current", change.current ? nlohmann::json(*change.current) : nullptr},
                         {"baseline", change.baseline},
                         {"by", change.by},

@@ -1,7 +1,9 @@
 #include "graspless/regress/summary.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "graspless/model/scene.hpp"
@@ -53,13 +55,14 @@ Spread spread_of(const std::vector<const RunResult*>& runs, validate::Metric met
 void add_error_metrics(const std::vector<const RunResult*>& runs, CaseSummary& summary) {
   const Spread final_position = spread_of(runs, validate::Metric::kFinalPositionError);
   if (final_position.count > 0) {
-    summary.metrics["mean_final_position_error"] = final_position.sum / final_position.count;
-    summary.metrics["worst_final_position_error"] = final_position.worst;
+    summary.metrics[CaseMetric::kMeanFinalPositionError] =
+        final_position.sum / final_position.count;
+    summary.metrics[CaseMetric::kWorstFinalPositionError] = final_position.worst;
   }
-  const std::pair<validate::Metric, const char*> worst_of[] = {
-      {validate::Metric::kFinalHeadingErrorDeg, "worst_final_heading_error_deg"},
-      {validate::Metric::kMaxPositionError, "worst_position_error"},
-      {validate::Metric::kMaxHeadingErrorDeg, "worst_heading_error_deg"},
+  const std::pair<validate::Metric, CaseMetric> worst_of[] = {
+      {validate::Metric::kFinalHeadingErrorDeg, CaseMetric::kWorstFinalHeadingErrorDeg},
+      {validate::Metric::kMaxPositionError, CaseMetric::kWorstPositionError},
+      {validate::Metric::kMaxHeadingErrorDeg, CaseMetric::kWorstHeadingErrorDeg},
   };
   for (const auto& [source, target] : worst_of) {
     const Spread spread = spread_of(runs, source);
@@ -84,12 +87,12 @@ void add_physics_check_metrics(const std::vector<const RunResult*>& runs, CaseSu
     }
   }
   if (checked == 0) return;
-  summary.metrics["first_try_pass_rate"] = static_cast<double>(first_try) / summary.runs;
-  summary.metrics["mean_replays"] = static_cast<double>(replays) / checked;
+  summary.metrics[CaseMetric::kFirstTryPassRate] = static_cast<double>(first_try) / summary.runs;
+  summary.metrics[CaseMetric::kMeanReplays] = static_cast<double>(replays) / checked;
   if (overheads.empty()) return;
   std::sort(overheads.begin(), overheads.end());
-  summary.metrics["physics_check_overhead_p50"] = overheads[(overheads.size() - 1) / 2];
-  summary.metrics["physics_check_overhead_max"] = overheads.back();
+  summary.metrics[CaseMetric::kPhysicsCheckOverheadP50] = overheads[(overheads.size() - 1) / 2];
+  summary.metrics[CaseMetric::kPhysicsCheckOverheadMax] = overheads.back();
 }
 
 // Why runs failed, most frequent first: planning reasons, plan check failures, failed checks.
@@ -136,15 +139,16 @@ CaseSummary summarize_case(const CaseInfo& info, const std::vector<RunResult>& a
   summary.failure_causes = failure_causes(runs);
   if (runs.empty()) return summary;
   const BenchSummary planning = planning_statistics(runs);
-  summary.metrics["planning_success_rate"] = static_cast<double>(summary.planned) / summary.runs;
-  summary.metrics["invalid_plans"] = summary.invalid_plans;
-  summary.metrics["cpu_time_p50_s"] = planning.median_cpu_s;
-  summary.metrics["cpu_time_p90_s"] = planning.p90_cpu_s;
+  summary.metrics[CaseMetric::kPlanningSuccessRate] =
+      static_cast<double>(summary.planned) / summary.runs;
+  summary.metrics[CaseMetric::kInvalidPlans] = summary.invalid_plans;
+  summary.metrics[CaseMetric::kCpuTimeP50] = planning.median_cpu_s;
+  summary.metrics[CaseMetric::kCpuTimeP90] = planning.p90_cpu_s;
   if (summary.planned > 0) {
-    summary.metrics["mean_regrasps"] = planning.mean_regrasps;
+    summary.metrics[CaseMetric::kMeanRegrasps] = planning.mean_regrasps;
     const auto passed_validation = std::count_if(
         runs.begin(), runs.end(), [](const RunResult* r) { return r->validation_passed; });
-    summary.metrics["validation_pass_rate"] =
+    summary.metrics[CaseMetric::kValidationPassRate] =
         static_cast<double>(passed_validation) / summary.planned;
   }
   add_error_metrics(runs, summary);
@@ -184,30 +188,98 @@ const std::vector<MetricDefinition>& case_metrics() {
   // shared machine and get a factor of two; pose errors move with every physics tweak and get
   // half their value plus a floor.
   static const std::vector<MetricDefinition> metrics = {
-      {"planning_success_rate", Better::kHigher, {0.0, 0.0}, "runs that reached the goal"},
-      {"invalid_plans", Better::kLower, {0.0, 0.0}, "returned plans failing check-plan"},
-      {"validation_pass_rate", Better::kHigher, {0.0, 0.0}, "planned runs passing validation"},
-      {"cpu_time_p50_s", Better::kLower, {1.0, 1.0}, "median planning CPU time"},
-      {"cpu_time_p90_s", Better::kLower, {1.0, 1.0}, "90th percentile planning CPU time"},
-      {"mean_regrasps", Better::kLower, {0.5, 0.25}, "regrasps on the returned paths"},
-      {"mean_final_position_error", Better::kLower, {0.05, 0.5}, "final position error"},
-      {"worst_final_position_error", Better::kLower, {0.05, 0.5}, "worst final position error"},
-      {"worst_final_heading_error_deg", Better::kLower, {0.25, 0.5}, "worst final heading error"},
-      {"worst_position_error", Better::kLower, {0.05, 0.5}, "worst position error on the way"},
-      {"worst_heading_error_deg", Better::kLower, {0.25, 0.5}, "worst heading error on the way"},
+      {CaseMetric::kPlanningSuccessRate,
+       "planning_success_rate",
+       Better::kHigher,
+       {0.0, 0.0},
+       "runs that reached the goal"},
+      {CaseMetric::kInvalidPlans,
+       "invalid_plans",
+       Better::kLower,
+       {0.0, 0.0},
+       "returned plans failing check-plan"},
+      {CaseMetric::kValidationPassRate,
+       "validation_pass_rate",
+       Better::kHigher,
+       {0.0, 0.0},
+       "planned runs passing validation"},
+      {CaseMetric::kCpuTimeP50,
+       "cpu_time_p50_s",
+       Better::kLower,
+       {1.0, 1.0},
+       "median planning CPU time"},
+      {CaseMetric::kCpuTimeP90,
+       "cpu_time_p90_s",
+       Better::kLower,
+       {1.0, 1.0},
+       "90th percentile planning CPU time"},
+      {CaseMetric::kMeanRegrasps,
+       "mean_regrasps",
+       Better::kLower,
+       {0.5, 0.25},
+       "regrasps on the returned paths"},
+      {CaseMetric::kMeanFinalPositionError,
+       "mean_final_position_error",
+       Better::kLower,
+       {0.05, 0.5},
+       "final position error"},
+      {CaseMetric::kWorstFinalPositionError,
+       "worst_final_position_error",
+       Better::kLower,
+       {0.05, 0.5},
+       "worst final position error"},
+      {CaseMetric::kWorstFinalHeadingErrorDeg,
+       "worst_final_heading_error_deg",
+       Better::kLower,
+       {0.25, 0.5},
+       "worst final heading error"},
+      {CaseMetric::kWorstPositionError,
+       "worst_position_error",
+       Better::kLower,
+       {0.05, 0.5},
+       "worst position error on the way"},
+      {CaseMetric::kWorstHeadingErrorDeg,
+       "worst_heading_error_deg",
+       Better::kLower,
+       {0.25, 0.5},
+       "worst heading error on the way"},
       // Only with regress --physics-check.
-      {"first_try_pass_rate", Better::kHigher, {0.0, 0.0}, "runs whose first replay passed"},
-      {"mean_replays", Better::kLower, {0.5, 0.25}, "replays per run of the physics check"},
-      {"physics_check_overhead_p50",
+      {CaseMetric::kFirstTryPassRate,
+       "first_try_pass_rate",
+       Better::kHigher,
+       {0.0, 0.0},
+       "runs whose first replay passed"},
+      {CaseMetric::kMeanReplays,
+       "mean_replays",
+       Better::kLower,
+       {0.5, 0.25},
+       "replays per run of the physics check"},
+      {CaseMetric::kPhysicsCheckOverheadP50,
+       "physics_check_overhead_p50",
        Better::kLower,
        {1.0, 1.0},
        "median CPU of replays and repairs, in replays of the returned plan"},
-      {"physics_check_overhead_max",
+      {CaseMetric::kPhysicsCheckOverheadMax,
+       "physics_check_overhead_max",
        Better::kLower,
        {1.0, 1.0},
        "worst CPU of replays and repairs, in replays of the returned plan"},
   };
   return metrics;
+}
+
+const MetricDefinition& definition_of(CaseMetric metric) {
+  const MetricDefinition& definition = case_metrics()[static_cast<std::size_t>(metric)];
+  assert(definition.metric == metric);
+  return definition;
+}
+
+std::string_view case_metric_name(CaseMetric metric) { return definition_of(metric).name; }
+
+nlohmann::json case_metrics_to_json(const CaseMetrics& metrics) {
+  nlohmann::json json = nlohmann::json::object();
+  for (const auto& [metric, value] : metrics) json[std::string(case_metric_name(metric))] = value;
+  return json;
 }
 
 const MetricDefinition* find_metric(std::string_view name) {

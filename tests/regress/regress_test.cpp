@@ -242,16 +242,16 @@ TEST(Summary, CaseMetricsComeFromTheRuns) {
   ASSERT_EQ(cases.size(), 2U);
   const CaseSummary& a = cases[0];
   EXPECT_TRUE(a.all_passed());
-  EXPECT_DOUBLE_EQ(a.metrics.at("planning_success_rate"), 1.0);
-  EXPECT_DOUBLE_EQ(a.metrics.at("validation_pass_rate"), 1.0);
-  EXPECT_NEAR(a.metrics.at("mean_final_position_error"), 0.2, 1e-12);
-  EXPECT_DOUBLE_EQ(a.metrics.at("worst_final_position_error"), 0.3);
-  EXPECT_DOUBLE_EQ(a.metrics.at("worst_position_error"), 0.6);
-  EXPECT_NEAR(a.metrics.at("cpu_time_p50_s"), 0.15, 1e-12);
-  EXPECT_DOUBLE_EQ(a.metrics.at("mean_regrasps"), 0.5);
+  EXPECT_DOUBLE_EQ(a.metrics.at(CaseMetric::kPlanningSuccessRate), 1.0);
+  EXPECT_DOUBLE_EQ(a.metrics.at(CaseMetric::kValidationPassRate), 1.0);
+  EXPECT_NEAR(a.metrics.at(CaseMetric::kMeanFinalPositionError), 0.2, 1e-12);
+  EXPECT_DOUBLE_EQ(a.metrics.at(CaseMetric::kWorstFinalPositionError), 0.3);
+  EXPECT_DOUBLE_EQ(a.metrics.at(CaseMetric::kWorstPositionError), 0.6);
+  EXPECT_NEAR(a.metrics.at(CaseMetric::kCpuTimeP50), 0.15, 1e-12);
+  EXPECT_DOUBLE_EQ(a.metrics.at(CaseMetric::kMeanRegrasps), 0.5);
   const CaseSummary& b = cases[1];
   EXPECT_FALSE(b.all_passed());
-  EXPECT_DOUBLE_EQ(b.metrics.at("validation_pass_rate"), 0.5);
+  EXPECT_DOUBLE_EQ(b.metrics.at(CaseMetric::kValidationPassRate), 0.5);
   ASSERT_FALSE(b.failure_causes.empty());
   EXPECT_EQ(b.failure_causes.front(), "max_tilt_deg (1)");
 }
@@ -268,15 +268,15 @@ TEST(Summary, NoPlanLeavesErrorMetricsUnmeasured) {
     run = unplanned;
   }
   const CaseSummary a = summarize_cases(summary)[0];
-  EXPECT_DOUBLE_EQ(a.metrics.at("planning_success_rate"), 0.0);
-  EXPECT_EQ(a.metrics.count("validation_pass_rate"), 0U);
-  EXPECT_EQ(a.metrics.count("worst_position_error"), 0U);
+  EXPECT_DOUBLE_EQ(a.metrics.at(CaseMetric::kPlanningSuccessRate), 0.0);
+  EXPECT_EQ(a.metrics.count(CaseMetric::kValidationPassRate), 0U);
+  EXPECT_EQ(a.metrics.count(CaseMetric::kWorstPositionError), 0U);
   EXPECT_EQ(a.failure_causes.front(), "no plan (max_iterations) (2)");
 }
 
 TEST(Summary, PhysicsCheckRunsAddFirstTryReplaysAndOverhead) {
   RegressSummary summary = full_summary();
-  EXPECT_EQ(summarize_cases(summary)[0].metrics.count("first_try_pass_rate"), 0U);
+  EXPECT_EQ(summarize_cases(summary)[0].metrics.count(CaseMetric::kFirstTryPassRate), 0U);
   // Case a: one first-try pass (1 replay, overhead 1.25) and one repaired run (3 replays, 6.0).
   summary.runs[0].replays = 1;
   summary.runs[0].first_try_passed = true;
@@ -286,10 +286,10 @@ TEST(Summary, PhysicsCheckRunsAddFirstTryReplaysAndOverhead) {
   summary.runs[1].physics_check_cpu_s = 12.0;
   summary.runs[1].replay_cpu_s = 2.0;
   const CaseSummary a = summarize_cases(summary)[0];
-  EXPECT_DOUBLE_EQ(a.metrics.at("first_try_pass_rate"), 0.5);
-  EXPECT_DOUBLE_EQ(a.metrics.at("mean_replays"), 2.0);
-  EXPECT_DOUBLE_EQ(a.metrics.at("physics_check_overhead_p50"), 1.25);
-  EXPECT_DOUBLE_EQ(a.metrics.at("physics_check_overhead_max"), 6.0);
+  EXPECT_DOUBLE_EQ(a.metrics.at(CaseMetric::kFirstTryPassRate), 0.5);
+  EXPECT_DOUBLE_EQ(a.metrics.at(CaseMetric::kMeanReplays), 2.0);
+  EXPECT_DOUBLE_EQ(a.metrics.at(CaseMetric::kPhysicsCheckOverheadP50), 1.25);
+  EXPECT_DOUBLE_EQ(a.metrics.at(CaseMetric::kPhysicsCheckOverheadMax), 6.0);
   const SuiteReport report = make_report(summary, nullptr, "unit test");
   const RegressSummary back = parse_summary(report_to_json(report), "summary.json");
   EXPECT_EQ(back.runs[1].replays, 3);
@@ -338,20 +338,21 @@ TEST(Baseline, NamesWhatRegressedAndByHowMuch) {
       5.0;  // a: worst position error 0.6 -> 5
   const Comparison comparison = compare_with_baseline(summarize_cases(now), baseline_of(reference));
   ASSERT_TRUE(comparison.regressed());
-  std::set<std::string> metrics;
+  std::set<CaseMetric> metrics;
   for (const MetricChange& change : comparison.regressions) {
     EXPECT_EQ(change.case_name, "a");
     metrics.insert(change.metric);
-    if (change.metric == "validation_pass_rate") {
+    if (change.metric == CaseMetric::kValidationPassRate) {
       EXPECT_DOUBLE_EQ(change.by, 0.5);
       EXPECT_EQ(change.describe(),
                 "a: validation_pass_rate fell from 1 to 0.5 by 0.5 (tolerance 0)");
     }
-    if (change.metric == "worst_position_error") {
+    if (change.metric == CaseMetric::kWorstPositionError) {
       EXPECT_NEAR(change.by, 4.4, 1e-12);
     }
   }
-  EXPECT_EQ(metrics, (std::set<std::string>{"validation_pass_rate", "worst_position_error"}));
+  EXPECT_EQ(metrics, (std::set<CaseMetric>{CaseMetric::kValidationPassRate,
+                                           CaseMetric::kWorstPositionError}));
 }
 
 TEST(Baseline, TolerancesAndImprovements) {
@@ -364,11 +365,11 @@ TEST(Baseline, TolerancesAndImprovements) {
   Comparison comparison = compare_with_baseline(summarize_cases(now), baseline);
   EXPECT_TRUE(comparison.regressions.empty());
   ASSERT_EQ(comparison.improvements.size(), 1U);
-  EXPECT_EQ(comparison.improvements[0].metric, "validation_pass_rate");
-  baseline.cases["a"].tolerances["worst_final_position_error"] = {0.01, 0.0};
+  EXPECT_EQ(comparison.improvements[0].metric, CaseMetric::kValidationPassRate);
+  baseline.cases["a"].tolerances[CaseMetric::kWorstFinalPositionError] = {0.01, 0.0};
   comparison = compare_with_baseline(summarize_cases(now), baseline);
   ASSERT_EQ(comparison.regressions.size(), 1U);
-  EXPECT_EQ(comparison.regressions[0].metric, "worst_final_position_error");
+  EXPECT_EQ(comparison.regressions[0].metric, CaseMetric::kWorstFinalPositionError);
   EXPECT_DOUBLE_EQ(comparison.regressions[0].allowed, 0.01);
 }
 
@@ -383,24 +384,40 @@ TEST(Baseline, MissingMeasurementsAndRunsAreRegressions) {
   EXPECT_EQ(comparison.incomplete_cases, (std::vector<std::string>{"b (1 of 2 runs)"}));
   bool missing_validation = false;
   for (const MetricChange& change : comparison.regressions) {
-    if (change.metric == "validation_pass_rate") missing_validation = !change.current.has_value();
+    if (change.metric == CaseMetric::kValidationPassRate)
+      missing_validation = !change.current.has_value();
   }
   EXPECT_TRUE(missing_validation);
 }
 
+TEST(CaseMetrics, TheTableHasEveryMetricOnceInOrderWithADistinctName) {
+  std::set<std::string_view> names;
+  for (std::size_t i = 0; i < case_metrics().size(); ++i) {
+    const MetricDefinition& entry = case_metrics()[i];
+    EXPECT_EQ(static_cast<std::size_t>(entry.metric), i);
+    EXPECT_TRUE(names.insert(entry.name).second) << entry.name;
+    ASSERT_NE(find_metric(entry.name), nullptr);
+    EXPECT_EQ(find_metric(entry.name)->metric, entry.metric);
+  }
+  EXPECT_EQ(case_metrics().size(),
+            static_cast<std::size_t>(CaseMetric::kPhysicsCheckOverheadMax) + 1);
+  EXPECT_EQ(find_metric("planning_sucess_rate"), nullptr);
+}
+
 TEST(Baseline, FileRoundTripAndStrictReading) {
   Baseline baseline = baseline_of(full_summary());
-  baseline.tolerances["cpu_time_p50_s"] = {2.0, 0.5};
-  baseline.cases["a"].tolerances["mean_regrasps"] = {1.0, 0.0};
+  baseline.tolerances[CaseMetric::kCpuTimeP50] = {2.0, 0.5};
+  baseline.cases["a"].tolerances[CaseMetric::kMeanRegrasps] = {1.0, 0.0};
   const Baseline back = parse_baseline(baseline_to_json(baseline), "baseline.json");
   EXPECT_EQ(back.suite, "unit");
   EXPECT_EQ(back.cases.at("a").metrics, baseline.cases.at("a").metrics);
-  EXPECT_EQ(back.tolerance("a", "mean_regrasps"), (Tolerance{1.0, 0.0}));
-  EXPECT_EQ(back.tolerance("b", "cpu_time_p50_s"), (Tolerance{2.0, 0.5}));
-  EXPECT_EQ(back.tolerance("b", "mean_regrasps"), find_metric("mean_regrasps")->tolerance);
+  EXPECT_EQ(back.tolerance("a", CaseMetric::kMeanRegrasps), (Tolerance{1.0, 0.0}));
+  EXPECT_EQ(back.tolerance("b", CaseMetric::kCpuTimeP50), (Tolerance{2.0, 0.5}));
+  EXPECT_EQ(back.tolerance("b", CaseMetric::kMeanRegrasps),
+            definition_of(CaseMetric::kMeanRegrasps).tolerance);
   // A regenerated baseline keeps the hand-tuned tolerances.
   const Baseline regenerated = make_baseline("unit", summarize_cases(full_summary()), &back);
-  EXPECT_EQ(regenerated.tolerance("a", "mean_regrasps"), (Tolerance{1.0, 0.0}));
+  EXPECT_EQ(regenerated.tolerance("a", CaseMetric::kMeanRegrasps), (Tolerance{1.0, 0.0}));
   nlohmann::json bad = baseline_to_json(baseline);
   bad["cases"]["a"]["metrics"]["speed"] = 1;
   try {

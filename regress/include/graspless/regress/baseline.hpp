@@ -16,14 +16,14 @@ namespace graspless::regress {
 // is allowed. Tolerances are looked up case first, then file-wide, then the metric's default.
 struct Baseline {
   struct Case {
-    std::map<std::string, double> metrics;
-    std::map<std::string, Tolerance> tolerances;
+    CaseMetrics metrics;
+    std::map<CaseMetric, Tolerance> tolerances;
   };
   std::string suite;
-  std::map<std::string, Tolerance> tolerances;
+  std::map<CaseMetric, Tolerance> tolerances;
   std::map<std::string, Case> cases;
 
-  Tolerance tolerance(const std::string& case_name, const std::string& metric) const;
+  Tolerance tolerance(const std::string& case_name, CaseMetric metric) const;
 };
 
 Baseline parse_baseline(const nlohmann::json& json, std::string_view source);
@@ -40,7 +40,7 @@ Baseline make_baseline(const std::string& suite, const std::vector<CaseSummary>&
 // One metric that moved beyond its tolerance.
 struct MetricChange {
   std::string case_name;
-  std::string metric;
+  CaseMetric metric = CaseMetric::kPlanningSuccessRate;
   std::optional<double> current;  // absent: nothing to measure any more (no plan reached)
   double baseline = 0.0;
   double by = 0.0;  // how much worse (regression) or better (improvement), in metric units

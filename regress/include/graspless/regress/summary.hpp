@@ -58,14 +58,44 @@ struct Tolerance {
 
   friend bool operator==(const Tolerance&, const Tolerance&) = default;
 };
+// Every number a case summary and a baseline hold. They are written under their names
+// (case_metric_name) and read back by name with an error for an unknown one; nothing in the code
+// names a metric by a string.
+enum class CaseMetric {
+  kPlanningSuccessRate,
+  kInvalidPlans,
+  kValidationPassRate,
+  kCpuTimeP50,
+  kCpuTimeP90,
+  kMeanRegrasps,
+  kMeanFinalPositionError,
+  kWorstFinalPositionError,
+  kWorstFinalHeadingErrorDeg,
+  kWorstPositionError,
+  kWorstHeadingErrorDeg,
+  // Only with regress --physics-check.
+  kFirstTryPassRate,
+  kMeanReplays,
+  kPhysicsCheckOverheadP50,
+  kPhysicsCheckOverheadMax,
+};
+using CaseMetrics = std::map<CaseMetric, double>;
+
 struct MetricDefinition {
-  std::string_view name;
+  CaseMetric metric;
+  std::string_view name;  // e.g. "planning_success_rate"
   Better better;
   Tolerance tolerance;  // the default; a baseline may override it
   std::string_view meaning;
 };
+// In the order of CaseMetric, one entry each.
 const std::vector<MetricDefinition>& case_metrics();
+const MetricDefinition& definition_of(CaseMetric metric);
+std::string_view case_metric_name(CaseMetric metric);
+// Nothing for a name no metric has.
 const MetricDefinition* find_metric(std::string_view name);
+// {name: value, ...}.
+nlohmann::json case_metrics_to_json(const CaseMetrics& metrics);
 
 struct CaseSummary {
   CaseInfo info;
@@ -77,7 +107,7 @@ struct CaseSummary {
   int passed = 0;
   int errors = 0;
   // Metrics of case_metrics(); a metric with nothing to measure (no plan reached) is absent.
-  std::map<std::string, double> metrics;
+  CaseMetrics metrics;
   // The most frequent failed check names, e.g. "max_tilt_deg (2)", and planning failure reasons.
   std::vector<std::string> failure_causes;
 
