@@ -144,5 +144,7 @@ void add_bench_command(CLI::App& app, Action& action);
 // `command_line` (the whole invocation) goes into the reports these commands write.
 void add_replay_commands(CLI::App& app, Action& action, const std::string& command_line);
 void add_render_command(CLI::App& app, Action& action, const std::string& command_line);
+// regress and regress-merge (tools/cmd_regress.cpp).
+void add_regress_commands(CLI::App& app, Action& action, const std::string& command_line);
 
 }  // namespace graspless::cli

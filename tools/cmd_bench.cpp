@@ -47,7 +47,7 @@ PlannerChoice parse_planner(const std::string& spec, const std::optional<std::st
 #ifdef GRASPLESS_HAVE_OMPL
     const std::string name = spec.substr(std::string(kOmplPrefix).size());
     try {
-      const OmplPlanner known(name);  // rejects unknown names before any work starts
+      const compare::OmplPlanner known(name);  // rejects unknown names before any work starts
     } catch (const InputError& error) {
       throw InputError("--planner " + spec + ": " + error.what());
     }
@@ -75,14 +75,14 @@ std::vector<PlannerChoice> parse_planners(const BenchArguments& args) {
   return choices;
 }
 
-std::vector<TrialResult> run_choice(const Scene& scene, const PlannerChoice& choice,
-                                    BenchOptions options) {
+std::vector<planner::TrialResult> run_choice(const Scene& scene, const PlannerChoice& choice,
+                                             planner::BenchOptions options) {
   if (!choice.ompl_name) {
     options.profile = choice.profile;
-    return run_bench(scene, options);
+    return planner::run_bench(scene, options);
   }
 #ifdef GRASPLESS_HAVE_OMPL
-  return run_ompl_bench(scene, OmplPlanner(*choice.ompl_name), options);
+  return compare::run_ompl_bench(scene, compare::OmplPlanner(*choice.ompl_name), options);
 #else
   throw InputError("--planner " + choice.spec + ": OMPL is not available in this build");
 #endif
@@ -150,7 +150,7 @@ void add_bench_command(CLI::App& app, Action& action) {
       nlohmann::json runs = nlohmann::json::array();
       bool all_good = true;
       for (const PlannerChoice& choice : choices) {
-        BenchOptions options;
+        planner::BenchOptions options;
         options.trials = args->trials;
         options.jobs = args->jobs;
         options.seed = args->seed;
@@ -164,10 +164,10 @@ void add_bench_command(CLI::App& app, Action& action) {
         const auto trials = run_choice(scene, choice, options);
         progress.clear();
         const std::string label = problem_label(args->scene, choice);
-        const BenchSummary summary = summarize(trials);
+        const planner::BenchSummary summary = summarize(trials);
         tables << "planner " << choice.spec << "\n"
-               << format_bench_table(scene, label, summary) << std::flush;
-        nlohmann::json run = bench_to_json(label, summary, trials);
+               << planner::format_bench_table(scene, label, summary) << std::flush;
+        nlohmann::json run = planner::bench_to_json(label, summary, trials);
         run["planner"] = choice.spec;
         runs.push_back(std::move(run));
         all_good = all_good && summary.reached == summary.trials && summary.invalid_plans == 0;

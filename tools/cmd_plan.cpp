@@ -61,13 +61,14 @@ void add_plan_command(CLI::App& app, Action& action) {
     action = [args] {
       const Scene scene = load_scene(args->scene);
       const OutputFile output(args->output, "--output", {args->scene});
-      const PlannerOptions options = args->planner.options();
+      const planner::PlannerOptions options = args->planner.options();
       const InterruptGuard guard;
       Plan plan;
       if (args->physics_check.enabled) {
-        PipelineResult run =
+        physics_check::PipelineResult run =
             run_pipeline(scene, options, args->physics_check.max_replays, guard, output.messages());
-        if (run.outcome == PipelineOutcome::kReplayError) throw std::runtime_error(run.error);
+        if (run.outcome == physics_check::PipelineOutcome::kReplayError)
+          throw std::runtime_error(run.error);
         plan = std::move(run.plan);
       } else {
         plan = plan_with_progress(scene, options, guard);
@@ -102,7 +103,7 @@ void add_check_plan_command(CLI::App& app, Action& action) {
             "digest %s)\n",
             plan.written_by.c_str(), plan.recorded_digest.c_str(), plan_digest(plan).c_str());
       }
-      const PlanCheck check = check_plan(plan);
+      const planner::PlanCheck check = planner::check_plan(plan);
       if (!check.valid) {
         std::printf("invalid: waypoint %d: %s\n", check.waypoint, check.reason.c_str());
         return kNegative;

@@ -11,9 +11,6 @@
 #include "graspless/regress/suite.hpp"
 
 namespace graspless::cli {
-
-void add_regress_commands(CLI::App& app, Action& action, const std::string& command_line);
-
 namespace {
 
 namespace fs = std::filesystem;

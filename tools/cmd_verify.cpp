@@ -79,7 +79,7 @@ std::size_t write_report(const Plan& plan, const motion::Trace& trace,
 // A plan the checker rejects is refused before replay: its replay would test something other
 // than a valid plan, and a passing replay of it would be a false green.
 void require_checked_plan(const Plan& plan, const std::string& path) {
-  const PlanCheck check = check_plan(plan);
+  const planner::PlanCheck check = planner::check_plan(plan);
   if (!check.valid) {
     throw InputError(path + ": check-plan rejects the plan: waypoint " +
                      std::to_string(check.waypoint) + ": " + check.reason +
@@ -239,32 +239,32 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
                     plan.stats.regrasps, plan.stats.cpu_time_s);
       };
       const int replays = args->physics_check.enabled ? args->physics_check.max_replays : 0;
-      PipelineResult run =
+      physics_check::PipelineResult run =
           run_pipeline(scene, args->planner.options(), replays, guard, stdout, save_and_describe);
       switch (run.outcome) {
-        case PipelineOutcome::kInterruptedPlanning:
+        case physics_check::PipelineOutcome::kInterruptedPlanning:
           print_error("interrupted while planning; nothing written");
           return guard.exit_code();
-        case PipelineOutcome::kInterruptedReplay:
+        case physics_check::PipelineOutcome::kInterruptedReplay:
           print_error("interrupted while replaying; plan.json kept, no trace written");
           return guard.exit_code();
-        case PipelineOutcome::kReplayError:
+        case physics_check::PipelineOutcome::kReplayError:
           throw std::runtime_error(run.error + (plan_saved ? " (plan.json kept)" : ""));
-        case PipelineOutcome::kNoPlan:
-        case PipelineOutcome::kPlanRejected:
-        case PipelineOutcome::kValidated:
+        case physics_check::PipelineOutcome::kNoPlan:
+        case physics_check::PipelineOutcome::kPlanRejected:
+        case physics_check::PipelineOutcome::kValidated:
           break;
       }
       if (!plan_saved) save_and_describe(run.plan);
       const Plan& plan = run.plan;
-      if (run.outcome == PipelineOutcome::kNoPlan) {
+      if (run.outcome == physics_check::PipelineOutcome::kNoPlan) {
         std::printf("no plan found (%s); wrote %s\n", plan.reason.c_str(),
                     (out / "plan.json").c_str());
         return kNegative;
       }
       // The planner's own plan is held to the check a plan from a file gets before replay: a
       // replay that passes must mean a valid plan passed.
-      if (run.outcome == PipelineOutcome::kPlanRejected) {
+      if (run.outcome == physics_check::PipelineOutcome::kPlanRejected) {
         throw std::runtime_error("the planned path fails check-plan at waypoint " +
                                  std::to_string(run.check.waypoint) + ": " + run.check.reason +
                                  " (plan.json kept for inspection)");

@@ -10,11 +10,6 @@
 #include "graspless/model/scene.hpp"
 #include "graspless/model/version.hpp"
 
-namespace graspless::cli {
-// regress and regress-merge (tools/cmd_regress.cpp).
-void add_regress_commands(CLI::App& app, Action& action, const std::string& command_line);
-}  // namespace graspless::cli
-
 namespace {
 
 // Levenshtein distance, for suggesting the subcommand a typo was meant to be.

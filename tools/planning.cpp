@@ -1,14 +1,16 @@
 #include "planning.hpp"
 
 #include <cstdio>
+#include <string>
 #include <utility>
+#include <vector>
 
 namespace graspless::cli {
 namespace {
 
-std::function<void(const PlannerProgress&)> planner_progress(ProgressLine& progress,
-                                                             const Scene& scene) {
-  return [&progress, &scene](const PlannerProgress& p) {
+std::function<void(const planner::PlannerProgress&)> planner_progress(ProgressLine& progress,
+                                                                      const Scene& scene) {
+  return [&progress, &scene](const planner::PlannerProgress& p) {
     char line[160];
     std::snprintf(line, sizeof line,
                   "planning: %.1f/%.0f s, %lld iterations, %lld nodes, nearest d to goal %.2f",
@@ -29,11 +31,12 @@ sim::ProgressCallback replay_progress(ProgressLine& progress) {
 
 }  // namespace
 
-Plan plan_with_progress(const Scene& scene, PlannerOptions options, const InterruptGuard& guard) {
+Plan plan_with_progress(const Scene& scene, planner::PlannerOptions options,
+                        const InterruptGuard& guard) {
   ProgressLine progress;
   options.cancel = &guard.flag();
   options.on_progress = planner_progress(progress, scene);
-  return plan_manipulation(scene, options);
+  return planner::plan_manipulation(scene, options);
 }
 
 motion::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard) {
@@ -47,19 +50,20 @@ motion::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard
   });
 }
 
-PipelineResult run_pipeline(const Scene& scene, PlannerOptions options, int physics_check_replays,
-                            const InterruptGuard& guard, std::FILE* messages,
-                            const std::function<void(const Plan&)>& on_planned) {
+physics_check::PipelineResult run_pipeline(const Scene& scene, planner::PlannerOptions options,
+                                           int physics_check_replays, const InterruptGuard& guard,
+                                           std::FILE* messages,
+                                           const std::function<void(const Plan&)>& on_planned) {
   ProgressLine progress;
   options.on_progress = planner_progress(progress, scene);
-  PipelineOptions pipeline;
+  physics_check::PipelineOptions pipeline;
   pipeline.planner = std::move(options);
   pipeline.physics_check_replays = physics_check_replays;
   pipeline.replay.progress_interval_s = 0.25;
   pipeline.cancel = &guard.flag();
   pipeline.on_replay_progress = replay_progress(progress);
   pipeline.on_verdict = [&progress, messages,
-                         physics_check_replays](const PhysicsCheckReplay& verdict) {
+                         physics_check_replays](const physics_check::PhysicsCheckReplay& verdict) {
     progress.clear();
     if (verdict.passed) {
       std::fprintf(messages, "physics check: replay %d/%d passed validation\n", verdict.replay,
@@ -74,7 +78,7 @@ PipelineResult run_pipeline(const Scene& scene, PlannerOptions options, int phys
     progress.clear();
     if (on_planned) on_planned(plan);
   };
-  return plan_replay_validate(scene, pipeline);
+  return physics_check::plan_replay_validate(scene, pipeline);
 }
 
 void print_physics_check(std::FILE* stream, const Plan& plan, int max_replays) {
@@ -93,8 +97,8 @@ void print_physics_check(std::FILE* stream, const Plan& plan, int max_replays) {
   }
 }
 
-PlannerOptions PlannerArguments::options() const {
-  PlannerOptions options;
+planner::PlannerOptions PlannerArguments::options() const {
+  planner::PlannerOptions options;
   options.seed = seed;
   options.profile = profile;
   options.time_limit_s = time_limit;
@@ -110,7 +114,8 @@ void add_planner_options(CLI::App& command, PlannerArguments& args, SeedOption s
   command
       .add_option("--profile", args.profile,
                   "Planner profile: fast (the default) or paper (the published algorithm)")
-      ->check(CLI::IsMember({"fast", "paper"}));
+      ->check(CLI::IsMember(
+          std::vector<std::string>(kPlannerProfiles.begin(), kPlannerProfiles.end())));
   command
       .add_option("--time-limit", args.time_limit,
                   "Wall-clock budget of each planning run in seconds (default: the scene's "

@@ -20,15 +20,17 @@ namespace graspless::cli {
 // RAII object, so unwinding releases it.
 struct ReplayInterrupted {};
 
-Plan plan_with_progress(const Scene& scene, PlannerOptions options, const InterruptGuard& guard);
+Plan plan_with_progress(const Scene& scene, planner::PlannerOptions options,
+                        const InterruptGuard& guard);
 motion::Trace replay_with_progress(const Plan& plan, const InterruptGuard& guard);
 
 // verify, and plan --physics-check: the plan-replay-validate pipeline with a progress line and
 // each physics-check verdict printed on `messages`. The guard's flag cancels it. `on_planned` is
 // PipelineOptions::on_planned.
-PipelineResult run_pipeline(const Scene& scene, PlannerOptions options, int physics_check_replays,
-                            const InterruptGuard& guard, std::FILE* messages,
-                            const std::function<void(const Plan&)>& on_planned = {});
+physics_check::PipelineResult run_pipeline(const Scene& scene, planner::PlannerOptions options,
+                                           int physics_check_replays, const InterruptGuard& guard,
+                                           std::FILE* messages,
+                                           const std::function<void(const Plan&)>& on_planned = {});
 
 // "physics check: passed on replay 2 of at most 6 (first try failed: ...)" and the like.
 void print_physics_check(std::FILE* stream, const Plan& plan, int max_replays);
@@ -42,7 +44,7 @@ struct PlannerArguments {
   std::optional<double> time_limit;
   std::optional<std::int64_t> max_iterations;
 
-  PlannerOptions options() const;
+  planner::PlannerOptions options() const;
 };
 enum class SeedOption { kDeclare, kLeaveOut };
 void add_planner_options(CLI::App& command, PlannerArguments& args,
@@ -51,7 +53,7 @@ void add_planner_options(CLI::App& command, PlannerArguments& args,
 // The --physics-check and --max-replays options of `plan` and `verify`.
 struct PhysicsCheckArguments {
   bool enabled = false;
-  int max_replays = PhysicsCheckOptions{}.max_replays;
+  int max_replays = physics_check::PhysicsCheckOptions{}.max_replays;
 };
 void add_physics_check_options(CLI::App& command, PhysicsCheckArguments& args);
 

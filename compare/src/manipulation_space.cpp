@@ -138,8 +138,8 @@ void ManipulationStateSpace::interpolate(const ob::State* from, const ob::State*
 }
 
 ManipulationSampler::ManipulationSampler(const ob::StateSpace* space,
-                                         const ManipulationProblem& problem, Random& random,
-                                         std::int64_t& samples)
+                                         const ManipulationProblem& problem,
+                                         planner::Random& random, std::int64_t& samples)
     : ob::StateSampler(space), problem_(&problem), random_(&random), samples_(&samples) {}
 
 int ManipulationSampler::other_finger_set(int current) {
@@ -231,9 +231,9 @@ bool ManipulationMotionValidator::checkMotion(const ob::State* from, const ob::S
   if (old_set != new_set && !problem_->regrasp_legal(start, old_set, new_set)) {
     return fail(start, old_set, 0.0);
   }
-  const MoveResult move = problem_->mover().check(start, ManipulationStateSpace::pose(to),
-                                                  problem_->fingers(new_set), {});
-  if (move.stop != MoveStop::kReached) {
+  const planner::MoveResult move = problem_->mover().check(start, ManipulationStateSpace::pose(to),
+                                                           problem_->fingers(new_set), {});
+  if (move.stop != planner::MoveStop::kReached) {
     const double share = space->regrasp_share(from, to);
     const double done = static_cast<double>(move.steps_done()) / move.steps_planned;
     const Pose reached = move.steps.empty() ? start : move.steps.back().pose;
@@ -244,7 +244,7 @@ bool ManipulationMotionValidator::checkMotion(const ob::State* from, const ob::S
 }
 
 ManipulationGoal::ManipulationGoal(const ob::SpaceInformationPtr& si,
-                                   const ManipulationProblem& problem, Random& random,
+                                   const ManipulationProblem& problem, planner::Random& random,
                                    std::int64_t& samples)
     : ob::GoalSampleableRegion(si), problem_(&problem), random_(&random), samples_(&samples) {
   setThreshold(kGoalTolerance);

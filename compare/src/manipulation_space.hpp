@@ -34,7 +34,7 @@ class ManipulationProblem {
   const CandidateSet& candidates() const { return candidates_; }
   const CollisionChecker& collision() const { return collision_; }
   mechanics::StabilityEvaluator& stability() { return stability_; }
-  MoveChecker& mover() { return mover_; }
+  planner::MoveChecker& mover() { return mover_; }
 
   bool configuration_free(const Pose& pose, int finger_set) const;
   // GMRRT's regrasp: the object stays at `pose`, the new set differs and is usable there.
@@ -45,7 +45,7 @@ class ManipulationProblem {
   Body body_;
   CollisionChecker collision_;
   mechanics::StabilityEvaluator stability_;
-  MoveChecker mover_;
+  planner::MoveChecker mover_;
   CandidateSet candidates_;
   std::vector<std::vector<FingerLocation>> finger_sets_;
 };
@@ -79,7 +79,7 @@ class ManipulationStateSpace : public ob::CompoundStateSpace {
 class ManipulationSampler : public ob::StateSampler {
  public:
   ManipulationSampler(const ob::StateSpace* space, const ManipulationProblem& problem,
-                      Random& random, std::int64_t& samples);
+                      planner::Random& random, std::int64_t& samples);
 
   void sampleUniform(ob::State* state) override;
   void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override;
@@ -90,7 +90,7 @@ class ManipulationSampler : public ob::StateSampler {
   int other_finger_set(int current);
 
   const ManipulationProblem* problem_;
-  Random* random_;
+  planner::Random* random_;
   std::int64_t* samples_;
 };
 
@@ -113,7 +113,7 @@ class ManipulationMotionValidator : public ob::MotionValidator {
 class ManipulationGoal : public ob::GoalSampleableRegion {
  public:
   ManipulationGoal(const ob::SpaceInformationPtr& si, const ManipulationProblem& problem,
-                   Random& random, std::int64_t& samples);
+                   planner::Random& random, std::int64_t& samples);
 
   double distanceGoal(const ob::State* state) const override;
   void sampleGoal(ob::State* state) const override;
@@ -121,7 +121,7 @@ class ManipulationGoal : public ob::GoalSampleableRegion {
 
  private:
   const ManipulationProblem* problem_;
-  Random* random_;
+  planner::Random* random_;
   std::int64_t* samples_;
   std::vector<int> usable_sets_;  // finger sets usable at the goal pose
 };

@@ -19,7 +19,7 @@
 #include "graspless/model/thread_cpu_time.hpp"
 #include "manipulation_space.hpp"
 
-namespace graspless {
+namespace graspless::compare {
 namespace {
 
 namespace ob = ompl::base;
@@ -64,7 +64,7 @@ std::vector<PlannedFinger> with_controls(std::span<const FingerLocation> fingers
 class OmplRun {
  public:
   OmplRun(const Scene& scene, const std::string& planner_name);
-  Plan solve(const PlannerOptions& options);
+  Plan solve(const planner::PlannerOptions& options);
 
  private:
   ob::PlannerPtr make_planner(const std::string& name) const;
@@ -72,14 +72,14 @@ class OmplRun {
   std::vector<Waypoint> to_waypoints(og::PathGeometric& path);
   void append_motion(const ob::State* from, const ob::State* to, std::vector<Waypoint>& path);
   std::vector<FingerControl> rest_controls(std::span<const FingerLocation> fingers);
-  std::string stop_reason(const PlannerOptions& options,
+  std::string stop_reason(const planner::PlannerOptions& options,
                           std::chrono::steady_clock::time_point start) const;
   Plan finish(bool reached, std::string reason, std::vector<Waypoint> path, double cpu_start);
 
   Scene scene_;
   std::string planner_name_;
   compare::ManipulationProblem problem_;
-  Random random_;
+  planner::Random random_;
   std::int64_t samples_ = 0;
   std::int64_t motion_checks_ = 0;
   std::shared_ptr<ManipulationStateSpace> space_;
@@ -147,7 +147,7 @@ std::optional<int> OmplRun::initial_finger_set() {
   return usable[random_.below(usable.size())];
 }
 
-std::string OmplRun::stop_reason(const PlannerOptions& options,
+std::string OmplRun::stop_reason(const planner::PlannerOptions& options,
                                  std::chrono::steady_clock::time_point start) const {
   if (options.cancel != nullptr && options.cancel->load()) return "interrupted";
   if (motion_checks_ >= scene_.planner.max_iterations) return "max_iterations";
@@ -156,7 +156,7 @@ std::string OmplRun::stop_reason(const PlannerOptions& options,
   return elapsed >= scene_.planner.time_limit_s ? "time_limit" : "";
 }
 
-Plan OmplRun::solve(const PlannerOptions& options) {
+Plan OmplRun::solve(const planner::PlannerOptions& options) {
   const double cpu_start = thread_cpu_seconds();
   const auto start = std::chrono::steady_clock::now();
   const auto finger_set = initial_finger_set();
@@ -197,10 +197,10 @@ void OmplRun::append_motion(const ob::State* from, const ob::State* to,
   } else if (path.back().action == WaypointAction::kMove) {
     for (const PlannedFinger& finger : path.back().fingers) previous.push_back(finger.control);
   }
-  const MoveResult move =
+  const planner::MoveResult move =
       problem_.mover().check(start, ManipulationStateSpace::pose(to), fingers, previous);
-  for (const MoveStep& step : move.steps) {
-    path.push_back(move_waypoint(fingers, step));
+  for (const planner::MoveStep& step : move.steps) {
+    path.push_back(planner::move_waypoint(fingers, step));
   }
 }
 
@@ -245,7 +245,7 @@ Plan OmplRun::finish(bool reached, std::string reason, std::vector<Waypoint> pat
   return plan;
 }
 
-Scene effective_scene(const Scene& scene, const PlannerOptions& options) {
+Scene effective_scene(const Scene& scene, const planner::PlannerOptions& options) {
   Scene effective = scene;
   if (options.seed) effective.planner.seed = *options.seed;
   if (options.time_limit_s) effective.planner.time_limit_s = *options.time_limit_s;
@@ -269,7 +269,7 @@ OmplPlanner::OmplPlanner(std::string_view name) : name_(name) {
   }
 }
 
-Plan OmplPlanner::plan(const Scene& scene, const PlannerOptions& options) const {
+Plan OmplPlanner::plan(const Scene& scene, const planner::PlannerOptions& options) const {
   const Scene effective = effective_scene(scene, options);
   std::unique_ptr<OmplRun> run;
   {
@@ -282,4 +282,4 @@ Plan OmplPlanner::plan(const Scene& scene, const PlannerOptions& options) const 
   return run->solve(options);
 }
 
-}  // namespace graspless
+}  // namespace graspless::compare

@@ -141,6 +141,10 @@ std::string JsonNode::string() const {
 }
 
 std::string JsonNode::one_of(std::initializer_list<std::string_view> choices) const {
+  return one_of(std::span<const std::string_view>(choices.begin(), choices.size()));
+}
+
+std::string JsonNode::one_of(std::span<const std::string_view> choices) const {
   std::string accepted;
   for (std::string_view choice : choices) {
     accepted += accepted.empty() ? "one of " : ", ";

@@ -186,7 +186,7 @@ PlannerParams read_planner(const JsonNode& node) {
   }
   if (auto v = node.optional_child("time_limit_s")) planner.time_limit_s = v->positive();
   if (auto v = node.optional_child("seed")) planner.seed = v->unsigned_integer();
-  if (auto v = node.optional_child("profile")) planner.profile = v->one_of({"paper", "fast"});
+  if (auto v = node.optional_child("profile")) planner.profile = v->one_of(kPlannerProfiles);
   if (auto v = node.optional_child("step_rules")) planner.rules = read_step_rules(*v);
   return planner;
 }

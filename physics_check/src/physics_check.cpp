@@ -7,7 +7,7 @@
 #include "graspless/model/thread_cpu_time.hpp"
 #include "graspless/planner/plan_checker.hpp"
 
-namespace graspless {
+namespace graspless::physics_check {
 namespace {
 
 using motion::SegmentKind;
@@ -23,7 +23,7 @@ const Waypoint& waypoint(const Plan& plan, int index) {
   return plan.path[static_cast<std::size_t>(index)];
 }
 
-StepBan step_ban(const Plan& plan, int move, double radius) {
+planner::StepBan step_ban(const Plan& plan, int move, double radius) {
   return {waypoint(plan, move - 1).pose, waypoint(plan, move).pose,
           locations_of(waypoint(plan, move)), radius, std::nullopt};
 }
@@ -51,15 +51,15 @@ const validate::Check* check_named(const validate::Validation& validation,
 
 }  // namespace
 
-std::vector<StepBan> bans_for_failure(const Plan& plan, const motion::Trace& trace,
-                                      const validate::Validation& validation) {
+std::vector<planner::StepBan> bans_for_failure(const Plan& plan, const motion::Trace& trace,
+                                               const validate::Validation& validation) {
   if (validation.passed || !validation.diagnosis || plan.path.size() < 2) return {};
   const validate::Diagnosis& diagnosis = *validation.diagnosis;
   const double radius = kBanRadiusShare * plan.scene.planner.step;
   const auto segment_index = static_cast<std::size_t>(diagnosis.segment);
   if (segment_index >= trace.segments.size()) return {};
   const motion::Segment& segment = trace.segments[segment_index];
-  std::vector<StepBan> bans;
+  std::vector<planner::StepBan> bans;
   switch (segment.kind) {
     case SegmentKind::kMove: {
       const int failed = diagnosis.waypoint >= 1 ? diagnosis.waypoint : segment.last_waypoint;
@@ -103,9 +103,9 @@ std::string describe_first_failure(const validate::Validation& validation) {
   return text;
 }
 
-PhysicsChecked plan_with_physics_check(const Scene& scene, const PlannerOptions& planner,
+PhysicsChecked plan_with_physics_check(const Scene& scene, const planner::PlannerOptions& planner,
                                        const PhysicsCheckOptions& options) {
-  PlanSearch search(scene, planner);
+  planner::PlanSearch search(scene, planner);
   PhysicsChecked result;
   PhysicsCheckRecord record;
   std::int64_t first_iterations = -1;
@@ -125,7 +125,7 @@ PhysicsChecked plan_with_physics_check(const Scene& scene, const PlannerOptions&
       first_search_cpu = thread_cpu_seconds() - cpu_start;
     }
     if (!plan.reached) return finish(std::move(plan));
-    if (const PlanCheck check = check_plan(plan); !check.valid) {
+    if (const planner::PlanCheck check = planner::check_plan(plan); !check.valid) {
       throw std::logic_error("the planned path fails check-plan at waypoint " +
                              std::to_string(check.waypoint) + ": " + check.reason);
     }
@@ -142,7 +142,8 @@ PhysicsChecked plan_with_physics_check(const Scene& scene, const PlannerOptions&
     }
     if (options.on_verdict) options.on_verdict(verdict);
     if (record.passed) return finish(std::move(plan));
-    const std::vector<StepBan> bans = bans_for_failure(plan, *result.trace, *result.validation);
+    const std::vector<planner::StepBan> bans =
+        bans_for_failure(plan, *result.trace, *result.validation);
     // Without a step to ban the search would only find the same plan again.
     if (record.replays >= options.max_replays || bans.empty()) {
       plan.reached = false;
@@ -153,4 +154,4 @@ PhysicsChecked plan_with_physics_check(const Scene& scene, const PlannerOptions&
   }
 }
 
-}  // namespace graspless
+}  // namespace graspless::physics_check

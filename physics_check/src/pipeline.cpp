@@ -3,7 +3,7 @@
 #include <exception>
 #include <utility>
 
-namespace graspless {
+namespace graspless::physics_check {
 namespace {
 
 // Thrown from the replay's progress callback when `cancel` is set; the Bullet world is an RAII
@@ -21,8 +21,8 @@ sim::ProgressCallback cancellable(const PipelineOptions& options) {
   };
 }
 
-PlannerOptions planner_options(const PipelineOptions& options) {
-  PlannerOptions planner = options.planner;
+planner::PlannerOptions planner_options(const PipelineOptions& options) {
+  planner::PlannerOptions planner = options.planner;
   planner.cancel = options.cancel;
   return planner;
 }
@@ -52,7 +52,7 @@ PipelineResult physics_checked(const Scene& scene, const PipelineOptions& option
   if (result.plan.reason == "interrupted") {
     result.outcome = PipelineOutcome::kInterruptedPlanning;
   } else if (result.plan.reached) {
-    result.check = check_plan(result.plan);
+    result.check = planner::check_plan(result.plan);
     result.outcome = PipelineOutcome::kValidated;
   } else {
     result.outcome = result.validation ? PipelineOutcome::kValidated : PipelineOutcome::kNoPlan;
@@ -62,7 +62,7 @@ PipelineResult physics_checked(const Scene& scene, const PipelineOptions& option
 
 PipelineResult planned_then_replayed(const Scene& scene, const PipelineOptions& options) {
   PipelineResult result;
-  result.plan = plan_manipulation(scene, planner_options(options));
+  result.plan = planner::plan_manipulation(scene, planner_options(options));
   if (result.plan.reason == "interrupted") {
     result.outcome = PipelineOutcome::kInterruptedPlanning;
     return result;
@@ -73,7 +73,7 @@ PipelineResult planned_then_replayed(const Scene& scene, const PipelineOptions& 
   }
   // A replay of a plan the checker refuses would test something other than a valid plan, and
   // its passing would be a false green.
-  result.check = check_plan(result.plan);
+  result.check = planner::check_plan(result.plan);
   if (!result.check.valid) {
     result.outcome = PipelineOutcome::kPlanRejected;
     return result;
@@ -105,4 +105,4 @@ PipelineResult plan_replay_validate(const Scene& scene, const PipelineOptions& o
                                            : planned_then_replayed(scene, options);
 }
 
-}  // namespace graspless
+}  // namespace graspless::physics_check

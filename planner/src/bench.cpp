@@ -16,7 +16,7 @@
 #include "graspless/planner/plan_checker.hpp"
 #include "graspless/planner/random.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 namespace {
 
 TrialResult run_trial(const Scene& scene, const BenchOptions& options, int index) {
@@ -309,4 +309,4 @@ nlohmann::json bench_to_json(const std::string& label, const BenchSummary& s,
           {"trials", rows}};
 }
 
-}  // namespace graspless
+}  // namespace graspless::planner

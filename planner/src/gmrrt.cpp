@@ -8,7 +8,7 @@
 #include "gmrrt_search.hpp"
 #include "graspless/model/thread_cpu_time.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 namespace gmrrt {
 namespace {
 
@@ -279,7 +279,8 @@ void Gmrrt::simplify(Plan& plan) {
 using gmrrt::Gmrrt;
 
 bool planner_profile_known(std::string_view profile) {
-  return profile == "paper" || profile == "fast";
+  return std::find(kPlannerProfiles.begin(), kPlannerProfiles.end(), profile) !=
+         kPlannerProfiles.end();
 }
 
 struct PlanSearch::Impl {
@@ -308,4 +309,4 @@ Plan plan_manipulation(const Scene& scene, const PlannerOptions& options) {
   return PlanSearch(scene, options).next();
 }
 
-}  // namespace graspless
+}  // namespace graspless::planner

@@ -5,7 +5,7 @@
 
 #include "gmrrt_search.hpp"
 
-namespace graspless::gmrrt {
+namespace graspless::planner::gmrrt {
 
 Pose Gmrrt::random_state() {
   ++samples_;
@@ -97,4 +97,4 @@ std::optional<std::vector<FingerLocation>> Gmrrt::best_regrasp_fingers(int near,
   return best;
 }
 
-}  // namespace graspless::gmrrt
+}  // namespace graspless::planner::gmrrt

@@ -17,7 +17,7 @@
 #include "graspless/planner/path_simplifier.hpp"
 #include "graspless/planner/random.hpp"
 
-namespace graspless::gmrrt {
+namespace graspless::planner::gmrrt {
 
 constexpr double kGoalTolerance = 1e-9;
 constexpr int kFingerDraws = 100;
@@ -135,4 +135,4 @@ class Gmrrt {
   std::chrono::steady_clock::time_point last_progress_{};
 };
 
-}  // namespace graspless::gmrrt
+}  // namespace graspless::planner::gmrrt

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace graspless {
+namespace graspless::planner {
 
 Waypoint move_waypoint(std::span<const FingerLocation> fingers, const MoveStep& step) {
   Waypoint waypoint{WaypointAction::kMove, step.pose, {}, step.z};
@@ -126,4 +126,4 @@ MoveResult MoveChecker::check(const Pose& from, const Pose& to,
   return result;
 }
 
-}  // namespace graspless
+}  // namespace graspless::planner

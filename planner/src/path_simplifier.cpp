@@ -5,7 +5,7 @@
 #include <cmath>
 #include <optional>
 
-namespace graspless {
+namespace graspless::planner {
 namespace {
 
 // Lengths within this are equal: a shortcut along a straight stretch of the path gains nothing.
@@ -391,4 +391,4 @@ std::vector<Waypoint> simplify_path(std::span<const Waypoint> path, MoveChecker&
   return simplifier.run(out);
 }
 
-}  // namespace graspless
+}  // namespace graspless::planner

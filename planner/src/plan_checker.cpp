@@ -8,7 +8,7 @@
 #include "graspless/model/collision.hpp"
 #include "graspless/planner/move_checker.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 namespace {
 
 constexpr double kPoseTolerance = 1e-9;
@@ -202,4 +202,4 @@ PlanCheck Checker::run() {
 
 PlanCheck check_plan(const Plan& plan) { return Checker(plan).run(); }
 
-}  // namespace graspless
+}  // namespace graspless::planner

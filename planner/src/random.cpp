@@ -3,7 +3,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace graspless {
+namespace graspless::planner {
 
 std::uint64_t Random::below(std::uint64_t n) {
   if (n == 0) throw std::invalid_argument("Random::below(0): the range [0, n) is empty");
@@ -21,4 +21,4 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t index) {
   return z ^ (z >> 31);
 }
 
-}  // namespace graspless
+}  // namespace graspless::planner

@@ -73,19 +73,19 @@ std::string stability(const Scene& scene, std::array<double, 3> pose, std::array
 Plan plan(const Scene& scene, std::optional<std::uint64_t> seed, std::optional<std::string> profile,
           std::optional<std::int64_t> max_iterations, std::optional<double> time_limit,
           bool physics_check, int max_replays) {
-  PlannerOptions options;
+  planner::PlannerOptions options;
   options.seed = seed;
   options.profile = std::move(profile);
   options.max_iterations = max_iterations;
   options.time_limit_s = time_limit;
-  if (!physics_check) return plan_manipulation(scene, options);
-  PhysicsCheckOptions check;
+  if (!physics_check) return planner::plan_manipulation(scene, options);
+  physics_check::PhysicsCheckOptions check;
   check.max_replays = max_replays;
-  return plan_with_physics_check(scene, options, check).plan;
+  return physics_check::plan_with_physics_check(scene, options, check).plan;
 }
 
 py::dict check(const Plan& plan) {
-  const PlanCheck result = check_plan(plan);
+  const planner::PlanCheck result = planner::check_plan(plan);
   py::dict out;
   out["valid"] = result.valid;
   out["waypoint"] = result.waypoint;
@@ -98,7 +98,7 @@ motion::Trace replay(const Plan& plan) {
   if (!plan.reached || plan.path.empty()) {
     throw InputError("replay: expected a plan that reached its goal (" + plan.reason + ")");
   }
-  if (const PlanCheck result = check_plan(plan); !result.valid) {
+  if (const planner::PlanCheck result = planner::check_plan(plan); !result.valid) {
     throw InputError("replay: check_plan rejects the plan: waypoint " +
                      std::to_string(result.waypoint) + ": " + result.reason);
   }
@@ -196,7 +196,7 @@ PYBIND11_MODULE(_graspless, m) {
   m.def("plan", &plan, py::arg("scene"), py::arg("seed") = std::nullopt,
         py::arg("profile") = std::nullopt, py::arg("max_iterations") = std::nullopt,
         py::arg("time_limit") = std::nullopt, py::arg("physics_check") = false,
-        py::arg("max_replays") = PhysicsCheckOptions{}.max_replays,
+        py::arg("max_replays") = physics_check::PhysicsCheckOptions{}.max_replays,
         py::call_guard<py::gil_scoped_release>(), "Plans with GMRRT (the GIL is released)");
   m.def("check_plan", &check, py::arg("plan"), "Re-verifies a plan from its content alone");
   m.def("replay", &replay, py::arg("plan"), py::call_guard<py::gil_scoped_release>(),

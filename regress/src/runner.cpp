@@ -25,9 +25,9 @@ constexpr int kSnapshotWidth = 640;
 constexpr int kSnapshotHeight = 360;
 constexpr int kSnapshotSamples = 2;
 
-PipelineOptions pipeline_options(const RegressCase& regress_case, std::uint64_t seed,
-                                 const RunOptions& options) {
-  PipelineOptions pipeline;
+physics_check::PipelineOptions pipeline_options(const RegressCase& regress_case, std::uint64_t seed,
+                                                const RunOptions& options) {
+  physics_check::PipelineOptions pipeline;
   pipeline.planner.seed = seed;
   pipeline.planner.profile.emplace(regress_case.profile);
   pipeline.planner.max_iterations = regress_case.max_iterations;
@@ -39,7 +39,7 @@ PipelineOptions pipeline_options(const RegressCase& regress_case, std::uint64_t 
   return pipeline;
 }
 
-void record_physics_check(const PipelineResult& run, RunResult& result) {
+void record_physics_check(const physics_check::PipelineResult& run, RunResult& result) {
   const auto& record = run.plan.physics_check;
   if (!record) return;
   result.replays = record->replays;
@@ -48,7 +48,7 @@ void record_physics_check(const PipelineResult& run, RunResult& result) {
   if (run.trace) result.replay_cpu_s = run.trace->stats.cpu_time_s;
 }
 
-void record_plan(const PipelineResult& run, RunResult& result) {
+void record_plan(const physics_check::PipelineResult& run, RunResult& result) {
   const Plan& plan = run.plan;
   result.planned = plan.reached;
   result.plan_reason = plan.reason;
@@ -97,15 +97,15 @@ class RunExecutor {
     const fs::path folder = out_ / regress_case.name / ("seed-" + std::to_string(spec.seed));
     fs::create_directories(folder);
     result.folder = relative_to(folder, out_);
-    PipelineResult run = plan_replay_validate(regress_case.scene,
-                                              pipeline_options(regress_case, spec.seed, options_));
-    if (run.outcome == PipelineOutcome::kInterruptedPlanning ||
-        run.outcome == PipelineOutcome::kInterruptedReplay) {
+    physics_check::PipelineResult run = physics_check::plan_replay_validate(
+        regress_case.scene, pipeline_options(regress_case, spec.seed, options_));
+    if (run.outcome == physics_check::PipelineOutcome::kInterruptedPlanning ||
+        run.outcome == physics_check::PipelineOutcome::kInterruptedReplay) {
       return std::nullopt;
     }
     const Plan& plan = run.plan;
     // A replay that threw inside the physics check leaves no plan to keep.
-    if (!plan.path.empty() || run.outcome != PipelineOutcome::kReplayError) {
+    if (!plan.path.empty() || run.outcome != physics_check::PipelineOutcome::kReplayError) {
       save_plan(plan, folder / "plan.json");
     }
     record_plan(run, result);

@@ -75,7 +75,8 @@ std::vector<std::uint64_t> read_seeds(const JsonNode& node) {
 
 std::string read_profile(const JsonNode& node) {
   const std::string profile = node.string();
-  if (!planner_profile_known(profile)) node.fail("a planner profile: \"fast\" or \"paper\"");
+  if (!planner::planner_profile_known(profile))
+    node.fail("a planner profile: \"fast\" or \"paper\"");
   return profile;
 }
 

@@ -19,10 +19,10 @@ std::string absolute_path(const fs::path& path) {
 }
 
 // Planner CPU times through the bench statistics, so percentiles mean the same in both tools.
-BenchSummary planning_statistics(const std::vector<const RunResult*>& runs) {
-  std::vector<TrialResult> trials;
+planner::BenchSummary planning_statistics(const std::vector<const RunResult*>& runs) {
+  std::vector<planner::TrialResult> trials;
   for (const RunResult* run : runs) {
-    TrialResult trial;
+    planner::TrialResult trial;
     trial.index = run->index;
     trial.seed = run->seed;
     trial.reached = run->planned;
@@ -138,7 +138,7 @@ CaseSummary summarize_case(const CaseInfo& info, const std::vector<RunResult>& a
   }
   summary.failure_causes = failure_causes(runs);
   if (runs.empty()) return summary;
-  const BenchSummary planning = planning_statistics(runs);
+  const planner::BenchSummary planning = planning_statistics(runs);
   summary.metrics[CaseMetric::kPlanningSuccessRate] =
       static_cast<double>(summary.planned) / summary.runs;
   summary.metrics[CaseMetric::kInvalidPlans] = summary.invalid_plans;

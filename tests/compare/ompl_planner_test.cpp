@@ -5,7 +5,7 @@
 #include "command_runner.hpp"
 #include "graspless/planner/plan_checker.hpp"
 
-namespace graspless {
+namespace graspless::compare {
 namespace {
 
 Scene plan_a() {
@@ -13,8 +13,8 @@ Scene plan_a() {
 }
 
 // Budgets are motion checks, not seconds, so the outcome does not depend on the machine's load.
-PlannerOptions small_budget(std::uint64_t seed) {
-  PlannerOptions options;
+planner::PlannerOptions small_budget(std::uint64_t seed) {
+  planner::PlannerOptions options;
   options.seed = seed;
   options.max_iterations = 20000;
   options.time_limit_s = 600;
@@ -33,7 +33,7 @@ TEST_P(EveryOmplPlanner, SolvesPlanAWithAPlanThatPassesCheckPlan) {
   const OmplPlanner planner(GetParam());
   const Plan plan = planner.plan(plan_a(), small_budget(7));
   ASSERT_TRUE(plan.reached) << GetParam() << " stopped: " << plan.reason;
-  const PlanCheck check = check_plan(plan);
+  const planner::PlanCheck check = planner::check_plan(plan);
   EXPECT_TRUE(check.valid) << "waypoint " << check.waypoint << ": " << check.reason;
   EXPECT_EQ(plan.profile, "ompl:" + GetParam());
   EXPECT_GT(plan.stats.step_checks, 0);
@@ -55,7 +55,7 @@ TEST(OmplPlanner, SameSeedSamePlanWhateverRanBefore) {
 }
 
 TEST(OmplPlanner, StopsAtTheIterationCapWithAReason) {
-  PlannerOptions options = small_budget(1);
+  planner::PlannerOptions options = small_budget(1);
   options.max_iterations = 3;
   const Plan plan = OmplPlanner("RRT").plan(plan_a(), options);
   EXPECT_FALSE(plan.reached);
@@ -93,4 +93,4 @@ TEST(BenchCommand, ComparesOmplAndGmrrtInOneRun) {
 }
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::compare

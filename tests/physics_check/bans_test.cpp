@@ -2,7 +2,7 @@
 
 #include "graspless/physics_check/physics_check.hpp"
 
-namespace graspless {
+namespace graspless::physics_check {
 namespace {
 
 using motion::SegmentKind;
@@ -78,7 +78,7 @@ TEST(PhysicsCheckBans, AMoveFailureBansItsSegmentUpToTheFailingStep) {
   EXPECT_EQ(*bans[0].to, f.pose(1));
   EXPECT_EQ(bans[1].from, f.pose(1));
   EXPECT_EQ(*bans[1].to, f.pose(2));
-  for (const StepBan& ban : bans) {
+  for (const planner::StepBan& ban : bans) {
     EXPECT_EQ(ban.fingers, kFirstFingers);
     EXPECT_DOUBLE_EQ(ban.radius, 0.5 * f.plan.scene.planner.step);
   }
@@ -128,4 +128,4 @@ TEST(PhysicsCheckBans, TheFirstFailureIsDescribedWithItsValueAndPlace) {
 }
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::physics_check

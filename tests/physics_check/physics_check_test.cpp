@@ -4,15 +4,15 @@
 
 #include <nlohmann/json.hpp>
 
-namespace graspless {
+namespace graspless::physics_check {
 namespace {
 
 Scene scene_file(const std::string& relative) {
   return load_scene(std::string(GRASPLESS_SOURCE_DIR) + "/" + relative);
 }
 
-PlannerOptions fast_seed(std::uint64_t seed) {
-  PlannerOptions options;
+planner::PlannerOptions fast_seed(std::uint64_t seed) {
+  planner::PlannerOptions options;
   options.seed = seed;
   options.profile = "fast";
   return options;
@@ -91,4 +91,4 @@ TEST(PhysicsCheck, FailedReplaysAreRepairedOrEndInTheBudgetReason) {
 }
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::physics_check

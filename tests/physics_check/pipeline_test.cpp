@@ -4,7 +4,7 @@
 
 #include <atomic>
 
-namespace graspless {
+namespace graspless::physics_check {
 namespace {
 
 Scene plan_a() {
@@ -98,4 +98,4 @@ TEST(Pipeline, NoPlanWithinTheBudgetIsNotReplayed) {
 }
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::physics_check

@@ -11,7 +11,7 @@
 #include "graspless/planner/plan_checker.hpp"
 #include "test_scenes.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 namespace {
 
 // The tools a path simplifier works with, for one scene.
@@ -130,4 +130,4 @@ TEST(PathSimplifier, KeepsMovesAroundAnObstacle) {
 }
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::planner

@@ -5,7 +5,7 @@
 #include "graspless/model/plan.hpp"
 #include "graspless/planner/move_checker.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 namespace {
 
 // A hand-made valid plan: a pinch across the x faces drags the box 1 unit along +y in 10 steps.
@@ -106,4 +106,4 @@ TEST(PlanChecker, RejectsFingersThatChangeDuringAMove) {
 }
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::planner

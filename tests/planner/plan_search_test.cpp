@@ -8,7 +8,7 @@
 #include "graspless/planner/plan_checker.hpp"
 #include "test_scenes.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 namespace {
 
 Scene fast_problem() {
@@ -158,4 +158,4 @@ TEST(PlanSearch, EachRoundHasTheIterationBudget) {
 }
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::planner

@@ -16,7 +16,7 @@
 #include "graspless/planner/plan_checker.hpp"
 #include "test_scenes.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 namespace {
 
 using testing::without_cpu_time;
@@ -107,4 +107,4 @@ TEST(PathSimplifier, PlannedPathsStayValidNoLongerAndNoMoreRegrasps) {
 }
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::planner

@@ -12,7 +12,7 @@
 #include "graspless/planner/random.hpp"
 #include "test_scenes.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 namespace {
 
 using testing::without_cpu_time;
@@ -183,4 +183,4 @@ TEST(StartIsGoal, IsAPlanWithoutMovesAtOnce) {
 }
 
 }  // namespace
-}  // namespace graspless
+}  // namespace graspless::planner

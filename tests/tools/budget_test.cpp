@@ -23,9 +23,9 @@ Scene walled_in_goal(const std::string& profile) {
   return scene;
 }
 
-double wall_seconds(const Scene& scene, const PlannerOptions& options, Plan& plan) {
+double wall_seconds(const Scene& scene, const planner::PlannerOptions& options, Plan& plan) {
   const auto start = std::chrono::steady_clock::now();
-  plan = plan_manipulation(scene, options);
+  plan = planner::plan_manipulation(scene, options);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -45,7 +45,7 @@ constexpr double kOvershoot = 0.05;
 // a loaded machine, more than 5 % of a short budget.
 TEST(Budget, WallClockLimitIsKeptWithinFivePercent) {
   constexpr double kLimitS = 3.0;
-  PlannerOptions options;
+  planner::PlannerOptions options;
   options.time_limit_s = kLimitS;
   Plan plan;
   const double wall = wall_seconds(walled_in_goal("paper"), options, plan);
@@ -60,7 +60,7 @@ TEST(Budget, WallClockLimitIsKeptWithinFivePercent) {
 
 TEST_P(Budgets, IterationCapIsKeptExactly) {
   for (std::int64_t cap : {1, 13, 50}) {
-    PlannerOptions options;
+    planner::PlannerOptions options;
     options.max_iterations = cap;
     Plan plan;
     wall_seconds(walled_in_goal(GetParam()), options, plan);

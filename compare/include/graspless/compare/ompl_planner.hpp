@@ -9,7 +9,7 @@
 #include "graspless/planner/bench.hpp"
 #include "graspless/planner/gmrrt.hpp"
 
-namespace graspless {
+namespace graspless::compare {
 
 // One of OMPL's planners on the same problem as GMRRT: states are the object pose and a finger
 // set (fingers.count of the scene's initial Halton candidates, control modes chosen by the step
@@ -30,14 +30,14 @@ class OmplPlanner {
   // finding a plan is an expected outcome (reached == false with a reason, as GMRRT's).
   // Statistics as GMRRT's, read for OMPL: samples counts the state and goal samples, iterations
   // the motion checks, tree_nodes the planner's vertices (both trees of RRTConnect).
-  Plan plan(const Scene& scene, const PlannerOptions& options = {}) const;
+  Plan plan(const Scene& scene, const planner::PlannerOptions& options = {}) const;
 
  private:
   std::string name_;
 };
 
 // GMRRT's bench (same trial seeds, same checks of the returned plan) with an OMPL planner.
-std::vector<TrialResult> run_ompl_bench(const Scene& scene, const OmplPlanner& planner,
-                                        BenchOptions options);
+std::vector<planner::TrialResult> run_ompl_bench(const Scene& scene, const OmplPlanner& planner,
+                                                 planner::BenchOptions options);
 
-}  // namespace graspless
+}  // namespace graspless::compare

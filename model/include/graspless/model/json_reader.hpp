@@ -45,6 +45,7 @@ class JsonNode {
   bool boolean() const;
   std::string string() const;
   std::string one_of(std::initializer_list<std::string_view> choices) const;
+  std::string one_of(std::span<const std::string_view> choices) const;
   std::vector<double> numbers(std::size_t count) const;
 
  private:

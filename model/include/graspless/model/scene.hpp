@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
@@ -94,6 +95,10 @@ struct PlannerParams {
   std::string profile = "fast";
   StepRules rules;
 };
+
+// Every planner profile, the default first: scene files, the command line and the planner accept
+// these names and no others.
+inline constexpr std::array<std::string_view, 2> kPlannerProfiles = {"fast", "paper"};
 
 // An immutable, validated problem description. All defaults live in the member initialisers above.
 struct Scene {

@@ -22,7 +22,7 @@
 // (lazy edge validation). Its budget counts replays and planner iterations, not wall time, so a
 // seeded run gives the same plan on every machine (the planner's own time_limit_s stays a safety
 // net per search round; the suites set it far above what their iteration caps take).
-namespace graspless {
+namespace graspless::physics_check {
 
 // One replay of the physics check and its verdict.
 struct PhysicsCheckReplay {
@@ -54,17 +54,17 @@ struct PhysicsChecked {
 // Plans, replays, validates and repairs until a plan passes or the budget is spent. Each search
 // round has the scene's planner budget (max_iterations, time_limit_s). A planned path that fails
 // check_plan is a broken invariant and throws std::logic_error.
-PhysicsChecked plan_with_physics_check(const Scene& scene, const PlannerOptions& planner,
+PhysicsChecked plan_with_physics_check(const Scene& scene, const planner::PlannerOptions& planner,
                                        const PhysicsCheckOptions& options = {});
 
 // The steps a failed validation bans: around the first failure (validation.diagnosis) the step
 // it happened on and the one before it during a move; every step leaving the pose with the
 // fingers that were being placed after a failed settle or regrasp; the last move's last step for
 // a failure at the final hold. Each ban's radius is half the planner's step Delta.
-std::vector<StepBan> bans_for_failure(const Plan& plan, const motion::Trace& trace,
-                                      const validate::Validation& validation);
+std::vector<planner::StepBan> bans_for_failure(const Plan& plan, const motion::Trace& trace,
+                                               const validate::Validation& validation);
 
 // "slip (max_slip = 0.31 > 0.25) in segment 3 (move) at t = 4.21 s": the first failing check.
 std::string describe_first_failure(const validate::Validation& validation);
 
-}  // namespace graspless
+}  // namespace graspless::physics_check

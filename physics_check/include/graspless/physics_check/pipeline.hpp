@@ -16,11 +16,11 @@
 
 // Plan, check, replay and validate one scene: the whole of `graspless verify` and of each
 // regression run except the files and the report each writes.
-namespace graspless {
+namespace graspless::physics_check {
 
 struct PipelineOptions {
   // planner.cancel is replaced by `cancel` below.
-  PlannerOptions planner;
+  planner::PlannerOptions planner;
   // 0 plans once and replays that plan. N > 0 plans with the physics check, up to N replays; its
   // last replay is the pipeline's.
   int physics_check_replays = 0;
@@ -47,7 +47,7 @@ enum class PipelineOutcome {
 struct PipelineResult {
   PipelineOutcome outcome = PipelineOutcome::kNoPlan;
   Plan plan;
-  PlanCheck check;  // of `plan`, when it reached its goal
+  planner::PlanCheck check;  // of `plan`, when it reached its goal
   std::optional<motion::Trace> trace;
   std::optional<validate::Validation> validation;
   std::string error;  // kReplayError: "replay or validation: <what>"
@@ -58,4 +58,4 @@ struct PipelineResult {
 
 PipelineResult plan_replay_validate(const Scene& scene, const PipelineOptions& options);
 
-}  // namespace graspless
+}  // namespace graspless::physics_check

@@ -12,7 +12,7 @@
 #include "graspless/model/scene.hpp"
 #include "graspless/planner/gmrrt.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 
 struct TrialResult {
   int index = 0;
@@ -104,4 +104,4 @@ std::string format_step_outcomes(const StepOutcomeCounts& counts);
 nlohmann::json bench_to_json(const std::string& label, const BenchSummary& summary,
                              const std::vector<TrialResult>& trials);
 
-}  // namespace graspless
+}  // namespace graspless::planner

@@ -11,7 +11,7 @@
 #include "graspless/model/scene.hpp"
 #include "graspless/planner/move_checker.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 
 // What a long run reports now and then (about four times a second).
 struct PlannerProgress {
@@ -65,4 +65,4 @@ class PlanSearch {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace graspless
+}  // namespace graspless::planner

@@ -11,7 +11,7 @@
 #include "graspless/model/scene.hpp"
 #include "graspless/model/step_outcome.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 
 enum class MoveStop {
   kReached,          // every step was connectable
@@ -100,4 +100,4 @@ class MoveChecker {
   std::vector<StepBan> bans_;
 };
 
-}  // namespace graspless
+}  // namespace graspless::planner

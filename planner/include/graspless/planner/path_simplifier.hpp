@@ -10,7 +10,7 @@
 #include "graspless/planner/move_checker.hpp"
 #include "graspless/planner/random.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 
 // Effort limits. Shortcuts are drawn at random; simplification ends after `max_attempts` draws,
 // after `max_failures` draws in a row that improved nothing, or when its step checks exceed
@@ -47,4 +47,4 @@ std::vector<Waypoint> simplify_path(std::span<const Waypoint> path, MoveChecker&
                                     const SimplifyOptions& options = {},
                                     SimplifyReport* report = nullptr);
 
-}  // namespace graspless
+}  // namespace graspless::planner

@@ -4,7 +4,7 @@
 
 #include "graspless/model/plan.hpp"
 
-namespace graspless {
+namespace graspless::planner {
 
 struct PlanCheck {
   bool valid = true;
@@ -18,4 +18,4 @@ struct PlanCheck {
 // the force limits.
 PlanCheck check_plan(const Plan& plan);
 
-}  // namespace graspless
+}  // namespace graspless::planner

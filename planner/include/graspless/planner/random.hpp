@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <random>
 
-namespace graspless {
+namespace graspless::planner {
 
 // Deterministic random numbers: std::mt19937_64 is specified bit for bit, but the standard
 // distributions are not, so the same seed could give other plans with another standard library.
@@ -27,4 +27,4 @@ class Random {
 // seeds do not depend on how trials are spread over threads.
 std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t index);
 
-}  // namespace graspless
+}  // namespace graspless::planner
