@@ -16,6 +16,7 @@
 
 #include "graspless/model/atomic_file.hpp"
 #include "graspless/model/scene.hpp"
+#include "graspless/report/timeline.hpp"
 
 namespace graspless::cli {
 namespace {
@@ -254,6 +255,31 @@ std::string command_line(int argc, const char* const* argv) {
     line += '\'';
   }
   return line;
+}
+
+void add_video_speed_option(CLI::App& command, std::optional<double>& speed) {
+  // Written out rather than CLI::Range, which lets "nan" through.
+  const CLI::Validator in_range(
+      [](std::string& text) -> std::string {
+        double value = 0.0;
+        try {
+          std::size_t used = 0;
+          value = std::stod(text, &used);
+          if (used != text.size()) value = 0.0;
+        } catch (const std::exception&) {
+          value = 0.0;
+        }
+        if (value >= report::kMinPlaybackSpeed && value <= report::kMaxPlaybackSpeed) return {};
+        return "value " + text +
+               " not in range: expected seconds of motion per second of video in [0.001, 1000]";
+      },
+      "SPEED");
+  command
+      .add_option("--video-speed", speed,
+                  "Video playback speed: seconds of motion per second of video, in [0.001, 1000] "
+                  "(default: real time, or faster for replays over 30 s so that the video lasts "
+                  "30 s); the video may last at most 30 minutes, and its caption shows the speed")
+      ->check(in_range);
 }
 
 }  // namespace graspless::cli

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -135,6 +136,10 @@ class OutputFile {
   bool to_stdout_ = false;
   std::filesystem::path path_;
 };
+
+// --video-speed of render and verify: seconds of motion per second of video, in [0.001, 1000].
+// Left out, a replay plays in real time up to 30 s and faster beyond, so the video lasts 30 s.
+void add_video_speed_option(CLI::App& command, std::optional<double>& speed);
 
 void add_stability_command(CLI::App& app, Action& action);
 void add_plan_command(CLI::App& app, Action& action);

@@ -22,7 +22,7 @@ struct RenderArguments {
   std::string out;
   std::optional<std::string> video;
   std::string size = "1280x720";
-  double speed = 1.0;
+  std::optional<double> video_speed;
   std::string command_line;
 };
 
@@ -77,9 +77,10 @@ int run_render(const RenderArguments& args) {
   if (args.video) {
     // Before any frame: a video of hours would only be noticed when it was too late.
     const double motion_s = report::MotionTimeline(plan, trace ? &*trace : nullptr).duration();
-    if (const std::string problem = report::video_length_problem(motion_s, args.speed);
+    if (const std::string problem = report::video_length_problem(
+            motion_s, args.video_speed.value_or(report::default_playback_speed(motion_s)));
         !problem.empty()) {
-      throw InputError("option --speed: " + problem);
+      throw InputError("option --video-speed: " + problem);
     }
   }
   std::vector<std::filesystem::path> inputs{args.plan};
@@ -92,7 +93,7 @@ int run_render(const RenderArguments& args) {
   options.width = size.width;
   options.height = size.height;
   options.video = args.video.has_value();
-  options.playback_speed = args.speed;
+  options.playback_speed = args.video_speed;
   if (args.video) options.video_path = std::filesystem::absolute(*args.video);
   options.command_line = args.command_line;
   options.title = "graspless report: " + std::filesystem::path(args.plan).filename().string();
@@ -140,12 +141,7 @@ void add_render_command(CLI::App& app, Action& action, const std::string& comman
   command->add_option("--video", args->video, "Also write an MP4 video to this file");
   command->add_option("--size", args->size, "Image and video size WIDTHxHEIGHT")
       ->capture_default_str();
-  command
-      ->add_option("--speed", args->speed,
-                   "Video playback speed (seconds of motion per second of video), in [0.001, "
-                   "1000]; the video may last at most 30 minutes")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  add_video_speed_option(*command, args->video_speed);
   command->callback([args, &action] { action = [args] { return run_render(*args); }; });
 }
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 
 #include "cli_support.hpp"
@@ -45,15 +46,22 @@ int report_validation(std::FILE* stream, const validate::Validation& validation)
   return validation.passed ? kSuccess : kNegative;
 }
 
+struct VideoChoice {
+  bool enabled = true;
+  std::optional<double> speed;  // the default speed when unset
+};
+
 // The report folder: snapshots, replay.mp4 and report.html. A missing ffmpeg is a warning.
 // Returns how many snapshots were written (all of them unless interrupted).
 std::size_t write_report(const Plan& plan, const motion::Trace& trace,
                          const validate::Validation& validation, const std::filesystem::path& out,
                          const std::string& scene_path, const std::string& command_line,
-                         const InterruptGuard& guard) {
+                         const VideoChoice& video, const InterruptGuard& guard) {
   ProgressLine progress;
   report::BundleOptions options;
   options.command_line = command_line;
+  options.video = video.enabled;
+  options.playback_speed = video.speed;
   options.video_path = "replay.mp4";
   options.title = "graspless: " + std::filesystem::path(scene_path).filename().string();
   options.inputs = {{"scene", scene_path},
@@ -203,7 +211,8 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
   auto* command = app.add_subcommand(
       "verify",
       "Plan, replay and validate in one go, writing plan.json, trace.json, validation.json, PNG "
-      "snapshots, replay.mp4 and report.html into the output folder. Exit 0 only when a plan was "
+      "snapshots, replay.mp4 (unless --no-video) and report.html into the output folder. Exit 0 "
+      "only when a plan was "
       "found and its replay passed validation, 1 "
       "otherwise (with the reason). With --physics-check the files are those of the last "
       "replay: the passing one, or the last that failed.");
@@ -212,6 +221,8 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
     std::string out;
     PlannerArguments planner;
     PhysicsCheckArguments physics_check;
+    bool no_video = false;
+    std::optional<double> video_speed;
     std::string command_line;
   };
   auto args = std::make_shared<Arguments>();
@@ -220,6 +231,12 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
   command->add_option("--out", args->out, "Output folder")->required();
   add_planner_options(*command, args->planner);
   add_physics_check_options(*command, args->physics_check);
+  auto* no_video = command->add_flag(
+      "--no-video", args->no_video,
+      "Skip replay.mp4: the PNG snapshots and report.html are still written (the video is most "
+      "of verify's time)");
+  add_video_speed_option(*command, args->video_speed);
+  command->get_option("--video-speed")->excludes(no_video);
   command->callback([args, &action] {
     action = [args] {
       const Scene scene = load_scene(args->scene);
@@ -227,6 +244,10 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
       const DirectoryLock lock = prepare_output_directory(
           out, "--out", {args->scene},
           {"plan.json", "trace.json", "validation.json", "report.html", "replay.mp4"});
+      // A video left by an earlier run would pass for this run's.
+      if (args->no_video && std::filesystem::remove(out / "replay.mp4")) {
+        std::printf("removed the earlier run's %s (--no-video)\n", (out / "replay.mp4").c_str());
+      }
       const InterruptGuard guard;
       bool plan_saved = false;
       const auto save_and_describe = [&](const Plan& plan) {
@@ -278,7 +299,8 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
       const int code = report_validation(stdout, validation);
       std::printf("wrote %s/{plan,trace,validation}.json\n", out.c_str());
       const std::size_t snapshots =
-          write_report(plan, trace, validation, out, args->scene, args->command_line, guard);
+          write_report(plan, trace, validation, out, args->scene, args->command_line,
+                       VideoChoice{!args->no_video, args->video_speed}, guard);
       if (guard.interrupted()) {
         print_error(
             "interrupted while writing the report; kept plan.json, trace.json, "

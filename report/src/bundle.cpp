@@ -101,7 +101,8 @@ bool write_bundle_video(const MotionTimeline& timeline, const fs::path& path,
   const VideoSettings settings{.width = options.width,
                                .height = options.height,
                                .frames_per_second = options.frames_per_second,
-                               .playback_speed = options.playback_speed,
+                               .playback_speed = options.playback_speed.value_or(
+                                   default_playback_speed(timeline.duration())),
                                .samples = options.samples,
                                .ffmpeg_executable = options.ffmpeg_executable,
                                .preset = options.video_preset};
@@ -178,7 +179,8 @@ BundleResult write_report_bundle(const Plan& plan, const motion::Trace* trace,
     }
     if (result.video) content.video = link_from(directory, *result.video);
     content.video_frames_per_second = options.frames_per_second;
-    content.video_playback_speed = options.playback_speed;
+    content.video_playback_speed =
+        options.playback_speed.value_or(default_playback_speed(timeline.duration()));
   } else {
     content.video_note = "No video was requested.";
   }

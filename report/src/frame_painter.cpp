@@ -72,6 +72,14 @@ const char* moving_phase_name(motion::FingerPhase phase) {
   }
 }
 
+// "real time", "10x real time", "2.5x real time".
+std::string speed_label(double speed) {
+  if (std::abs(speed - 1.0) < 1e-9) return "real time";
+  char text[48];
+  std::snprintf(text, sizeof text, "%.3gx real time", speed);
+  return text;
+}
+
 std::string finger_label(std::size_t slot, const FingerState& finger, bool replayed) {
   const bool force = finger.mode == ControlMode::kForce;
   const double command = finger.commanded_force.value_or(0.0);
@@ -205,6 +213,7 @@ void FramePainter::draw_caption(const MotionState& state) {
   std::string text = render::format_caption(state.time, timeline_.action_at(state.time),
                                             std::min(state.segment + 1, count), count);
   text += timeline_.replayed() ? "  (replay)" : "  (planned motion)";
+  if (settings_.playback_speed > 0.0) text += "  " + speed_label(settings_.playback_speed);
   std::string fingers;
   for (std::size_t slot = 0; slot < state.fingers.size(); ++slot) {
     if (!fingers.empty()) fingers += "  ";

@@ -21,6 +21,8 @@ struct PainterSettings {
   // A small top view in the upper right corner of perspective frames (for videos, where the
   // perspective alone hides sideways drift).
   bool top_inset = false;
+  // Shown in the caption of video frames ("video at 10x real time"); 0 leaves it out.
+  double playback_speed = 0.0;
 };
 
 // Paints annotated frames of a timeline: the scene with planned and simulated paths, the object

@@ -81,6 +81,10 @@ Eigen::Isometry3d pose6_transform(const motion::Pose6& pose) {
   return transform;
 }
 
+double default_playback_speed(double motion_s) {
+  return std::max(1.0, motion_s / kDefaultVideoSeconds);
+}
+
 std::string video_length_problem(double motion_s, double playback_speed) {
   char text[256];
   if (!(playback_speed >= kMinPlaybackSpeed && playback_speed <= kMaxPlaybackSpeed)) {

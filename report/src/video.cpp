@@ -25,7 +25,8 @@ VideoOutcome write_video(const MotionTimeline& timeline, const std::filesystem::
   FramePainter painter(timeline, PainterSettings{.width = settings.width,
                                                  .height = settings.height,
                                                  .samples = settings.samples,
-                                                 .top_inset = true});
+                                                 .top_inset = true,
+                                                 .playback_speed = settings.playback_speed});
   const double video_duration = timeline.duration() / settings.playback_speed;
   const int total = video_frame_count(video_duration, settings.frames_per_second);
   VideoOutcome outcome;

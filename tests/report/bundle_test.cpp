@@ -153,6 +153,26 @@ TEST(Bundle, PlannedMotionVideoLastsThePlannedDurationOverThePlaybackSpeed) {
   expect_no_temporaries(directory);
 }
 
+TEST(Bundle, WithoutAChosenSpeedTheVideoLastsAtMostThirtySeconds) {
+  EXPECT_DOUBLE_EQ(default_playback_speed(12.0), 1.0);
+  EXPECT_DOUBLE_EQ(default_playback_speed(kDefaultVideoSeconds), 1.0);
+  EXPECT_DOUBLE_EQ(default_playback_speed(300.0), 300.0 / kDefaultVideoSeconds);
+  TestDirectory directory;
+  const Plan plan = push_regrasp_push_plan();
+  BundleOptions options = small_bundle();
+  options.width = 160;
+  options.height = 90;
+  options.snapshots = false;
+  const double duration = MotionTimeline(plan, nullptr).duration();
+  const BundleResult result =
+      write_report_bundle(plan, nullptr, nullptr, directory.path(), options);
+  ASSERT_TRUE(result.video.has_value());
+  const int frames = render::probe_video(*result.video).frame_count;
+  EXPECT_EQ(frames, video_frame_count(duration / default_playback_speed(duration), 30));
+  EXPECT_LE(frames, video_frame_count(kDefaultVideoSeconds, 30));
+  EXPECT_TRUE(contains(read_text(*result.report), "real time"));
+}
+
 TEST(Bundle, OddVideoSizeIsAWarningNamingTheSize) {
   TestDirectory directory;
   const Plan plan = push_regrasp_push_plan();

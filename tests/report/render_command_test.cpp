@@ -64,7 +64,7 @@ TEST_F(RenderCommand, WritesSnapshotsAndReport) {
 TEST_F(RenderCommand, WritesTheVideoWhereAsked) {
   const auto video = directory_ / "movie.mp4";
   const CommandResult result = run("render " + plan_path() + " --out " + out().string() +
-                                   " --size 160x90 --speed 4 --video " + video.string());
+                                   " --size 160x90 --video-speed 4 --video " + video.string());
   EXPECT_EQ(result.exit_code, 0) << result.output;
   EXPECT_EQ(render::probe_video(video).width, 160);
 }

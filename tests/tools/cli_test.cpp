@@ -3,7 +3,9 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -140,6 +142,32 @@ TEST(PlanCommand, PlansThenChecksAndRejectsACorruptedCopy) {
   EXPECT_NE(check.output.find("waypoint 3"), std::string::npos) << check.output;
   const std::string other = write_temp("not_a_plan.json", R"({"format": "something"})");
   EXPECT_EQ(run("check-plan " + other).exit_code, 2);
+}
+
+// A scene whose start is its goal plans and replays in a second, so the whole of verify runs.
+TEST(VerifyCommand, NoVideoWritesTheRestAndRemovesAnEarlierVideo) {
+  const std::filesystem::path dir = ::testing::TempDir() + "verify_no_video";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "out");
+  nlohmann::json scene = nlohmann::json::parse(std::ifstream(kScenes + "plan_a.json"));
+  scene["goal"] = scene["start"];
+  std::ofstream(dir / "scene.json") << scene.dump();
+  std::ofstream(dir / "out" / "replay.mp4") << "an earlier run's video";
+  const std::string verify = "verify " + (dir / "scene.json").string() + " --out " +
+                             (dir / "out").string() + " --no-video";
+  EXPECT_EQ(run(verify + " --video-speed 2").exit_code, 2);  // they exclude each other
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "replay.mp4"));
+  const CommandResult result = run(verify);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("removed the earlier run's"), std::string::npos) << result.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "replay.mp4"));
+  for (const char* name : {"plan.json", "trace.json", "validation.json", "report.html"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
+  }
+  std::ifstream report(dir / "out" / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(report)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("No video was requested."), std::string::npos);
 }
 
 }  // namespace

@@ -433,16 +433,16 @@ TEST_F(IntegrityCli, StartEqualToGoalIsAPlanWithoutMoves) {
 }
 
 TEST_F(IntegrityCli, VideoLengthIsBoundedBeforeAnyFrame) {
-  for (const char* speed : {"1e-9", "1e-4"}) {
+  for (const char* speed : {"1e-9", "0.001"}) {
     SCOPED_TRACE(speed);
     const auto start = std::chrono::steady_clock::now();
     const CommandResult result =
         run_graspless("render " + path("plan1.json") + " --out " + path("render_never") +
-                      " --video " + path("never.mp4") + " --speed " + speed);
+                      " --video " + path("never.mp4") + " --video-speed " + speed);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_EQ(result.exit_code, 2) << result.output;
-    EXPECT_TRUE(contains(result.output, "--speed")) << result.output;
+    EXPECT_TRUE(contains(result.output, "--video-speed")) << result.output;
     EXPECT_LT(seconds, 10.0);
     EXPECT_FALSE(fs::exists(dir_ / "never.mp4"));
   }

@@ -30,7 +30,8 @@ struct BundleOptions {
   // self-contained folder.
   std::filesystem::path video_path = "video.mp4";
   int frames_per_second = 30;
-  double playback_speed = 1.0;               // seconds of motion per second of video
+  // Seconds of motion per second of video; unset, default_playback_speed of the motion.
+  std::optional<double> playback_speed;
   std::string ffmpeg_executable = "ffmpeg";  // looked up on PATH unless it holds a '/'
   std::string video_preset = "veryfast";
   std::string title = "graspless report";

@@ -83,6 +83,11 @@ Eigen::Isometry3d pose6_transform(const motion::Pose6& pose);
 inline constexpr double kMinPlaybackSpeed = 1e-3;
 inline constexpr double kMaxPlaybackSpeed = 1e3;
 inline constexpr double kMaxVideoSeconds = 1800.0;
+// Without a chosen speed a video lasts at most this long: a long replay plays faster.
+inline constexpr double kDefaultVideoSeconds = 30.0;
+
+// Real time for motions up to kDefaultVideoSeconds, else the speed that plays them in that long.
+double default_playback_speed(double motion_s);
 
 // Empty when a video of `motion_s` seconds of motion played at `playback_speed` stays within those
 // bounds, else why not (with the speed that would fit).
