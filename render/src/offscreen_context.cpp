@@ -10,6 +10,9 @@
 namespace graspless::render {
 namespace {
 
+// GL_PACK_INVERT_MESA of GL_MESA_pack_invert, not in every GL header.
+constexpr GLenum kPackInvertMesa = 0x8758;
+
 const char* framebuffer_status_name(GLenum status) {
   switch (status) {
     case GL_FRAMEBUFFER_UNDEFINED:
@@ -51,6 +54,10 @@ OffscreenContext::OffscreenContext(std::unique_ptr<GlPlatform> platform, int sam
   gl_->get_integerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
   max_size_ = static_cast<int>(max_size);
   throw_on_gl_error(*gl_, "context set-up");
+  // Mesa can read the rows top first (GL_MESA_pack_invert), which saves flipping every frame on
+  // the CPU; where it cannot, the setting is an error, cleared here, and the frame is flipped.
+  gl_->pixel_storei(kPackInvertMesa, GL_TRUE);
+  rows_top_first_ = gl_->get_error() == GL_NO_ERROR;
 }
 
 OffscreenContext::~OffscreenContext() {
@@ -149,7 +156,7 @@ void OffscreenContext::finish_frame(Image& image) {
   gl.pixel_storei(GL_PACK_ALIGNMENT, 1);
   gl.read_pixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, image.bytes().data());
   throw_on_gl_error(gl, "frame read-back");
-  image.flip_vertically();  // GL's row 0 is the bottom
+  if (!rows_top_first_) image.flip_vertically();  // GL's row 0 is the bottom
 }
 
 Image OffscreenContext::finish_frame() {

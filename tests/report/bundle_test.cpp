@@ -90,7 +90,9 @@ TEST(Bundle, WritesSnapshotsVideoAndReportOfAReplay) {
   const render::VideoInfo video = render::probe_video(*result.video);
   EXPECT_EQ(video.width, kWidth);
   EXPECT_EQ(video.height, kHeight);
-  EXPECT_EQ(video.frame_count, video_frame_count(trace.samples.back().time, 30));
+  const double motion_s = trace.samples.back().time;
+  EXPECT_EQ(video.frame_count, video_frame_count(motion_s / default_playback_speed(motion_s),
+                                                 BundleOptions{}.frames_per_second));
   EXPECT_EQ(video.frame_count, result.video_frames);
 
   ASSERT_TRUE(result.report.has_value());
@@ -146,8 +148,8 @@ TEST(Bundle, PlannedMotionVideoLastsThePlannedDurationOverThePlaybackSpeed) {
   ASSERT_TRUE(result.video.has_value());
   EXPECT_EQ(result.video->filename(), "planned.mp4");
   const render::VideoInfo video = render::probe_video(*result.video);
-  EXPECT_EQ(video.frame_count,
-            video_frame_count(MotionTimeline(plan, nullptr).duration() / 2.0, 30));
+  EXPECT_EQ(video.frame_count, video_frame_count(MotionTimeline(plan, nullptr).duration() / 2.0,
+                                                 BundleOptions{}.frames_per_second));
   EXPECT_EQ(video.width, 160);
   EXPECT_TRUE(result.snapshots.empty());
   expect_no_temporaries(directory);
@@ -168,8 +170,10 @@ TEST(Bundle, WithoutAChosenSpeedTheVideoLastsAtMostThirtySeconds) {
       write_report_bundle(plan, nullptr, nullptr, directory.path(), options);
   ASSERT_TRUE(result.video.has_value());
   const int frames = render::probe_video(*result.video).frame_count;
-  EXPECT_EQ(frames, video_frame_count(duration / default_playback_speed(duration), 30));
-  EXPECT_LE(frames, video_frame_count(kDefaultVideoSeconds, 30));
+  const int fps = BundleOptions{}.frames_per_second;
+  EXPECT_GE(fps, 25);
+  EXPECT_EQ(frames, video_frame_count(duration / default_playback_speed(duration), fps));
+  EXPECT_LE(frames, video_frame_count(kDefaultVideoSeconds, fps));
   EXPECT_TRUE(contains(read_text(*result.report), "real time"));
 }
 

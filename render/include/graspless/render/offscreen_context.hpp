@@ -44,6 +44,7 @@ class OffscreenContext {
   std::unique_ptr<GlPlatform> platform_;
   std::unique_ptr<GlFunctions> gl_;
   int samples_ = 1;
+  bool rows_top_first_ = false;  // read-back gives the top row first
   int max_size_ = 0;
   int width_ = 0;
   int height_ = 0;

@@ -29,11 +29,12 @@ struct BundleOptions {
   // Relative to the bundle's directory unless absolute. Keep it inside the directory for a
   // self-contained folder.
   std::filesystem::path video_path = "video.mp4";
-  int frames_per_second = 30;
+  // 25 rather than 30: smooth enough for slow sliding, and a sixth less of verify's time.
+  int frames_per_second = 25;
   // Seconds of motion per second of video; unset, default_playback_speed of the motion.
   std::optional<double> playback_speed;
   std::string ffmpeg_executable = "ffmpeg";  // looked up on PATH unless it holds a '/'
-  std::string video_preset = "veryfast";
+  std::string video_preset = "superfast";    // x264: faster than veryfast, twice the size
   std::string title = "graspless report";
   std::vector<std::pair<std::string, std::string>> inputs;  // listed in the report, e.g. file names
   std::string command_line;  // shown in the report's footer with the version and the time
