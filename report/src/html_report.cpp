@@ -49,6 +49,8 @@ svg.plot .grid { stroke: #e6e9ef; stroke-width: 1; }
 svg.plot .axes { fill: none; stroke: #8a93a3; stroke-width: 1; }
 svg.plot .series { fill: none; stroke-width: 1.6; stroke-linejoin: round; }
 svg.plot .band { fill: #e9e4f5; }
+svg.plot rect.hover { fill: transparent; }
+svg.plot rect.hover:hover { fill: rgba(35, 96, 205, 0.08); }
 .note { color: #5a6273; font-style: italic; }
 details summary { cursor: pointer; color: #2360cd; margin: 6px 0; }
 )css";
@@ -256,6 +258,24 @@ std::string plots_section(const MotionTimeline& timeline, const validate::Valida
         "fingers take whatever force is needed, which only a replay shows.</p>\n";
   }
   body += plot_group(plots.forces);
+  body += "<h3>Stability along the path</h3>\n";
+  if (plots.stability.empty()) {
+    body += "<p class=\"note\">The plan records no z (it has no moves).</p>\n";
+  }
+  body += plot_group(plots.stability);
+  body += "<h3>Tilt, lift, slip and friction use against their limits</h3>\n";
+  if (plots.limits.empty()) {
+    body += "<p class=\"note\">No replay trace: these are measured in a replay.</p>\n";
+  } else {
+    body +=
+        "<p class=\"note\">Friction use is the fingertip's tangential force over mu times its "
+        "normal force, each averaged over a trace sample, shown while the finger presses with "
+        "more than 1 % of the largest normal force. The replay's friction holds the contact "
+        "within mu times the normal force of the step before, so while the normal force falls "
+        "(a finger unloading or lifting off) the ratio can pass 1 for a moment without any "
+        "slip: read it together with the slip plot.</p>\n";
+  }
+  body += plot_group(plots.limits);
   return section("plots", "Plots", body);
 }
 

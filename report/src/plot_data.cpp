@@ -1,5 +1,6 @@
 #include "plot_data.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -205,6 +206,87 @@ std::vector<Plot> force_plots(const std::vector<PlotSample>& rows,
   return plots;
 }
 
+// z as the step check found it at every move waypoint, against the waypoint's index.
+std::vector<Plot> stability_plots(const Plan& plan) {
+  Plot plot;
+  plot.title = "Stability z of every step along the path";
+  plot.x_label = "waypoint";
+  plot.y_label = "stability z";
+  PlotSeries z{.label = "z", .color = kPlannedColor, .dashed = false, .x = {}, .y = {}};
+  for (std::size_t i = 0; i < plan.path.size(); ++i) {
+    const Waypoint& waypoint = plan.path[i];
+    z.x.push_back(static_cast<double>(i));
+    z.y.push_back(waypoint.action == WaypointAction::kMove && waypoint.z ? *waypoint.z : kNaN);
+  }
+  if (std::none_of(z.y.begin(), z.y.end(), [](double v) { return std::isfinite(v); })) return {};
+  plot.series.push_back(std::move(z));
+  plot.references.push_back({.y = plan.scene.planner.z_min, .label = "z_min", .color = "#b03030"});
+  return {plot};
+}
+
+Plot limit_plot(const std::string& title, const std::string& y_label,
+                const std::vector<PlotBand>& bands, std::vector<PlotSeries> series,
+                std::optional<double> threshold, const std::string& threshold_label) {
+  Plot plot = time_plot(title, y_label, bands);
+  plot.series = std::move(series);
+  if (threshold) plot.references.push_back({.y = *threshold, .label = threshold_label});
+  return plot;
+}
+
+PlotSeries finger_series(std::size_t slot, const std::string& what) {
+  return {.label = what + " of finger " + std::to_string(slot),
+          .color = kFingerColors[slot % std::size(kFingerColors)],
+          .dashed = false,
+          .x = {},
+          .y = {}};
+}
+
+std::vector<Plot> limit_plots(const motion::Trace& trace, const Scene& scene,
+                              const std::vector<PlotBand>& bands,
+                              const validate::Validation* validation) {
+  if (trace.samples.empty()) return {};
+  PlotSeries tilt{.label = "tilt", .color = kSimulatedColor, .dashed = false, .x = {}, .y = {}};
+  PlotSeries lift{.label = "lift", .color = kSimulatedColor, .dashed = false, .x = {}, .y = {}};
+  std::vector<PlotSeries> slip;
+  std::vector<PlotSeries> friction;
+  const std::size_t slots = trace.samples.front().fingers.size();
+  for (std::size_t slot = 0; slot < slots; ++slot) {
+    slip.push_back(finger_series(slot, "slip"));
+    friction.push_back(finger_series(slot, "friction use"));
+  }
+  const double mu = scene.friction.object_finger;
+  // The validation's own floor: below it a ratio of two small numbers says nothing.
+  const double small_force = validate::kSmallForceShare * scene.fingers.max_normal_force;
+  for (const motion::TraceSample& sample : trace.samples) {
+    tilt.x.push_back(sample.time);
+    tilt.y.push_back(sample.simulated.tilt() * kDegrees);
+    lift.x.push_back(sample.time);
+    lift.y.push_back(sample.simulated.z);
+    for (std::size_t slot = 0; slot < slots && slot < sample.fingers.size(); ++slot) {
+      const motion::FingerSample& finger = sample.fingers[slot];
+      const bool present = finger.phase != motion::FingerPhase::kAbsent;
+      slip[slot].x.push_back(sample.time);
+      slip[slot].y.push_back(present ? finger.slip.norm() : kNaN);
+      friction[slot].x.push_back(sample.time);
+      friction[slot].y.push_back(finger.normal_force > small_force && mu > 0.0
+                                     ? finger.tangential_force / (mu * finger.normal_force)
+                                     : kNaN);
+    }
+  }
+  std::vector<Plot> plots;
+  plots.push_back(limit_plot("Tilt of the object", "tilt [deg]", bands, {std::move(tilt)},
+                             threshold_of(validation, "max_tilt_deg"), "pass threshold"));
+  plots.push_back(limit_plot("Lift of the object's base off the floor", "lift [length]", bands,
+                             {std::move(lift)}, threshold_of(validation, "max_lift"),
+                             "pass threshold"));
+  plots.push_back(limit_plot("Slip of each fingertip on its face", "slip [length]", bands,
+                             std::move(slip), threshold_of(validation, "max_slip"),
+                             "pass threshold"));
+  plots.push_back(limit_plot("Friction use: tangential / (mu N) of each fingertip", "friction use",
+                             bands, std::move(friction), 1.0, "Coulomb limit"));
+  return plots;
+}
+
 }  // namespace
 
 ReportPlots make_plots(const MotionTimeline& timeline, const validate::Validation* validation) {
@@ -218,6 +300,10 @@ ReportPlots make_plots(const MotionTimeline& timeline, const validate::Validatio
   plots.errors = error_plots(rows, bands, validation);
   plots.forces =
       force_plots(rows, bands, timeline.plan().scene.fingers.max_normal_force, timeline.replayed());
+  plots.stability = stability_plots(timeline.plan());
+  if (timeline.replayed()) {
+    plots.limits = limit_plots(*timeline.trace(), timeline.plan().scene, bands, validation);
+  }
   return plots;
 }
 

@@ -11,6 +11,9 @@
 namespace graspless::report {
 namespace {
 
+// Hover tooltips per plot: one column every 15 pixels of a 900-pixel plot.
+constexpr int kHoverColumns = 56;
+
 struct Range {
   double lo = std::numeric_limits<double>::infinity();
   double hi = -std::numeric_limits<double>::infinity();
@@ -157,6 +160,42 @@ std::string legend(const Plot& plot, double right, double y) {
   return svg;
 }
 
+// The value of a series nearest to x (its x must be increasing), NaN when it has none there.
+double value_near(const PlotSeries& series, double x) {
+  const std::size_t count = std::min(series.x.size(), series.y.size());
+  if (count == 0) return std::numeric_limits<double>::quiet_NaN();
+  const auto end = series.x.begin() + static_cast<std::ptrdiff_t>(count);
+  const auto after = std::lower_bound(series.x.begin(), end, x);
+  std::size_t index = static_cast<std::size_t>(after - series.x.begin());
+  if (index == count || (index > 0 && x - series.x[index - 1] < series.x[index] - x)) --index;
+  return series.y[index];
+}
+
+// Transparent columns over the chart, each with a tooltip of every series' value at its middle:
+// the values on hover without any script.
+std::string hover_columns(const Plot& plot, const Frame& frame) {
+  std::string svg;
+  for (int column = 0; column < kHoverColumns; ++column) {
+    const double left = frame.left + frame.width * column / kHoverColumns;
+    const double width = frame.width / kHoverColumns;
+    const double x =
+        frame.x.lo + (left + width / 2 - frame.left) / frame.width * (frame.x.hi - frame.x.lo);
+    std::string tip = plot.x_label + ": " + format_number(x, 4);
+    bool any = false;
+    for (const PlotSeries& series : plot.series) {
+      const double y = value_near(series, x);
+      if (!std::isfinite(y)) continue;
+      tip += "\n" + series.label + ": " + format_number(y, 4);
+      any = true;
+    }
+    if (!any) continue;
+    svg += "<rect class=\"hover\" x=\"" + coordinate(left) + "\" y=\"" + coordinate(frame.top) +
+           "\" width=\"" + coordinate(width) + "\" height=\"" + coordinate(frame.height) +
+           "\"><title>" + escape_html(tip) + "</title></rect>";
+  }
+  return svg;
+}
+
 }  // namespace
 
 std::vector<double> nice_ticks(double lo, double hi, int target_count) {
@@ -224,6 +263,7 @@ std::string svg_plot(const Plot& plot, int width, int height) {
            "/>";
   }
   svg += legend(plot, width - 16.0, 34.0);
+  svg += hover_columns(plot, frame);
   return svg + "</svg>\n";
 }
 

@@ -63,6 +63,35 @@ TEST(SvgPlot, NaNBreaksTheLineAndLongSeriesAreThinned) {
   EXPECT_TRUE(contains(svg_plot(Plot{}), "no data"));
 }
 
+TEST(SvgPlot, HoverColumnsGiveEverySeriesValueWhereThePointerIs) {
+  Plot plot;
+  plot.title = "two lines";
+  PlotSeries a{.label = "a", .color = "#000", .dashed = false, .x = {}, .y = {}};
+  PlotSeries b{.label = "b", .color = "#f00", .dashed = false, .x = {}, .y = {}};
+  for (int i = 0; i <= 1000; ++i) {
+    a.x.push_back(i * 0.01);
+    a.y.push_back(i * 0.01);
+    b.x.push_back(i * 0.01);
+    b.y.push_back(i < 500 ? std::numeric_limits<double>::quiet_NaN() : 2.0 * i * 0.01);
+  }
+  plot.series = {a, b};
+  const std::string svg = svg_plot(plot);
+  const int columns = count_of(svg, "<rect class=\"hover\"");
+  EXPECT_GE(columns, 40);
+  // b has no values in the first half: its name is in only the columns of the second half.
+  const int with_b = count_of(svg, "\nb: ");
+  EXPECT_GT(with_b, columns / 3);
+  EXPECT_LT(with_b, 2 * columns / 3);
+  EXPECT_EQ(count_of(svg, "\na: "), columns);
+  // The first column's tooltip reads x close to 0 and a equal to it.
+  const std::size_t first = svg.find("<title>time [s]: ");
+  ASSERT_NE(first, std::string::npos);
+  const double x = std::stod(svg.substr(first + 17));
+  const std::size_t a_at = svg.find("\na: ", first);
+  EXPECT_LT(x, 0.2);
+  EXPECT_NEAR(std::stod(svg.substr(a_at + 4)), x, 0.01);
+}
+
 TEST(HtmlReport, PlannedMotionHasEverySectionAndNoScripts) {
   const Plan plan = push_regrasp_push_plan();
   const MotionTimeline timeline(plan, nullptr);
@@ -73,8 +102,10 @@ TEST(HtmlReport, PlannedMotionHasEverySectionAndNoScripts) {
   EXPECT_TRUE(contains(html, "not validated"));
   EXPECT_FALSE(contains(html, "<script"));
   EXPECT_FALSE(contains(html, "src=\"http"));
-  // Pose plots (x, y, heading) and one command plot per finger.
-  EXPECT_EQ(count_of(html, "<svg class=\"plot\""), 3 + 2);
+  // Pose plots (x, y, heading), one command plot per finger and z along the path; tilt, lift,
+  // slip and friction use need a replay.
+  EXPECT_EQ(count_of(html, "<svg class=\"plot\""), 3 + 2 + 1);
+  EXPECT_TRUE(contains(html, "these are measured in a replay"));
 }
 
 TEST(HtmlReport, ReplayShowsVerdictChecksAndErrorPlots) {
@@ -88,10 +119,16 @@ TEST(HtmlReport, ReplayShowsVerdictChecksAndErrorPlots) {
   EXPECT_TRUE(contains(html, validation.passed ? "validation passed" : "validation failed"));
   EXPECT_TRUE(contains(html, "final_position_error"));
   EXPECT_TRUE(contains(html, "max_heading_error_deg"));
-  // Pose (3), errors (2), forces against commands (2).
-  EXPECT_EQ(count_of(html, "<svg class=\"plot\""), 3 + 2 + 2);
+  // Pose (3), errors (2), forces against commands (2), z along the path (1), tilt, lift, slip
+  // and friction use (4).
+  EXPECT_EQ(count_of(html, "<svg class=\"plot\""), 3 + 2 + 2 + 1 + 4);
   EXPECT_TRUE(contains(html, "pass threshold"));
   EXPECT_TRUE(contains(html, "simulated normal force"));
+  EXPECT_TRUE(contains(html, "z_min"));
+  EXPECT_TRUE(contains(html, "Coulomb limit"));
+  EXPECT_TRUE(contains(html, "can pass 1 for a moment"));
+  // Each limit plot draws the validation's threshold: tilt, lift and slip, besides the errors.
+  EXPECT_EQ(count_of(html, ">pass threshold<"), 2 + 3);
 }
 
 TEST(HtmlReport, FailedChecksAreListedWithWhereTheyFailed) {
