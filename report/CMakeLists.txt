@@ -8,6 +8,7 @@ add_library(report
   src/html_writer.cpp
   src/moments.cpp
   src/plot_data.cpp
+  src/preview.cpp
   src/svg_plot.cpp
   src/timeline.cpp
   src/video.cpp

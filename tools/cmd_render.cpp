@@ -1,14 +1,18 @@
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <regex>
 #include <string>
+#include <utility>
 
 #include "cli_support.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/motion/trace.hpp"
 #include "graspless/report/bundle.hpp"
+#include "graspless/report/preview.hpp"
 #include "graspless/report/timeline.hpp"
 #include "graspless/validate/validate.hpp"
 
@@ -60,7 +64,40 @@ std::function<void(const report::BundleProgress&)> progress_reporter(ProgressLin
   };
 }
 
+// Plan files say what they are ("format": "graspless-plan"); scene files have no such key.
+bool is_scene_file(const std::string& path) {
+  const nlohmann::json json = read_json_file(path);
+  return json.is_object() && !json.contains("format");
+}
+
+int run_scene_preview(const RenderArguments& args) {
+  for (const auto& [given, option] : {std::pair{args.trace.has_value(), "--trace"},
+                                      std::pair{args.validation.has_value(), "--validation"},
+                                      std::pair{args.video.has_value(), "--video"},
+                                      std::pair{args.video_speed.has_value(), "--video-speed"}}) {
+    if (given) {
+      throw InputError("option " + std::string(option) + ": " + args.plan +
+                       " is a scene, whose preview has no replay, validation or video; give a "
+                       "plan file to render those");
+    }
+  }
+  const ImageSize size = parse_size(args.size, false);
+  const Scene scene = load_scene(args.plan);
+  const DirectoryLock lock = prepare_output_directory(
+      args.out, "--out", {args.plan}, {"preview_perspective.png", "preview_top.png"});
+  report::PreviewOptions options;
+  options.width = size.width;
+  options.height = size.height;
+  options.title = std::filesystem::path(args.plan).filename().string();
+  const report::PreviewResult result = report::write_scene_preview(scene, args.out, options);
+  for (const auto& file : result.images) std::printf("wrote %s\n", file.c_str());
+  std::printf("scene preview: %d candidate finger locations on %d usable faces\n",
+              result.candidates, result.usable_faces);
+  return kSuccess;
+}
+
 int run_render(const RenderArguments& args) {
+  if (is_scene_file(args.plan)) return run_scene_preview(args);
   const ImageSize size = parse_size(args.size, args.video.has_value());
   const Plan plan = load_plan(args.plan);
   std::optional<motion::Trace> trace;
@@ -128,11 +165,15 @@ void add_render_command(CLI::App& app, Action& action, const std::string& comman
       "Render a plan (and its replay, when a trace is given) off-screen: PNG snapshots at the "
       "start, at each regrasp and at the goal in a perspective and a top view, an HTML report "
       "(report.html) in the output folder and, with --video, an H.264 MP4 of the replay (of the "
-      "planned motion without a trace). Exit 0 when everything asked for was written, 3 when the "
-      "video could not be made (the snapshots and the report are still written).");
+      "planned motion without a trace). Given a scene file instead of a plan, it previews the "
+      "scene before planning: preview_perspective.png and preview_top.png show the field, the "
+      "obstacles, the object at the start, the goal and the candidate finger locations. Exit 0 "
+      "when everything asked for was written, 3 when the video could not be made (the snapshots "
+      "and the report are still written).");
   auto args = std::make_shared<RenderArguments>();
   args->command_line = command_line;
-  command->add_option("plan", args->plan, "Plan file (JSON)")->required();
+  command->add_option("plan", args->plan, "Plan file (JSON), or a scene file for a preview")
+      ->required();
   command->add_option("--trace", args->trace, "Replay trace (JSON) to show instead of the plan");
   command->add_option("--validation", args->validation,
                       "Validation (validation.json) to include in the report");

@@ -10,6 +10,7 @@
 
 #include "command_runner.hpp"
 #include "graspless/model/plan.hpp"
+#include "graspless/render/png_io.hpp"
 #include "graspless/render/video_encoder.hpp"
 #include "report_fixtures.hpp"
 #include "test_directory.hpp"
@@ -97,6 +98,26 @@ TEST_F(RenderCommand, BadSizesAndFilesAreUsageErrors) {
       run("render " + (directory_ / "none.json").string() + " --out " + out().string());
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   EXPECT_FALSE(std::filesystem::exists(out() / "report.html"));
+}
+
+TEST_F(RenderCommand, PreviewsASceneWithItsCandidateFingerLocations) {
+  const std::string scene = std::string(GRASPLESS_SOURCE_DIR) + "/assets/scenes/plan_b.json";
+  const CommandResult result =
+      run("render " + scene + " --out " + out().string() + " --size 320x180");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_TRUE(contains(result.output, "candidate finger locations")) << result.output;
+  const render::Image perspective = render::read_png(out() / "preview_perspective.png");
+  const render::Image top = render::read_png(out() / "preview_top.png");
+  EXPECT_EQ(perspective.width(), 320);
+  EXPECT_EQ(top.height(), 180);
+  EXPECT_NE(perspective, top);
+  EXPECT_EQ(count_png(out()), 2);
+  // A scene has nothing to replay: options that need a plan are refused, naming the option.
+  const CommandResult video = run("render " + scene + " --out " + out().string() + " --video " +
+                                  (directory_ / "v.mp4").string());
+  EXPECT_EQ(video.exit_code, 2) << video.output;
+  EXPECT_TRUE(contains(video.output, "--video")) << video.output;
+  EXPECT_TRUE(contains(video.output, "is a scene")) << video.output;
 }
 
 }  // namespace
