@@ -3,6 +3,7 @@
 # validator and the report use it without linking Bullet.
 add_library(motion
   src/schedule.cpp
+  src/command_trajectory.cpp
   src/schedule_build.cpp
   src/trace.cpp
 )

@@ -8,6 +8,7 @@ add_executable(graspless
   main.cpp
   cli_support.cpp
   cmd_bench.cpp
+  cmd_export.cpp
   cmd_plan.cpp
   cmd_regress.cpp
   cmd_render.cpp

@@ -149,6 +149,8 @@ void add_bench_command(CLI::App& app, Action& action);
 // `command_line` (the whole invocation) goes into the reports these commands write.
 void add_replay_commands(CLI::App& app, Action& action, const std::string& command_line);
 void add_render_command(CLI::App& app, Action& action, const std::string& command_line);
+// export (tools/cmd_export.cpp).
+void add_export_command(CLI::App& app, Action& action);
 // regress and regress-merge (tools/cmd_regress.cpp).
 void add_regress_commands(CLI::App& app, Action& action, const std::string& command_line);
 

@@ -84,17 +84,6 @@ std::size_t write_report(const Plan& plan, const motion::Trace& trace,
   return result.snapshots.size();
 }
 
-// A plan the checker rejects is refused before replay: its replay would test something other
-// than a valid plan, and a passing replay of it would be a false green.
-void require_checked_plan(const Plan& plan, const std::string& path) {
-  const planner::PlanCheck check = planner::check_plan(plan);
-  if (!check.valid) {
-    throw InputError(path + ": check-plan rejects the plan: waypoint " +
-                     std::to_string(check.waypoint) + ": " + check.reason +
-                     " (replay --unchecked replays it anyway, for experiments)");
-  }
-}
-
 // replay_plan refuses what it cannot replay faithfully (a command outside the force range); the
 // message then names the file.
 motion::Trace replay_named(const Plan& plan, const std::string& path, const InterruptGuard& guard,
@@ -146,7 +135,10 @@ void add_replay_command(CLI::App& app, Action& action) {
                          "got \"failed\" (" +
                          plan.reason + ")");
       }
-      if (!args->unchecked) require_checked_plan(plan, args->plan);
+      if (!args->unchecked) {
+        require_checked_plan(plan, args->plan,
+                             "replay --unchecked replays it anyway, for experiments");
+      }
       const OutputFile output(args->output, "--output", {args->plan});
       const InterruptGuard guard;
       try {

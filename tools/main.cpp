@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
   cli::add_bench_command(app, action);
   cli::add_replay_commands(app, action, command_line);
   cli::add_render_command(app, action, command_line);
+  cli::add_export_command(app, action);
   cli::add_regress_commands(app, action, command_line);
   if (const auto message = unknown_subcommand(app, argc, argv)) {
     cli::print_error(*message);

@@ -5,6 +5,8 @@
 #include <utility>
 #include <vector>
 
+#include "graspless/planner/plan_checker.hpp"
+
 namespace graspless::cli {
 namespace {
 
@@ -79,6 +81,16 @@ physics_check::PipelineResult run_pipeline(const Scene& scene, planner::PlannerO
     if (on_planned) on_planned(plan);
   };
   return physics_check::plan_replay_validate(scene, pipeline);
+}
+
+void require_checked_plan(const Plan& plan, const std::string& path,
+                          const std::string& how_to_override) {
+  const planner::PlanCheck check = planner::check_plan(plan);
+  if (!check.valid) {
+    throw InputError(path + ": check-plan rejects the plan: waypoint " +
+                     std::to_string(check.waypoint) + ": " + check.reason +
+                     (how_to_override.empty() ? "" : " (" + how_to_override + ")"));
+  }
 }
 
 void print_physics_check(std::FILE* stream, const Plan& plan, int max_replays) {

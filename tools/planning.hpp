@@ -32,6 +32,11 @@ physics_check::PipelineResult run_pipeline(const Scene& scene, planner::PlannerO
                                            std::FILE* messages,
                                            const std::function<void(const Plan&)>& on_planned = {});
 
+// A plan the checker rejects is refused (InputError naming `path`) before it is replayed or
+// exported: running it would test something other than a valid plan.
+void require_checked_plan(const Plan& plan, const std::string& path,
+                          const std::string& how_to_override = "");
+
 // "physics check: passed on replay 2 of at most 6 (first try failed: ...)" and the like.
 void print_physics_check(std::FILE* stream, const Plan& plan, int max_replays);
 

@@ -13,6 +13,7 @@
 #include "graspless/model/json_reader.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/model/version.hpp"
+#include "json_parts.hpp"
 
 namespace graspless::motion {
 
@@ -58,6 +59,8 @@ std::optional<std::string> string_or_null(const JsonNode& node) {
   if (node.raw().is_null()) return std::nullopt;
   return node.string();
 }
+
+}  // namespace
 
 json schedule_to_json(const ScheduleOptions& o) {
   return {{"speed", o.speed},
@@ -136,6 +139,26 @@ std::optional<FingerPhase> phase_from_string(std::string_view text) {
   return std::nullopt;
 }
 
+std::optional<ControlMode> mode_from(const JsonNode& node) {
+  if (node.raw().is_null()) return std::nullopt;
+  const std::string mode = node.one_of({"position", "force"});
+  return mode == to_string(ControlMode::kForce) ? ControlMode::kForce : ControlMode::kPosition;
+}
+
+std::vector<Segment> segments_from(const JsonNode& node) {
+  std::vector<Segment> segments;
+  for (std::size_t i = 0; i < node.array_size(); ++i) {
+    const JsonNode element = node.element(i);
+    segments.push_back(segment_from(element));
+    if (segments.back().index != static_cast<int>(i)) {
+      element.child("index").fail(std::to_string(i));
+    }
+  }
+  return segments;
+}
+
+namespace {
+
 json finger_to_json(const FingerSample& f) {
   json j = {
       {"phase", to_string(f.phase)},
@@ -148,12 +171,6 @@ json finger_to_json(const FingerSample& f) {
       {"commanded_force", f.commanded_force ? json(compact(*f.commanded_force)) : json(nullptr)},
       {"slip", compact_array({f.slip.x(), f.slip.y()})}};
   return j;
-}
-
-std::optional<ControlMode> mode_from(const JsonNode& node) {
-  if (node.raw().is_null()) return std::nullopt;
-  const std::string mode = node.one_of({"position", "force"});
-  return mode == to_string(ControlMode::kForce) ? ControlMode::kForce : ControlMode::kPosition;
 }
 
 FingerSample finger_from(const JsonNode& node) {
@@ -241,18 +258,6 @@ ReplayStats stats_from(const JsonNode& node) {
   if (auto cpu = node.optional_child("cpu_time_s")) stats.cpu_time_s = cpu->number();
   stats.ticks = node.child("ticks").integer(0, INT64_MAX);
   return stats;
-}
-
-std::vector<Segment> segments_from(const JsonNode& node) {
-  std::vector<Segment> segments;
-  for (std::size_t i = 0; i < node.array_size(); ++i) {
-    const JsonNode element = node.element(i);
-    segments.push_back(segment_from(element));
-    if (segments.back().index != static_cast<int>(i)) {
-      element.child("index").fail(std::to_string(i));
-    }
-  }
-  return segments;
 }
 
 // Samples in time order, each in a known segment.

@@ -15,12 +15,13 @@
 
 namespace graspless::sim {
 
-Replayer::Replayer(const Plan& plan, const ReplayOptions& options, const ProgressCallback& progress)
+Replayer::Replayer(const Plan& plan, const motion::CommandSource& commands,
+                   const ReplayOptions& options, const ProgressCallback& progress)
     : plan_(plan),
       options_(options),
       progress_(progress),
       body_(plan.scene.object),
-      schedule_(plan, options.schedule),
+      schedule_(commands),
       world_(plan.scene, body_, plan.path.front().pose,
              WorldSettings{options.time_step, options.solver_iterations, options.finger_mass}),
       controller_(body_, plan.scene.fingers.radius, options.finger_mass, world_.gravity(),
@@ -263,8 +264,9 @@ motion::Trace Replayer::run() {
   return trace;
 }
 
-motion::Trace replay_plan(const Plan& plan, const ReplayOptions& options,
-                          const ProgressCallback& progress) {
+namespace {
+
+void require_replayable(const Plan& plan) {
   if (plan.path.empty()) throw InputError("plan: \"path\" is empty; nothing to replay");
   // A force controller limited to max_normal_force would press with less than the command and
   // replay some other plan; such a command is refused, never clamped.
@@ -281,7 +283,37 @@ motion::Trace replay_plan(const Plan& plan, const ReplayOptions& options,
       }
     }
   }
-  Replayer replayer(plan, options, progress);
+}
+
+}  // namespace
+
+motion::Trace replay_plan(const Plan& plan, const ReplayOptions& options,
+                          const ProgressCallback& progress) {
+  require_replayable(plan);
+  const motion::Schedule schedule(plan, options.schedule);
+  Replayer replayer(plan, schedule, options, progress);
+  motion::Trace trace = replayer.run();
+  trace.plan_digest = plan_digest(plan);
+  return trace;
+}
+
+motion::Trace replay_commands(const Plan& plan, const motion::CommandTrajectory& commands,
+                              ReplayOptions options, const ProgressCallback& progress) {
+  require_replayable(plan);
+  if (commands.plan_digest() != plan_digest(plan)) {
+    throw InputError("commands: key 'plan_digest': expected the plan's digest " +
+                     plan_digest(plan) + ", got " + commands.plan_digest() +
+                     " (the trajectory was exported from another plan)");
+  }
+  const double tick_rate = 1.0 / options.time_step;
+  if (std::fabs(commands.rate_hz() - tick_rate) > 1e-9 * tick_rate) {
+    throw InputError("commands: key 'rate_hz': expected the replay's tick rate " +
+                     std::to_string(tick_rate) + " Hz, got " + std::to_string(commands.rate_hz()) +
+                     " (export with --rate at the tick rate to replay the file)");
+  }
+  // The trace records the timing the commands were made with.
+  options.schedule = commands.options();
+  Replayer replayer(plan, commands, options, progress);
   motion::Trace trace = replayer.run();
   trace.plan_digest = plan_digest(plan);
   return trace;

@@ -82,7 +82,10 @@ struct Slot {
 
 class Replayer {
  public:
-  Replayer(const Plan& plan, const ReplayOptions& options, const ProgressCallback& progress);
+  // `commands` (a Schedule of the plan, or a trajectory exported from one) must outlive the
+  // replayer.
+  Replayer(const Plan& plan, const motion::CommandSource& commands, const ReplayOptions& options,
+           const ProgressCallback& progress);
   motion::Trace run();
 
  private:
@@ -104,7 +107,7 @@ class Replayer {
   ReplayOptions options_;
   const ProgressCallback& progress_;
   Body body_;
-  motion::Schedule schedule_;
+  const motion::CommandSource& schedule_;
   BulletWorld world_;
   ForceController controller_;
   std::vector<Slot> slots_;

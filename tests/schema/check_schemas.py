@@ -4,7 +4,7 @@
 Usage: check_schemas.py SOURCE_DIR GRASPLESS_BINARY WORK_DIR
 
 1. Every shipped scene and regression suite validates against its schema.
-2. A plan, a trace and a validation produced by GRASPLESS_BINARY (also a failed plan, a plan
+2. A plan, a trace, a validation and an exported command trajectory produced by GRASPLESS_BINARY (also a failed plan, a plan
    with --physics-check, and the trace and failed validation of an --unchecked replay) validate.
 3. Files the parsers refuse (an unknown scene key, a plan of the wrong format, a finger mode
    "sideways", ...) are refused by the schemas too, and by the binary (exit 2).
@@ -20,7 +20,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-SCHEMAS = ("scene", "plan", "trace", "validation", "suite")
+SCHEMAS = ("scene", "plan", "trace", "validation", "suite", "commands")
 BASELINE_FORMAT = "graspless-regress-baseline"
 MAX_ERRORS_SHOWN = 5
 COMMAND_TIMEOUT_S = 600
@@ -241,6 +241,10 @@ def check_produced(checker):
         checker.validate_file("trace", trace)
         checker.run(["validate", plan, trace, "-o", validation], [0], validation)
         checker.validate_file("validation", validation)
+        commands = work / "commands.json"
+        checker.run(["export", plan, "--trace", trace, "--rate", "20", "-o", commands], [0],
+                    commands)
+        checker.validate_file("commands", commands)
 
     def failed_planning():
         # One iteration cannot reach Plan B's goal: a failed plan with its reason, exit 1.
@@ -269,7 +273,7 @@ def check_produced(checker):
             raise Failure(f"{unchecked_validation}: a failed validation without \"diagnosis\"")
 
     failed_before = len(checker.failures)
-    checker.check("produced plan, trace and validation (plan_a, seed 1)", produce_and_validate)
+    checker.check("produced plan, trace, validation and commands (plan_a, seed 1)", produce_and_validate)
     if len(checker.failures) > failed_before:
         return False
     checker.check("produced failed plan (plan_b, --max-iterations 1)", failed_planning)

@@ -2,6 +2,7 @@
 # the guarded approach.
 graspless_add_test(sim_tests
   SOURCES bullet_world_test.cpp push_test.cpp contact_friction_test.cpp guarded_approach_test.cpp
+    command_export_test.cpp
   LIBS sim test_plans
   # The fingertip friction model is internal to sim (its header lives in sim/src).
   INCLUDES ${PROJECT_SOURCE_DIR}/sim/src)

@@ -170,4 +170,39 @@ TEST(VerifyCommand, NoVideoWritesTheRestAndRemovesAnEarlierVideo) {
   EXPECT_NE(html.find("No video was requested."), std::string::npos);
 }
 
+TEST(ExportCommand, WritesTheCommandsAsCsvOrJsonAndRefusesWhatARobotMustNotGet) {
+  const std::filesystem::path dir = ::testing::TempDir() + "export_command";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string plan = (dir / "plan.json").string();
+  ASSERT_EQ(run("plan " + kScenes + "plan_a.json -o " + plan + " --seed 1").exit_code, 0);
+  const CommandResult csv = run("export " + plan + " --rate 20 -o " + (dir / "c.csv").string());
+  ASSERT_EQ(csv.exit_code, 0) << csv.output;
+  EXPECT_NE(csv.output.find("at 20 Hz"), std::string::npos) << csv.output;
+  std::ifstream rows(dir / "c.csv");
+  std::string header;
+  std::getline(rows, header);
+  EXPECT_EQ(header.rfind("time,segment,object_x,object_y,object_theta,finger,event,phase,mode", 0),
+            0U);
+  const CommandResult json = run("export " + plan + " --rate 20 -o " + (dir / "c.json").string());
+  ASSERT_EQ(json.exit_code, 0) << json.output;
+  const auto file = nlohmann::json::parse(std::ifstream(dir / "c.json"));
+  EXPECT_EQ(file["format"], "graspless-commands");
+  EXPECT_EQ(file["rate_hz"], 20.0);
+  EXPECT_FALSE(file["events"].empty());
+  // Neither another extension nor a rate outside (0, 100000] nor a failed plan.
+  EXPECT_EQ(run("export " + plan + " --rate 20 -o " + (dir / "c.txt").string()).exit_code, 2);
+  EXPECT_EQ(run("export " + plan + " --rate 0 -o " + (dir / "d.csv").string()).exit_code, 2);
+  const std::string failed = (dir / "failed.json").string();
+  ASSERT_EQ(
+      run("plan " + kScenes + "plan_a.json -o " + failed + " --max-iterations 1 --profile paper")
+          .exit_code,
+      1);
+  const CommandResult refused =
+      run("export " + failed + " --rate 20 -o " + (dir / "e.csv").string());
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.output.find("status"), std::string::npos) << refused.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "e.csv"));
+}
+
 }  // namespace

@@ -3,6 +3,7 @@
 #include <functional>
 
 #include "graspless/model/plan.hpp"
+#include "graspless/motion/command_trajectory.hpp"
 #include "graspless/motion/schedule.hpp"
 #include "graspless/motion/trace.hpp"
 
@@ -75,5 +76,12 @@ using ProgressCallback = std::function<void(const ReplayProgress&)>;
 // recorded in the trace; a plan that cannot be replayed (e.g. an empty path) throws InputError.
 motion::Trace replay_plan(const Plan& plan, const ReplayOptions& options = {},
                           const ProgressCallback& progress = {});
+
+// Replays the commands of an exported trajectory instead of the plan's own schedule: what a
+// robot would execute from the exported file. The trajectory must come from this plan and be
+// sampled at the replay's tick rate (1 / options.time_step); then the trace is the one
+// replay_plan records with the trajectory's timing. Throws InputError naming the key otherwise.
+motion::Trace replay_commands(const Plan& plan, const motion::CommandTrajectory& commands,
+                              ReplayOptions options = {}, const ProgressCallback& progress = {});
 
 }  // namespace graspless::sim
