@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <ctime>
 #include <exception>
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -14,9 +16,11 @@
 #include "graspless/render/png_io.hpp"
 #include "graspless/render/video_encoder.hpp"
 #include "graspless/report/html_report.hpp"
+#include "graspless/report/html_writer.hpp"
 #include "graspless/report/moments.hpp"
 #include "graspless/report/timeline.hpp"
 #include "graspless/report/video.hpp"
+#include "view3d.hpp"
 
 namespace graspless::report {
 namespace {
@@ -47,6 +51,23 @@ void ensure_directory(const fs::path& directory) {
   if (error || !fs::is_directory(directory)) {
     throw std::runtime_error("cannot create the report directory '" + directory.string() +
                              "': " + (error ? error.message() : "not a directory"));
+  }
+}
+
+std::string png_data_uri(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << file.rdbuf();
+  if (!file) throw std::runtime_error("cannot read back the snapshot '" + path.string() + "'");
+  return "data:image/png;base64," + base64(bytes.str());
+}
+
+// The links become the pictures themselves.
+void inline_snapshots(const fs::path& directory, std::vector<SnapshotLinks>& snapshots) {
+  for (SnapshotLinks& snapshot : snapshots) {
+    for (std::string* link : {&snapshot.perspective, &snapshot.top}) {
+      *link = png_data_uri(directory / *link);
+    }
   }
 }
 
@@ -169,6 +190,13 @@ BundleResult write_report_bundle(const Plan& plan, const motion::Trace* trace,
       result.cancelled = true;
       return result;
     }
+    if (options.self_contained) inline_snapshots(directory, content.snapshots);
+  }
+  if (options.interactive_view) {
+    View3d view = view3d_section(timeline, options.three_js_directory);
+    content.view3d_html = std::move(view.html);
+    content.view3d_note = std::move(view.note);
+    if (!content.view3d_note.empty()) result.warnings.push_back(content.view3d_note);
   }
   if (options.video) {
     const fs::path video_path =

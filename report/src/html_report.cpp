@@ -49,6 +49,13 @@ svg.plot .grid { stroke: #e6e9ef; stroke-width: 1; }
 svg.plot .axes { fill: none; stroke: #8a93a3; stroke-width: 1; }
 svg.plot .series { fill: none; stroke-width: 1.6; stroke-linejoin: round; }
 svg.plot .band { fill: #e9e4f5; }
+.view3d canvas { width: 100%; display: block; background: #eceff4; border: 1px solid #d5d9e0; }
+.view3d-controls { display: flex; gap: 10px; align-items: center; flex-wrap: wrap; margin: 6px 0; }
+.view3d-controls input[type=range] { flex: 1; min-width: 200px; }
+.view3d-marks { position: relative; height: 6px; width: 100%; background: #e6e9ef; }
+.view3d-marks .mark { position: absolute; top: 0; height: 6px; }
+.view3d-marks .mark.regrasp { background: #9467bd; }
+.view3d-marks .mark.move { background: #9fb7e6; }
 svg.plot rect.hover { fill: transparent; }
 svg.plot rect.hover:hover { fill: rgba(35, 96, 205, 0.08); }
 .note { color: #5a6273; font-style: italic; }
@@ -96,6 +103,7 @@ std::string header_html(const MotionTimeline& timeline, const ReportContent& con
   for (const auto& [id, name] :
        std::vector<std::pair<std::string, std::string>>{{"summary", "Summary"},
                                                         {"validation", "Validation"},
+                                                        {"view3d", "3D view"},
                                                         {"snapshots", "Snapshots"},
                                                         {"video", "Video"},
                                                         {"plots", "Plots"},
@@ -303,6 +311,10 @@ std::string report_html(const MotionTimeline& timeline, const ReportContent& con
   html += header_html(timeline, content);
   html += summary_section(timeline, content);
   html += validation_section(content);
+  html += section("view3d", "3D view",
+                  content.view3d_html.empty()
+                      ? "<p class=\"note\">" + escape_html(content.view3d_note) + "</p>\n"
+                      : content.view3d_html);
   html += snapshots_section(content);
   html += video_section(timeline, content);
   html += plots_section(timeline, content.validation);

@@ -1,7 +1,7 @@
 # Tests of the report module: timeline, snapshot moments, plots, HTML, the bundle (snapshots,
 # video, report) and the `render` command.
 graspless_add_test(report_tests
-  SOURCES timeline_test.cpp html_test.cpp bundle_test.cpp render_command_test.cpp
+  SOURCES timeline_test.cpp html_test.cpp bundle_test.cpp render_command_test.cpp browser_test.cpp
     report_fixtures.cpp
   LIBS report render sim validate test_plans
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../render

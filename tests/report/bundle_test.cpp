@@ -50,10 +50,12 @@ void expect_links_resolve(const std::string& html, const std::filesystem::path& 
   for (auto it = std::sregex_iterator(html.begin(), html.end(), kLink);
        it != std::sregex_iterator(); ++it) {
     const std::string target = (*it)[1].str();
+    ++links;
+    // A self-contained report holds its pictures.
+    if (target.rfind("data:image/png;base64,", 0) == 0) continue;
     EXPECT_FALSE(contains(target, "://")) << target;
     EXPECT_NE(target.front(), '/') << target;
     EXPECT_TRUE(std::filesystem::exists(directory / target)) << target;
-    ++links;
   }
   EXPECT_GT(links, 0);
 }
@@ -97,12 +99,16 @@ TEST(Bundle, WritesSnapshotsVideoAndReportOfAReplay) {
 
   ASSERT_TRUE(result.report.has_value());
   const std::string html = read_text(*result.report);
-  for (const char* id : {"summary", "validation", "snapshots", "video", "plots", "plan", "scene",
-                         "planner-statistics", "replay"}) {
+  for (const char* id : {"summary", "validation", "view3d", "snapshots", "video", "plots", "plan",
+                         "scene", "planner-statistics", "replay"}) {
     EXPECT_TRUE(contains(html, std::string("<section id=\"") + id + "\">")) << id;
   }
   EXPECT_TRUE(contains(html, "<video controls"));
-  EXPECT_FALSE(contains(html, "<script"));
+  // Self-contained by default: the snapshots are in the page, and so is the 3D view's script.
+  EXPECT_TRUE(contains(html, "<img src=\"data:image/png;base64,"));
+  EXPECT_FALSE(contains(html, "<img src=\"snapshot-"));
+  EXPECT_TRUE(contains(html, "id=\"view3d-canvas\""));
+  EXPECT_TRUE(contains(html, "OrbitControls"));
   expect_links_resolve(html, directory.path());
   EXPECT_EQ(result.written().size(), 6U + 2U);
   expect_no_temporaries(directory);
@@ -153,6 +159,25 @@ TEST(Bundle, PlannedMotionVideoLastsThePlannedDurationOverThePlaybackSpeed) {
   EXPECT_EQ(video.width, 160);
   EXPECT_TRUE(result.snapshots.empty());
   expect_no_temporaries(directory);
+}
+
+TEST(Bundle, WithoutSelfContainmentOrThreeJsTheReportLinksItsPicturesAndSaysWhy) {
+  TestDirectory directory;
+  const Plan plan = push_regrasp_push_plan();
+  BundleOptions options = small_bundle();
+  options.video = false;
+  options.self_contained = false;
+  options.three_js_directory = directory.path() / "no-three-here";
+  const BundleResult result =
+      write_report_bundle(plan, nullptr, nullptr, directory.path(), options);
+  ASSERT_TRUE(result.report.has_value());
+  const std::string html = read_text(*result.report);
+  EXPECT_TRUE(contains(html, "<img src=\"snapshot-"));
+  EXPECT_FALSE(contains(html, "<script"));
+  EXPECT_TRUE(contains(html, "install the Debian package libjs-three"));
+  ASSERT_EQ(result.warnings.size(), 1U);
+  EXPECT_TRUE(contains(result.warnings[0], "libjs-three")) << result.warnings[0];
+  expect_links_resolve(html, directory.path());
 }
 
 TEST(Bundle, WithoutAChosenSpeedTheVideoLastsAtMostThirtySeconds) {

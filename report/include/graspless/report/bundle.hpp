@@ -38,6 +38,12 @@ struct BundleOptions {
   std::string title = "graspless report";
   std::vector<std::pair<std::string, std::string>> inputs;  // listed in the report, e.g. file names
   std::string command_line;  // shown in the report's footer with the version and the time
+  // report.html holds its snapshots as data: URIs (the PNG files are still written), so the page
+  // alone is the whole report apart from the video.
+  bool self_contained = true;
+  // The interactive 3D view (three.js, inline). Without three.js the report says so.
+  bool interactive_view = true;
+  std::filesystem::path three_js_directory = "/usr/share/javascript/three";
   std::function<void(const BundleProgress&)> on_progress;
   const std::atomic<bool>* cancel = nullptr;  // checked between frames
 };

@@ -33,11 +33,15 @@ struct ReportContent {
   // (e.g. "2026-12-17 16:50 UTC") and the command that wrote it.
   std::string written_at;
   std::string command_line;
+  // The interactive 3D view (its scripts and data inline), or why there is none.
+  std::string view3d_html;
+  std::string view3d_note = "No 3D view was requested.";
 };
 
-// The report as one self-contained HTML page: no scripts, no network; plots are inline SVG and
-// pictures are links into the report's folder. Sections (each an element id): summary,
-// validation, snapshots, video, plots, plan, scene, planner-statistics, replay.
+// The report as one HTML page that needs no network: plots are inline SVG, pictures are links
+// (into the report's folder, or data: URIs), and the only scripts are those of the 3D view when
+// `view3d_html` holds it. Sections (each an element id): summary, validation, view3d, snapshots,
+// video, plots, plan, scene, planner-statistics, replay.
 std::string report_html(const MotionTimeline& timeline, const ReportContent& content);
 
 }  // namespace graspless::report

@@ -11,6 +11,8 @@ namespace graspless::report {
 
 // Escapes &, <, >, " and ' for text and attribute values.
 std::string escape_html(std::string_view text);
+// RFC 4648 base64, for data: URIs.
+std::string base64(std::string_view bytes);
 
 // A number with `digits` significant digits, without a trailing exponent for everyday magnitudes;
 // "-" for NaN, "inf" / "-inf" for infinities.

@@ -1,0 +1,174 @@
+#include "view3d.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "graspless/model/body.hpp"
+#include "graspless/model/pose.hpp"
+#include "graspless/report/html_writer.hpp"
+
+namespace graspless::report {
+namespace {
+
+using nlohmann::json;
+
+// A tenth of a millimetre on a field in metres, a ten-thousandth of a unit anyway: far finer than
+// a pixel, and it keeps the numbers short.
+double rounded(double value) { return std::round(value * 1e4) / 1e4; }
+
+json rounded_array(std::initializer_list<double> values) {
+  json array = json::array();
+  for (const double value : values) array.push_back(rounded(value));
+  return array;
+}
+
+// The grid step of the pictures: 1, 2 or 5 times a power of ten near a tenth of the field.
+double grid_step(double field) {
+  const double raw = field / 10.0;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double factor : {1.0, 2.0, 5.0}) {
+    if (factor * decade >= raw * 0.7) return factor * decade;
+  }
+  return 10.0 * decade;
+}
+
+json finger_frame(const MotionTimeline& timeline, const Body& body, const MotionState& state,
+                  int slot, double tangential) {
+  const FingerState& finger = state.fingers[static_cast<std::size_t>(slot)];
+  if (!finger.present || !finger.mode) return json::array({0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  const motion::FingerTarget target = timeline.schedule().finger_target(slot, state.time);
+  if (target.finger) {
+    const Eigen::Isometry3d object = pose6_transform(state.object);
+    normal = object.linear() * body.face(target.finger->location.face).normal;
+  }
+  const int mode = *finger.mode == ControlMode::kForce ? 2 : 1;
+  return json::array({mode, finger.on_face ? 1 : 0, rounded(finger.center.x()),
+                      rounded(finger.center.y()), rounded(finger.center.z()), rounded(normal.x()),
+                      rounded(normal.y()), rounded(normal.z()), rounded(finger.normal_force),
+                      rounded(tangential)});
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return {};
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// Inline script text must not close its own element.
+std::string script_safe(std::string text) {
+  for (std::size_t at = text.find("</script"); at != std::string::npos;
+       at = text.find("</script", at + 2)) {
+    text.replace(at, 2, "<\\/");
+  }
+  return text;
+}
+
+}  // namespace
+
+json view3d_data(const MotionTimeline& timeline) {
+  const Plan& plan = timeline.plan();
+  const Scene& scene = plan.scene;
+  const Body body(scene.object);
+  json obstacles = json::array();
+  for (const Obstacle& o : scene.obstacles) {
+    obstacles.push_back(
+        rounded_array({o.center.x(), o.center.y(), o.size.x(), o.size.y(), o.size.z(), o.yaw}));
+  }
+  json footprint = json::array();
+  for (const Eigen::Vector2d& corner : body.footprint()) {
+    footprint.push_back(rounded_array({corner.x(), corner.y()}));
+  }
+  json segments = json::array();
+  for (const motion::Segment& s : timeline.segments()) {
+    segments.push_back({rounded(s.start_time), rounded(s.end_time), motion::to_string(s.kind)});
+  }
+  // Frames at the trace's samples (every few of them) for a replay, else at the same spacing
+  // through the planned motion.
+  const motion::Trace* trace = timeline.trace();
+  const std::size_t available =
+      trace != nullptr ? trace->samples.size()
+                       : static_cast<std::size_t>(std::ceil(timeline.duration() * 10.0)) + 1;
+  const std::size_t stride =
+      std::max<std::size_t>(1, (available + kView3dMaxFrames - 1) / kView3dMaxFrames);
+  json times = json::array();
+  json objects = json::array();
+  json planned = json::array();
+  json fingers = json::array();
+  for (std::size_t i = 0; i < available; i += stride) {
+    const double t = trace != nullptr
+                         ? trace->samples[i].time
+                         : std::min(timeline.duration(), static_cast<double>(i) / 10.0);
+    const MotionState state = timeline.at(t);
+    times.push_back(rounded(t));
+    const motion::Pose6& p = state.object;
+    objects.push_back(rounded_array({p.x, p.y, p.z, p.roll, p.pitch, p.yaw}));
+    planned.push_back(rounded_array({state.planned.x, state.planned.y, state.planned.yaw}));
+    json frame = json::array();
+    for (int s = 0; s < static_cast<int>(state.fingers.size()); ++s) {
+      const double tangential =
+          trace != nullptr && static_cast<std::size_t>(s) < trace->samples[i].fingers.size()
+              ? trace->samples[i].fingers[static_cast<std::size_t>(s)].tangential_force
+              : 0.0;
+      frame.push_back(finger_frame(timeline, body, state, s, tangential));
+    }
+    fingers.push_back(std::move(frame));
+  }
+  return {{"field", rounded_array({scene.field.x(), scene.field.y()})},
+          {"grid", grid_step(scene.field.maxCoeff())},
+          {"obstacles", std::move(obstacles)},
+          {"footprint", std::move(footprint)},
+          {"height", rounded(body.height())},
+          {"radius", scene.fingers.radius},
+          {"mu", scene.friction.object_finger},
+          {"max_force", scene.fingers.max_normal_force},
+          {"replayed", timeline.replayed()},
+          {"segments", std::move(segments)},
+          {"times", std::move(times)},
+          {"object", std::move(objects)},
+          {"planned", std::move(planned)},
+          {"fingers", std::move(fingers)}};
+}
+
+View3d view3d_section(const MotionTimeline& timeline,
+                      const std::filesystem::path& three_directory) {
+  View3d view;
+  const std::filesystem::path three = three_directory / "three.min.js";
+  const std::filesystem::path orbit = three_directory / "examples/js/controls/OrbitControls.js";
+  const std::string three_text = read_file(three);
+  const std::string orbit_text = read_file(orbit);
+  if (three_text.empty() || orbit_text.empty()) {
+    view.note = "No 3D view: " + (three_text.empty() ? three : orbit).string() +
+                " could not be read (install the Debian package libjs-three).";
+    return view;
+  }
+  view.html =
+      "<div class=\"view3d\"><canvas id=\"view3d-canvas\"></canvas>\n"
+      "<div class=\"view3d-controls\"><button id=\"view3d-play\" type=\"button\">play</button>"
+      " <label>speed <select id=\"view3d-speed\"><option value=\"1\">1x</option>"
+      "<option value=\"5\">5x</option><option value=\"10\" selected>10x</option>"
+      "<option value=\"30\">30x</option></select></label>"
+      " <input id=\"view3d-time\" type=\"range\" min=\"0\" max=\"0\" value=\"0\" step=\"1\">"
+      "<div id=\"view3d-marks\" class=\"view3d-marks\"></div></div>\n"
+      "<p id=\"view3d-readout\" class=\"note\"></p><pre id=\"view3d-selftest\" "
+      "hidden></pre></div>\n"
+      "<p class=\"note\">Drag to orbit, scroll to zoom. The object is where the " +
+      std::string(timeline.replayed() ? "replay" : "plan") +
+      " had it, the green ghost where the plan had it; fingertips are blue (position control) or "
+      "red (force control), faded while off their face. Arrows show the measured normal force "
+      "on the object, cones the friction cone (mu = " +
+      format_number(timeline.plan().scene.friction.object_finger, 3) +
+      ") at each contact, turning red as the friction used nears the limit. The trace records "
+      "the friction's size, not its direction.</p>\n"
+      "<script type=\"application/json\" id=\"view3d-data\">" +
+      script_safe(view3d_data(timeline).dump()) + "</script>\n<script>" + script_safe(three_text) +
+      "</script>\n<script>" + script_safe(orbit_text) + "</script>\n<script>" +
+      script_safe(kView3dScript) + "</script>\n";
+  return view;
+}
+
+}  // namespace graspless::report
