@@ -13,6 +13,8 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(GLPK REQUIRED)
 find_package(PNG REQUIRED)
+# The overlays' text (DejaVu Sans, rendered once into glyph bitmaps).
+find_package(Freetype REQUIRED)
 # SHA-256 digests of plans and traces (libcrypto only).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 set(CMAKE_MODULE_PATH "${_graspless_module_path}")

@@ -3,6 +3,7 @@
 add_library(render
   src/camera.cpp
   src/child_process.cpp
+  src/font.cpp
   src/font5x7.cpp
   src/gl_functions.cpp
   src/image.cpp
@@ -22,7 +23,7 @@ target_include_directories(render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURC
 # OSMesa only: linking libGL as well would route GL calls to a context-less dispatcher.
 target_link_libraries(render
   PUBLIC Eigen3::Eigen
-  PRIVATE graspless_build_flags PkgConfig::OSMESA PNG::PNG)
+  PRIVATE graspless_build_flags PkgConfig::OSMESA PNG::PNG Freetype::Freetype)
 
 # Adapter from the model's scene and plan to draw lists; separate so `render` stays model-free.
 if(TARGET model)

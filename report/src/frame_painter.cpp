@@ -150,7 +150,8 @@ FramePainter::FramePainter(const MotionTimeline& timeline, const PainterSettings
       perspective_(render::plan_camera(timeline.plan(), body_,
                                        static_cast<double>(settings.width) / settings.height)),
       top_(task_top_view(timeline.plan(), body_)),
-      text_scale_(std::max(1, settings.height / 360)) {
+      text_scale_(std::max(1, settings.height / 360)),
+      font_(render::Font::caption(9 * text_scale_)) {
   const Plan& plan = timeline.plan();
   backdrop_ = render::scene_backdrop(plan.scene, style_);
   backdrop_.polylines.push_back(render::planned_path(plan, style_));
@@ -221,10 +222,9 @@ void FramePainter::draw_caption(const MotionState& state) {
   }
   if (!fingers.empty()) text += "\n" + fingers;
   render::TextStyle style;
-  style.scale = text_scale_;
   style.padding = 3 * text_scale_;
   const int margin = 4 * text_scale_;
-  render::draw_text(frame_, margin, margin, text, style);
+  font_.draw(frame_, margin, margin, text, style);
 }
 
 void FramePainter::draw_legend() {
@@ -240,24 +240,23 @@ void FramePainter::draw_legend() {
   const int padding = 3 * scale;
   int width = padding;
   for (const auto& entry : entries) {
-    width += swatch + gap / 2 + render::text_width(entry.first, scale) + gap;
+    width += swatch + gap / 2 + font_.width(entry.first) + gap;
   }
   width += padding - gap;
-  const int height = swatch + 2 * padding;
+  const int height = std::max(swatch, font_.height("planned")) + 2 * padding;
   const int margin = 4 * scale;
   int x = margin;
   const int y = frame_.height() - margin - height;
   fill_rect(frame_, x, y, width, height, {20, 24, 32, 170});
   x += padding;
   render::TextStyle text_style;
-  text_style.scale = scale;
   text_style.backdrop = std::nullopt;
   text_style.padding = 0;
   for (const auto& [label, color] : entries) {
     fill_rect(frame_, x, y + padding, swatch, swatch, to_rgba8(color));
     x += swatch + gap / 2;
-    render::draw_text(frame_, x, y + padding, label, text_style);
-    x += render::text_width(label, scale) + gap;
+    font_.draw(frame_, x, y + padding, label, text_style);
+    x += font_.width(label) + gap;
   }
 }
 

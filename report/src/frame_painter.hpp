@@ -8,6 +8,7 @@
 #include "graspless/render/image.hpp"
 #include "graspless/render/renderer.hpp"
 #include "graspless/render/scene_draw_list.hpp"
+#include "graspless/render/text_overlay.hpp"
 #include "graspless/report/timeline.hpp"
 
 namespace graspless::report {
@@ -54,6 +55,7 @@ class FramePainter {
   render::Image frame_;
   render::Image inset_;
   int text_scale_ = 2;
+  render::Font font_;  // DejaVu Sans sized to the frame (the built-in font without it)
 };
 
 }  // namespace graspless::report

@@ -57,10 +57,10 @@ render::DrawList preview_draw_list(const Scene& scene, const Body& body,
 }
 
 void draw_caption(render::Image& image, const std::string& text) {
+  const int scale = std::max(1, image.height() / 360);
   render::TextStyle style;
-  style.scale = std::max(1, image.height() / 360);
-  style.padding = 3 * style.scale;
-  render::draw_text(image, 4 * style.scale, 4 * style.scale, text, style);
+  style.padding = 3 * scale;
+  render::Font::caption(9 * scale).draw(image, 4 * scale, 4 * scale, text, style);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <string>
 
 #include "graspless/render/image.hpp"
@@ -93,6 +94,57 @@ TEST(TextOverlay, NonAsciiDrawsAsQuestionMark) {
   draw_text(unknown, 0, 0, "\x01", plain_white(1));
   draw_text(question, 0, 0, "?", plain_white(1));
   EXPECT_EQ(unknown, question);
+}
+
+// The lowest row with a lit pixel of the text drawn alone at the top-left.
+int lowest_lit_row(const Font& font, const std::string& text) {
+  Image image(64, 64);
+  TextStyle style;
+  style.backdrop = std::nullopt;
+  style.padding = 0;
+  font.draw(image, 0, 0, text, style);
+  int lowest = -1;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      if (image.row(y)[static_cast<std::size_t>(x) * 4] > 0) lowest = y;
+    }
+  }
+  return lowest;
+}
+
+TEST(Font, DejaVuHasDescendersAndSmoothEdges) {
+  const Font font = Font::true_type(kCaptionFontFile, 18);
+  EXPECT_TRUE(font.anti_aliased());
+  // "p" reaches below the baseline that "o" sits on: the built-in font has no descenders.
+  EXPECT_GT(lowest_lit_row(font, "p"), lowest_lit_row(font, "o") + 2);
+  EXPECT_GT(font.width("mmm"), font.width("iii"));  // proportional
+  EXPECT_GT(font.height("a\nb"), font.height("a"));
+  Image image(40, 30);
+  TextStyle style;
+  style.backdrop = std::nullopt;
+  font.draw(image, 0, 0, "O", style);
+  bool partial = false;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const int value = image.row(y)[static_cast<std::size_t>(x) * 4];
+      partial = partial || (value > 0 && value < 255);
+    }
+  }
+  EXPECT_TRUE(partial) << "no anti-aliased edge pixels";
+}
+
+TEST(Font, AMissingFontFileIsNamedAndTheCaptionFallsBackToTheBuiltInFont) {
+  try {
+    Font::true_type("/nonexistent/font.ttf", 18);
+    FAIL() << "no error for a missing font";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("/nonexistent/font.ttf"), std::string::npos);
+  }
+  EXPECT_THROW(Font::true_type(kCaptionFontFile, 2), std::invalid_argument);
+  const Font built_in = Font::built_in(2);
+  EXPECT_FALSE(built_in.anti_aliased());
+  EXPECT_EQ(built_in.width("AB"), 24);
+  EXPECT_EQ(lowest_lit_row(built_in, "p"), lowest_lit_row(built_in, "o"));
 }
 
 }  // namespace
