@@ -197,6 +197,86 @@ std::string html_case_name(const SuiteReport& report, const CaseSummary& c) {
   return html;
 }
 
+std::optional<double> metric_of(const CaseMetrics& metrics, CaseMetric metric) {
+  const auto found = metrics.find(metric);
+  if (found == metrics.end()) return std::nullopt;
+  return found->second;
+}
+
+// A rate now against the baseline's: two bars (baseline grey, now green or red where it fell) and
+// the numbers, e.g. "0.875 (baseline 1, -0.125)".
+std::string trend_cell(std::optional<double> now, std::optional<double> baseline) {
+  if (!now && !baseline) return "-";
+  const auto bar = [](double y, double value, const char* colour) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "<rect x=\"0\" y=\"%.0f\" width=\"%.1f\" height=\"6\" fill=\"%s\"/>", y,
+                  100.0 * std::clamp(value, 0.0, 1.0), colour);
+    return std::string(text);
+  };
+  const bool fell = now && baseline && *now < *baseline - 1e-9;
+  const bool rose = now && baseline && *now > *baseline + 1e-9;
+  std::string svg = "<svg width=\"100\" height=\"14\" role=\"img\">";
+  if (baseline) svg += bar(0, *baseline, "#b8bcc4");
+  if (now) svg += bar(8, *now, fell ? "#c0392b" : "#2e8b57");
+  svg += "</svg> ";
+  std::string text = now ? format_number(*now, 3) : "-";
+  if (baseline) {
+    text += " (baseline " + format_number(*baseline, 3);
+    if (now) {
+      text += fell ? ", ▼ " : rose ? ", ▲ +" : ", = ";
+      text += fell || rose ? format_number(*now - *baseline, 3) : "";
+    }
+    text += ")";
+  }
+  return svg + escape_html(text);
+}
+
+std::string html_trends(const SuiteReport& report) {
+  if (report.baseline_metrics.empty()) {
+    return "<p>No baseline to compare with (" + escape_html(report.not_compared) + ").</p>\n";
+  }
+  report::HtmlTable table(
+      {"case", "planning success", "validation pass rate", "first-try pass rate (physics check)"});
+  for (const CaseSummary& c : report.cases) {
+    const auto base = report.baseline_metrics.find(c.info.name);
+    const CaseMetrics none;
+    const CaseMetrics& before = base == report.baseline_metrics.end() ? none : base->second;
+    const auto cell = [&](CaseMetric metric) {
+      return trend_cell(metric_of(c.metrics, metric), metric_of(before, metric));
+    };
+    const bool fell = [&] {
+      for (const CaseMetric metric :
+           {CaseMetric::kPlanningSuccessRate, CaseMetric::kValidationPassRate,
+            CaseMetric::kFirstTryPassRate}) {
+        const auto now = metric_of(c.metrics, metric);
+        const auto then = metric_of(before, metric);
+        if (then && (!now || *now < *then - 1e-9)) return true;
+      }
+      return false;
+    }();
+    table.add_row({escape_html(c.info.name), cell(CaseMetric::kPlanningSuccessRate),
+                   cell(CaseMetric::kValidationPassRate), cell(CaseMetric::kFirstTryPassRate)},
+                  fell ? "failed" : "");
+  }
+  return table.html();
+}
+
+// Every run that did not pass, with what went wrong and a link to its report.
+std::string html_failures(const SuiteReport& report) {
+  std::string html;
+  for (const RunResult& run : report.summary.runs) {
+    if (run.passed()) continue;
+    const std::string name = run.case_name + " seed " + std::to_string(run.seed);
+    html += "<li>" +
+            (run.report.empty()
+                 ? escape_html(name)
+                 : "<a href=\"" + escape_html(run.report) + "\">" + escape_html(name) + "</a>") +
+            ": " + escape_html(run_outcome(run)) + "</li>\n";
+  }
+  return html.empty() ? "<p>None.</p>\n" : "<ul>\n" + html + "</ul>\n";
+}
+
 constexpr const char* kStyle =
     "body{font-family:sans-serif;margin:1.5em;color:#222}"
     "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;"
@@ -212,6 +292,7 @@ SuiteReport make_report(RegressSummary summary, const Baseline* baseline,
   report.cases = summarize_cases(report.summary);
   if (baseline != nullptr) {
     report.comparison = compare_with_baseline(report.cases, *baseline);
+    for (const auto& [name, entry] : baseline->cases) report.baseline_metrics[name] = entry.metrics;
   } else {
     report.not_compared = not_compared.empty() ? "no baseline given" : std::move(not_compared);
   }
@@ -298,7 +379,10 @@ std::string report_index_html(const SuiteReport& report) {
         row.failed ? "failed" : "");
   }
   html += table.html();
-  html += "<p>Hover over a seed for its outcome; a seed links to its report.</p>\n</body></html>\n";
+  html += "<p>Hover over a seed for its outcome; a seed links to its report.</p>\n";
+  html += "<h2>Pass rates against the baseline</h2>\n" + html_trends(report);
+  html += "<h2>Failed runs</h2>\n" + html_failures(report);
+  html += "</body></html>\n";
   return html;
 }
 

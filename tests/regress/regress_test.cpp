@@ -563,4 +563,29 @@ TEST(Runner, AnExceptionInARunReachesTheCallerWithItsMessage) {
   }
 }
 
+TEST(Outputs, TheIndexShowsPassRatesAgainstTheBaselineAndLinksEveryFailedRun) {
+  const RegressSummary summary = full_summary();
+  const Baseline baseline = baseline_of(summary);
+  RegressSummary now = summary;
+  now.runs[1].validation_passed = false;  // a: validation pass rate 1 -> 0.5
+  now.runs[1].failed_checks = {"max_slip = 0.4 > 0.25 (segment 1, t = 2.00 s)"};
+  now.runs[2].validation_passed = true;  // b: 0.5 -> 1
+  const std::string html = report_index_html(make_report(now, &baseline));
+  const std::size_t trends = html.find("<h2>Pass rates against the baseline</h2>");
+  ASSERT_NE(trends, std::string::npos);
+  const std::string trend_table = html.substr(trends, html.find("<h2>Failed runs</h2>") - trends);
+  EXPECT_NE(trend_table.find("0.5 (baseline 1, ▼ -0.5)"), std::string::npos) << trend_table;
+  EXPECT_NE(trend_table.find("1 (baseline 0.5, ▲ +0.5)"), std::string::npos) << trend_table;
+  EXPECT_NE(trend_table.find("1 (baseline 1, = )"), std::string::npos) << trend_table;
+  const std::string failures = html.substr(html.find("<h2>Failed runs</h2>"));
+  EXPECT_NE(failures.find("<a href=\"a/seed-2/report.html\">a seed 2</a>: validation failed: "
+                          "max_slip = 0.4 &gt; 0.25"),
+            std::string::npos)
+      << failures;
+  EXPECT_EQ(failures.find("b seed 1"), std::string::npos) << "a passing run listed as failed";
+  // Without a baseline the index says why there are no trends.
+  const std::string alone = report_index_html(make_report(now, nullptr, "a shard"));
+  EXPECT_NE(alone.find("No baseline to compare with (a shard)"), std::string::npos);
+}
+
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
@@ -18,6 +19,8 @@ struct SuiteReport {
   std::vector<CaseSummary> cases;
   std::optional<Comparison> comparison;
   std::string not_compared;
+  // The baseline's metrics per case, for the trends in index.html; empty without a baseline.
+  std::map<std::string, CaseMetrics> baseline_metrics;
 };
 
 SuiteReport make_report(RegressSummary summary, const Baseline* baseline,
