@@ -56,8 +56,14 @@ void paste(render::Image& target, const render::Image& source, int x, int y) {
   }
 }
 
-// Even, so the inset can be centred exactly; a third of the frame height.
-int inset_size(int frame_height) { return std::max(2, (frame_height / 3) & ~1); }
+// The largest even size within width x height with the aspect (width / height) of `region`, so
+// that a top view of the region fills its picture.
+std::pair<int, int> fitted_size(const Eigen::Vector2d& region, int width, int height) {
+  const double aspect = region.y() > 0.0 ? region.x() / region.y() : 1.0;
+  const auto even = [](double v) { return std::max(2, static_cast<int>(std::lround(v)) & ~1); };
+  if (aspect >= static_cast<double>(width) / height) return {even(width), even(width / aspect)};
+  return {even(height * aspect), even(height)};
+}
 
 const char* moving_phase_name(motion::FingerPhase phase) {
   switch (phase) {
@@ -104,8 +110,9 @@ std::string finger_label(std::size_t slot, const FingerState& finger, bool repla
 }
 
 // Straight down on the region the task uses (every pose of the object with its fingers' reach,
-// the obstacles and the goal) with a margin, rather than the whole field: the object and the
-// fingers come out larger, and the perspective view already shows the whole field.
+// the obstacles and the goal) with a margin, clipped to the field: the object and the fingers
+// come out larger than in a view of the whole field, which the perspective view shows. Top views
+// are rendered in the shape of this region, so it fills the picture.
 render::Camera task_top_view(const Plan& plan, const Body& body) {
   const double reach = body.footprint_radius() + 2.0 * plan.scene.fingers.radius;
   Eigen::AlignedBox2d region;
@@ -150,15 +157,17 @@ FramePainter::FramePainter(const MotionTimeline& timeline, const PainterSettings
       perspective_(render::plan_camera(timeline.plan(), body_,
                                        static_cast<double>(settings.width) / settings.height)),
       top_(task_top_view(timeline.plan(), body_)),
+      top_size_(fitted_size(top_.ortho_half_extents, settings.width, settings.height)),
       text_scale_(std::max(1, settings.height / 360)),
       font_(render::Font::caption(9 * text_scale_)) {
   const Plan& plan = timeline.plan();
   backdrop_ = render::scene_backdrop(plan.scene, style_);
   backdrop_.polylines.push_back(render::planned_path(plan, style_));
   if (settings.top_inset) {
-    const int size = inset_size(settings.height);
+    const auto [width, height] =
+        fitted_size(top_.ortho_half_extents, settings.width / 3, settings.height / 3);
     inset_renderer_.emplace(
-        render::RenderSettings{.width = size, .height = size, .samples = settings.samples});
+        render::RenderSettings{.width = width, .height = height, .samples = settings.samples});
   }
 }
 
@@ -190,6 +199,10 @@ render::DrawList FramePainter::scene_at(const MotionState& state) const {
 const render::Image& FramePainter::paint(double t, View view) {
   const MotionState state = timeline_.at(t);
   const render::DrawList scene = scene_at(state);
+  // A top view fills a picture of its region's shape; a perspective view the whole frame.
+  const auto [width, height] =
+      view == View::kTop ? top_size_ : std::pair{settings_.width, settings_.height};
+  if (renderer_.width() != width || renderer_.height() != height) renderer_.resize(width, height);
   renderer_.render(scene, view == View::kTop ? top_ : perspective_, frame_);
   if (view == View::kPerspective && inset_renderer_) draw_inset(scene);
   draw_caption(state);
@@ -238,25 +251,39 @@ void FramePainter::draw_legend() {
   const int swatch = 7 * scale;
   const int gap = 4 * scale;
   const int padding = 3 * scale;
-  int width = padding;
-  for (const auto& entry : entries) {
-    width += swatch + gap / 2 + font_.width(entry.first) + gap;
-  }
-  width += padding - gap;
-  const int height = std::max(swatch, font_.height("planned")) + 2 * padding;
   const int margin = 4 * scale;
-  int x = margin;
-  const int y = frame_.height() - margin - height;
-  fill_rect(frame_, x, y, width, height, {20, 24, 32, 170});
-  x += padding;
+  const int line = std::max(swatch, font_.height("planned")) + padding;
+  // Entries in rows that fit the frame: a narrow top view gets two or three.
+  std::vector<std::vector<std::size_t>> rows(1);
+  int row_width = 0;
+  int widest = 0;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const int entry_width = swatch + gap / 2 + font_.width(entries[i].first);
+    const int needed = row_width + (rows.back().empty() ? 0 : gap) + entry_width;
+    if (!rows.back().empty() && needed + 2 * (margin + padding) > frame_.width()) {
+      rows.emplace_back();
+      row_width = 0;
+    }
+    row_width += (rows.back().empty() ? 0 : gap) + entry_width;
+    widest = std::max(widest, row_width);
+    rows.back().push_back(i);
+  }
+  const int height = static_cast<int>(rows.size()) * line + padding;
+  const int top = frame_.height() - margin - height;
+  fill_rect(frame_, margin, top, widest + 2 * padding, height, {20, 24, 32, 170});
   render::TextStyle text_style;
   text_style.backdrop = std::nullopt;
   text_style.padding = 0;
-  for (const auto& [label, color] : entries) {
-    fill_rect(frame_, x, y + padding, swatch, swatch, to_rgba8(color));
-    x += swatch + gap / 2;
-    font_.draw(frame_, x, y + padding, label, text_style);
-    x += font_.width(label) + gap;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    int x = margin + padding;
+    const int y = top + padding + static_cast<int>(r) * line;
+    for (const std::size_t i : rows[r]) {
+      const auto& [label, color] = entries[i];
+      fill_rect(frame_, x, y, swatch, swatch, to_rgba8(color));
+      x += swatch + gap / 2;
+      font_.draw(frame_, x, y, label, text_style);
+      x += font_.width(label) + gap;
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 
 #include "graspless/model/body.hpp"
 #include "graspless/render/camera.hpp"
@@ -52,6 +53,7 @@ class FramePainter {
   std::optional<render::Renderer> inset_renderer_;
   render::Camera perspective_;
   render::Camera top_;
+  std::pair<int, int> top_size_;  // of top views: the shape of the region they show
   render::Image frame_;
   render::Image inset_;
   int text_scale_ = 2;

@@ -76,12 +76,20 @@ TEST(Bundle, WritesSnapshotsVideoAndReportOfAReplay) {
   EXPECT_TRUE(result.warnings.empty()) << result.warnings.front();
   EXPECT_FALSE(result.cancelled);
 
-  // Start, the regrasp and the goal, each in two views of the requested size.
+  // Start, the regrasp and the goal, each in two views: the perspective of the requested size,
+  // the top view within that size in the shape of the region it shows (not 16:9 for this push).
   ASSERT_EQ(result.snapshots.size(), 6U);
   for (const auto& path : result.snapshots) {
     const render::Image image = render::read_png(path);
-    EXPECT_EQ(image.width(), kWidth) << path;
-    EXPECT_EQ(image.height(), kHeight) << path;
+    if (path.filename().string().find("-top.png") != std::string::npos) {
+      EXPECT_LE(image.width(), kWidth) << path;
+      EXPECT_LE(image.height(), kHeight) << path;
+      EXPECT_TRUE(image.width() == kWidth || image.height() == kHeight) << path;
+      EXPECT_NE(image.width() * kHeight, kWidth * image.height()) << path;
+    } else {
+      EXPECT_EQ(image.width(), kWidth) << path;
+      EXPECT_EQ(image.height(), kHeight) << path;
+    }
   }
   EXPECT_NE(render::read_png(result.snapshots[0]), render::read_png(result.snapshots[1]))
       << "perspective and top view are the same image";
