@@ -1,5 +1,6 @@
 #include "graspless/model/collision.hpp"
 
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/sphere.h>
@@ -14,13 +15,36 @@
 namespace graspless {
 namespace {
 
-struct PlacedObstacle {
-  std::shared_ptr<fcl::Boxd> shape;
-  fcl::Transform3d transform;
-  // A circle about the obstacle centre holding its footprint: a cheap reject before FCL.
-  Eigen::Vector2d center;
-  double footprint_radius;
+// What a broadphase query collects: the first narrowphase hit ends it.
+struct QueryHit {
+  bool hit = false;
 };
+
+bool stop_at_first_hit(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
+  auto* query = static_cast<QueryHit*>(data);
+  fcl::CollisionRequestd request;
+  request.gjk_solver_type = fcl::GST_INDEP;
+  fcl::CollisionResultd result;
+  query->hit = fcl::collide(a, b, request, result) > 0;
+  return query->hit;
+}
+
+struct QueryDistance {
+  double nearest = std::numeric_limits<double>::max();
+};
+
+bool nearest_distance(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data,
+                      double& bound) {
+  auto* query = static_cast<QueryDistance*>(data);
+  fcl::DistanceRequestd request;
+  request.gjk_solver_type = fcl::GST_INDEP;
+  request.enable_signed_distance = true;
+  fcl::DistanceResultd result;
+  fcl::distance(a, b, request, result);
+  query->nearest = std::min(query->nearest, result.min_distance);
+  bound = query->nearest;
+  return false;
+}
 
 std::shared_ptr<fcl::CollisionGeometryd> make_object_shape(const Scene& scene, const Body& body) {
   if (scene.object.shape == ShapeKind::kBox) {
@@ -62,19 +86,23 @@ struct CollisionChecker::Impl {
   double finger_radius = 0.0;
   std::shared_ptr<fcl::CollisionGeometryd> object_shape;
   std::shared_ptr<fcl::Sphered> finger_shape;
-  std::vector<PlacedObstacle> obstacles;
+  // The obstacles in an AABB tree: a query visits only those whose boxes overlap its own, so a
+  // check costs about log(n) rather than n (a thousand obstacles off the path cost little).
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacles;
+  fcl::DynamicAABBTreeCollisionManagerd obstacle_tree;
   const Body* body = nullptr;
 
   fcl::Transform3d object_transform(const Pose& pose) const {
     return planar_transform(pose.x, pose.y, object_height / 2, pose.theta);
   }
 
-  bool collides(const fcl::CollisionGeometryd& a, const fcl::Transform3d& ta,
-                const PlacedObstacle& obstacle) const {
-    fcl::CollisionRequestd request;
-    request.gjk_solver_type = fcl::GST_INDEP;
-    fcl::CollisionResultd result;
-    return fcl::collide(&a, ta, obstacle.shape.get(), obstacle.transform, request, result) > 0;
+  bool hits_an_obstacle(const std::shared_ptr<fcl::CollisionGeometryd>& shape,
+                        const fcl::Transform3d& transform) const {
+    if (obstacles.empty()) return false;
+    fcl::CollisionObjectd query(shape, transform);
+    QueryHit hit;
+    obstacle_tree.collide(&query, &hit, stop_at_first_hit);
+    return hit.hit;
   }
 };
 
@@ -88,13 +116,16 @@ CollisionChecker::CollisionChecker(const Scene& scene, const Body& body)
   impl_->object_shape = make_object_shape(scene, body);
   impl_->finger_shape = std::make_shared<fcl::Sphered>(scene.fingers.radius);
   impl_->body = &body;
+  std::vector<fcl::CollisionObjectd*> registered;
   for (const auto& obstacle : scene.obstacles) {
-    impl_->obstacles.push_back({std::make_shared<fcl::Boxd>(obstacle.size),
-                                planar_transform(obstacle.center.x(), obstacle.center.y(),
-                                                 obstacle.size.z() / 2, obstacle.yaw),
-                                obstacle.center,
-                                std::hypot(obstacle.size.x(), obstacle.size.y()) / 2});
+    impl_->obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(
+        std::make_shared<fcl::Boxd>(obstacle.size),
+        planar_transform(obstacle.center.x(), obstacle.center.y(), obstacle.size.z() / 2,
+                         obstacle.yaw)));
+    registered.push_back(impl_->obstacles.back().get());
   }
+  impl_->obstacle_tree.registerObjects(registered);
+  impl_->obstacle_tree.setup();
 }
 
 CollisionChecker::~CollisionChecker() = default;
@@ -113,27 +144,15 @@ bool CollisionChecker::object_inside_field(const Pose& pose) const {
 }
 
 bool CollisionChecker::object_clear_of_obstacles(const Pose& pose) const {
-  const fcl::Transform3d transform = impl_->object_transform(pose);
-  for (const auto& obstacle : impl_->obstacles) {
-    const double reach = impl_->body->footprint_radius() + obstacle.footprint_radius;
-    if ((obstacle.center - Eigen::Vector2d(pose.x, pose.y)).norm() > reach) continue;
-    if (impl_->collides(*impl_->object_shape, transform, obstacle)) return false;
-  }
-  return true;
+  return !impl_->hits_an_obstacle(impl_->object_shape, impl_->object_transform(pose));
 }
 
 bool CollisionChecker::sphere_free(const Eigen::Vector3d& world_center) const {
   const double radius = impl_->finger_radius;
   if (world_center.z() < radius - 1e-9) return false;
-  const fcl::Transform3d transform =
-      planar_transform(world_center.x(), world_center.y(), world_center.z(), 0.0);
-  for (const auto& obstacle : impl_->obstacles) {
-    if ((obstacle.center - world_center.head<2>()).norm() > radius + obstacle.footprint_radius) {
-      continue;
-    }
-    if (impl_->collides(*impl_->finger_shape, transform, obstacle)) return false;
-  }
-  return true;
+  return !impl_->hits_an_obstacle(
+      impl_->finger_shape,
+      planar_transform(world_center.x(), world_center.y(), world_center.z(), 0.0));
 }
 
 bool CollisionChecker::fingers_free(const Pose& pose,
@@ -154,18 +173,11 @@ bool CollisionChecker::fingers_free(const Pose& pose,
 }
 
 double CollisionChecker::object_obstacle_distance(const Pose& pose) const {
-  double nearest = std::numeric_limits<double>::max();
-  const fcl::Transform3d transform = impl_->object_transform(pose);
-  for (const auto& obstacle : impl_->obstacles) {
-    fcl::DistanceRequestd request;
-    request.gjk_solver_type = fcl::GST_INDEP;
-    request.enable_signed_distance = true;
-    fcl::DistanceResultd result;
-    fcl::distance(impl_->object_shape.get(), transform, obstacle.shape.get(), obstacle.transform,
-                  request, result);
-    nearest = std::min(nearest, result.min_distance);
-  }
-  return nearest;
+  QueryDistance query;
+  if (impl_->obstacles.empty()) return query.nearest;
+  fcl::CollisionObjectd object(impl_->object_shape, impl_->object_transform(pose));
+  impl_->obstacle_tree.distance(&object, &query, nearest_distance);
+  return query.nearest;
 }
 
 }  // namespace graspless
