@@ -1,6 +1,7 @@
 # GMRRT planner, the move checker, the plan checker and the benchmark runner.
 add_library(planner
   src/bench.cpp
+  src/bench_shards.cpp
   src/gmrrt.cpp
   src/gmrrt_sampling.cpp
   src/move_checker.cpp

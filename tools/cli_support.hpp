@@ -145,6 +145,7 @@ void add_stability_command(CLI::App& app, Action& action);
 void add_plan_command(CLI::App& app, Action& action);
 void add_check_plan_command(CLI::App& app, Action& action);
 void add_bench_command(CLI::App& app, Action& action);
+void add_bench_merge_command(CLI::App& app, Action& action);
 // replay, validate and verify.
 // `command_line` (the whole invocation) goes into the reports these commands write.
 void add_replay_commands(CLI::App& app, Action& action, const std::string& command_line);

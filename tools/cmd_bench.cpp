@@ -22,6 +22,7 @@ struct BenchArguments {
   int trials = 100;
   int jobs = 1;
   std::uint64_t seed = 1;
+  std::optional<std::string> trial_range;
   std::vector<std::string> planners{"gmrrt"};
   PlannerArguments planner;  // all but --seed, which is the base seed above
   std::optional<std::string> json;
@@ -88,6 +89,34 @@ std::vector<planner::TrialResult> run_choice(const Scene& scene, const PlannerCh
 #endif
 }
 
+struct TrialRange {
+  int first = 0;
+  int end = 0;
+};
+
+// "A:B": trials A to B - 1.
+TrialRange parse_trial_range(const std::string& text) {
+  const std::size_t colon = text.find(':');
+  const auto fail = [&text]() -> TrialRange {
+    throw InputError("option --trial-range: '" + text +
+                     "' is not FIRST:END with 0 <= FIRST < END <= 1000000, e.g. 0:25");
+  };
+  if (colon == std::string::npos) return fail();
+  try {
+    std::size_t used_first = 0;
+    std::size_t used_end = 0;
+    const int first = std::stoi(text.substr(0, colon), &used_first);
+    const int end = std::stoi(text.substr(colon + 1), &used_end);
+    if (used_first != colon || used_end != text.size() - colon - 1 || first < 0 || end <= first ||
+        end > 1000000) {
+      return fail();
+    }
+    return {first, end};
+  } catch (const std::logic_error&) {
+    return fail();
+  }
+}
+
 std::string problem_label(const std::string& path, const PlannerChoice& choice) {
   const std::string stem = std::filesystem::path(path).stem().string();
   return choice.spec == "gmrrt" ? stem : stem + " " + choice.spec;
@@ -122,9 +151,15 @@ void add_bench_command(CLI::App& app, Action& action) {
       "check-plan.");
   auto args = std::make_shared<BenchArguments>();
   command->add_option("scene", args->scene, "Scene file (JSON)")->required();
-  command->add_option("--trials", args->trials, "Number of trials")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
+  auto* trials = command->add_option("--trials", args->trials, "Number of trials")
+                     ->capture_default_str()
+                     ->check(CLI::Range(1, 1000000));
+  command
+      ->add_option("--trial-range", args->trial_range,
+                   "FIRST:END: run only trials FIRST to END - 1 of the bench, as one shard of it "
+                   "(each trial's seed depends on --seed and its index only; merge the shards' "
+                   "--json files with bench-merge)")
+      ->excludes(trials);
   command->add_option("--jobs", args->jobs, "Parallel worker threads")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
@@ -149,9 +184,12 @@ void add_bench_command(CLI::App& app, Action& action) {
       ProgressLine progress;
       nlohmann::json runs = nlohmann::json::array();
       bool all_good = true;
+      const TrialRange range =
+          args->trial_range ? parse_trial_range(*args->trial_range) : TrialRange{0, args->trials};
       for (const PlannerChoice& choice : choices) {
         planner::BenchOptions options;
-        options.trials = args->trials;
+        options.first_trial = range.first;
+        options.trials = range.end - range.first;
         options.jobs = args->jobs;
         options.seed = args->seed;
         options.time_limit_s = args->planner.time_limit;
@@ -168,7 +206,9 @@ void add_bench_command(CLI::App& app, Action& action) {
         tables << "planner " << choice.spec << "\n"
                << planner::format_bench_table(scene, label, summary) << std::flush;
         nlohmann::json run = planner::bench_to_json(label, summary, trials);
-        run["planner"] = choice.spec;
+        planner::add_identity(
+            run, {label, choice.spec, planner::scene_digest(scene), args->seed, choice.profile,
+                  args->planner.time_limit, args->planner.max_iterations, range.first, range.end});
         runs.push_back(std::move(run));
         all_good = all_good && summary.reached == summary.trials && summary.invalid_plans == 0;
         if (guard.interrupted()) {
@@ -184,6 +224,63 @@ void add_bench_command(CLI::App& app, Action& action) {
       }
       if (guard.interrupted()) return guard.exit_code();
       return all_good ? kSuccess : kNegative;
+    };
+  });
+}
+
+void add_bench_merge_command(CLI::App& app, Action& action) {
+  auto* command = app.add_subcommand(
+      "bench-merge",
+      "Merge the --json files of bench shards (bench --trial-range) into the result of the whole "
+      "bench: the same trials and, timings aside, the same statistics as one run with the same "
+      "--seed. The shards must be of this scene, one planner, one seed and budget, and cover "
+      "consecutive ranges without overlap. Exit 0 when merged (1 when a trial failed, as bench), "
+      "2 when the shards do not fit together.");
+  struct Arguments {
+    std::string scene;
+    std::vector<std::string> shards;
+    std::optional<std::string> json;
+  };
+  auto args = std::make_shared<Arguments>();
+  command->add_option("scene", args->scene, "Scene file (JSON) the shards were run on")->required();
+  command->add_option("shards", args->shards, "bench --json files of the shards")->required();
+  command->add_option("--json", args->json,
+                      "Write the merged trials and summary to this file (- for standard output)");
+  command->callback([args, &action] {
+    action = [args] {
+      const Scene scene = load_scene(args->scene);
+      std::vector<std::filesystem::path> inputs{args->scene};
+      std::vector<planner::BenchRun> shards;
+      for (const std::string& path : args->shards) {
+        const nlohmann::json document = read_json_file(path);
+        if (!document.is_object()) {
+          throw InputError(path + ": expected the --json of a bench with one --planner");
+        }
+        shards.push_back(planner::parse_bench_run(document, path));
+        inputs.emplace_back(path);
+        if (shards.back().identity.scene_digest != planner::scene_digest(scene)) {
+          throw InputError(path +
+                           ": key 'bench.scene_digest': the shard was run on another "
+                           "scene than " +
+                           args->scene);
+        }
+      }
+      std::optional<OutputFile> json_output;
+      if (args->json) json_output.emplace(*args->json, "--json", inputs);
+      const planner::BenchRun merged = planner::merge_bench_runs(std::move(shards));
+      const planner::BenchSummary summary = planner::summarize(merged.trials);
+      std::ostream& tables = json_output && json_output->to_stdout() ? std::cerr : std::cout;
+      tables << "planner " << merged.identity.planner << ", trials " << merged.identity.first_trial
+             << ":" << merged.identity.end_trial << " from " << args->shards.size() << " shards\n"
+             << planner::format_bench_table(scene, merged.identity.problem, summary) << std::flush;
+      if (json_output) {
+        nlohmann::json run =
+            planner::bench_to_json(merged.identity.problem, summary, merged.trials);
+        planner::add_identity(run, merged.identity);
+        json_output->write(run.dump(1) + "\n");
+        std::fprintf(json_output->messages(), "wrote %s\n", json_output->name().c_str());
+      }
+      return summary.reached == summary.trials && summary.invalid_plans == 0 ? kSuccess : kNegative;
     };
   });
 }

@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
   cli::add_plan_command(app, action);
   cli::add_check_plan_command(app, action);
   cli::add_bench_command(app, action);
+  cli::add_bench_merge_command(app, action);
   cli::add_replay_commands(app, action, command_line);
   cli::add_render_command(app, action, command_line);
   cli::add_export_command(app, action);

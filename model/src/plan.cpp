@@ -155,7 +155,9 @@ StepOutcomeCounts read_step_outcomes(const JsonNode& node) {
   return counts;
 }
 
-PlanStats read_stats(const JsonNode& node) {
+}  // namespace
+
+PlanStats plan_stats_from_json(const JsonNode& node) {
   node.require_object({"cpu_time_s", "regrasps", "candidates_per_face", "samples", "iterations",
                        "tree_nodes", "step_checks", "lp_solves", "step_outcomes",
                        "search_path_length", "search_rotation", "path_regrasps", "path_length",
@@ -190,8 +192,6 @@ PlanStats read_stats(const JsonNode& node) {
     stats.candidate_cap_reached = v->boolean();
   return stats;
 }
-
-}  // namespace
 
 nlohmann::json step_outcomes_to_json(const StepOutcomeCounts& counts) {
   json out = json::object();
@@ -301,7 +301,7 @@ Plan parse_plan(const json& document, std::string_view source_view) {
   plan.seed = root.child("seed").unsigned_integer();
   plan.profile = root.child("profile").string();
   plan.scene = parse_scene(root.child("scene").raw(), source + " (key 'scene')");
-  plan.stats = read_stats(root.child("stats"));
+  plan.stats = plan_stats_from_json(root.child("stats"));
   const Body body(plan.scene.object);
   const JsonNode path = root.child("path");
   for (std::size_t i = 0; i < path.array_size(); ++i) {

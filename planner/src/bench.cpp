@@ -21,7 +21,7 @@ namespace {
 
 TrialResult run_trial(const Scene& scene, const BenchOptions& options, int index) {
   PlannerOptions planner;
-  planner.seed = derive_seed(options.seed, static_cast<std::uint64_t>(index));
+  planner.seed = derive_seed(options.seed, static_cast<std::uint64_t>(index));  // global index
   planner.profile = options.profile;
   planner.time_limit_s = options.time_limit_s;
   planner.max_iterations = options.max_iterations;
@@ -106,11 +106,11 @@ std::vector<TrialResult> run_bench(const Scene& scene, const BenchOptions& optio
   int finished = 0;
   run_in_parallel(
       options.trials, options.jobs,
-      [&](int index) {
-        TrialResult result = run_trial(scene, options, index);
+      [&](int slot) {
+        TrialResult result = run_trial(scene, options, options.first_trial + slot);
         if (result.reason == "interrupted") return false;
         const std::lock_guard<std::mutex> lock(report_mutex);
-        slots[static_cast<std::size_t>(index)] = std::move(result);
+        slots[static_cast<std::size_t>(slot)] = std::move(result);
         ++finished;
         if (options.on_trial) options.on_trial(finished, options.trials);
         return true;

@@ -205,4 +205,55 @@ TEST(ExportCommand, WritesTheCommandsAsCsvOrJsonAndRefusesWhatARobotMustNotGet) 
   EXPECT_FALSE(std::filesystem::exists(dir / "e.csv"));
 }
 
+// Timings differ between runs; everything else must not.
+nlohmann::json without_timings(nlohmann::json run) {
+  for (nlohmann::json& trial : run["trials"]) {
+    for (const char* key : {"cpu_time_s", "check_cpu_s", "simplify_cpu_s"}) trial.erase(key);
+  }
+  nlohmann::json kept = nlohmann::json::object();
+  for (const auto& [key, value] : run["summary"].items()) {
+    const bool timing = key.find("cpu") != std::string::npos ||
+                        key.find("ratio") != std::string::npos ||
+                        key.find("share") != std::string::npos;
+    if (!timing) kept[key] = value;
+  }
+  run["summary"] = kept;
+  return run;
+}
+
+TEST(BenchMerge, ShardsMergeIntoTheWholeBenchAndMisfitsAreRefused) {
+  const std::filesystem::path dir = ::testing::TempDir() + "bench_merge";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string scene = kScenes + "plan_a.json";
+  const auto json = [&](const char* name) { return (dir / name).string(); };
+  const std::string bench = "bench " + scene + " --max-iterations 2000 ";
+  ASSERT_EQ(run(bench + "--trials 5 --json " + json("whole.json")).exit_code, 0);
+  ASSERT_EQ(run(bench + "--trial-range 0:2 --json " + json("a.json")).exit_code, 0);
+  ASSERT_EQ(run(bench + "--trial-range 2:5 --json " + json("b.json")).exit_code, 0);
+  const CommandResult merged = run("bench-merge " + scene + " " + json("b.json") + " " +
+                                   json("a.json") + " --json " + json("merged.json"));
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  const auto read = [](const std::string& path) {
+    return nlohmann::json::parse(std::ifstream(path));
+  };
+  EXPECT_EQ(without_timings(read(json("merged.json"))), without_timings(read(json("whole.json"))));
+  // Overlapping shards, another seed, another scene and a gap are refused.
+  ASSERT_EQ(run(bench + "--trial-range 1:3 --json " + json("overlap.json")).exit_code, 0);
+  EXPECT_EQ(
+      run("bench-merge " + scene + " " + json("a.json") + " " + json("overlap.json")).exit_code, 2);
+  ASSERT_EQ(run(bench + "--trial-range 2:5 --seed 9 --json " + json("seed9.json")).exit_code, 0);
+  const CommandResult other_seed =
+      run("bench-merge " + scene + " " + json("a.json") + " " + json("seed9.json"));
+  EXPECT_EQ(other_seed.exit_code, 2);
+  EXPECT_NE(other_seed.output.find("another bench"), std::string::npos) << other_seed.output;
+  EXPECT_EQ(run("bench-merge " + kScenes + "plan_b.json " + json("a.json")).exit_code, 2);
+  ASSERT_EQ(run(bench + "--trial-range 3:5 --json " + json("late.json")).exit_code, 0);
+  const CommandResult gap =
+      run("bench-merge " + scene + " " + json("a.json") + " " + json("late.json"));
+  EXPECT_EQ(gap.exit_code, 2);
+  EXPECT_NE(gap.output.find("gap"), std::string::npos) << gap.output;
+  EXPECT_EQ(run(bench + "--trial-range 4:2").exit_code, 2);
+}
+
 }  // namespace

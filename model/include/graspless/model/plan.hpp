@@ -17,6 +17,8 @@
 
 namespace graspless {
 
+class JsonNode;  // graspless/model/json_reader.hpp
+
 enum class WaypointAction { kStart, kMove, kRegrasp };
 const char* to_string(WaypointAction action);
 
@@ -127,8 +129,9 @@ PathMeasure measure_path(std::span<const Waypoint> path, const Eigen::Vector3d& 
 std::string plan_digest(const Plan& plan);
 
 nlohmann::json plan_to_json(const Plan& plan);
-// The "stats" object of a plan file.
+// The "stats" object of a plan file, and back (InputError naming the key for a bad one).
 nlohmann::json plan_stats_to_json(const PlanStats& stats);
+PlanStats plan_stats_from_json(const JsonNode& node);
 // A waypoint's finger locations and controls, in finger order.
 std::vector<FingerLocation> locations_of(const Waypoint& waypoint);
 std::vector<FingerControl> controls_of(const Waypoint& waypoint);

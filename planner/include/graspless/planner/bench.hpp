@@ -6,6 +6,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "graspless/model/plan.hpp"
@@ -30,6 +31,9 @@ struct TrialResult {
 
 struct BenchOptions {
   int trials = 100;
+  // The trials run are first_trial .. first_trial + trials - 1: a shard of a larger bench, whose
+  // trials are those the whole bench would run with these indices.
+  int first_trial = 0;
   int jobs = 1;
   std::uint64_t seed = 1;
   std::optional<std::string> profile;
@@ -43,7 +47,8 @@ struct BenchOptions {
   std::function<Plan(const Scene&, const PlannerOptions&)> planner;
 };
 
-// Trial i plans with seed derive_seed(options.seed, i), so results do not depend on `jobs`.
+// Trial i plans with seed derive_seed(options.seed, i), so results do not depend on `jobs` nor on
+// how the trials are split into shards.
 // Trials not run because of `cancel` are left out of the result.
 std::vector<TrialResult> run_bench(const Scene& scene, const BenchOptions& options);
 
@@ -103,5 +108,35 @@ std::string format_bench_table(const Scene& scene, const std::string& label,
 std::string format_step_outcomes(const StepOutcomeCounts& counts);
 nlohmann::json bench_to_json(const std::string& label, const BenchSummary& summary,
                              const std::vector<TrialResult>& trials);
+
+// What makes bench runs parts of one bench: the same scene, planner, base seed and budget.
+struct BenchIdentity {
+  std::string problem;
+  std::string planner;
+  std::string scene_digest;  // sha256 of the scene's canonical JSON
+  std::uint64_t seed = 0;
+  std::optional<std::string> profile;
+  std::optional<double> time_limit_s;
+  std::optional<std::int64_t> max_iterations;
+  int first_trial = 0;  // the range this run covers: [first_trial, end_trial)
+  int end_trial = 0;
+
+  bool same_bench(const BenchIdentity& other) const;
+};
+std::string scene_digest(const Scene& scene);
+void add_identity(nlohmann::json& run, const BenchIdentity& identity);
+
+// A run read back from bench --json: its identity and trials. Throws InputError naming the
+// source and the key.
+struct BenchRun {
+  BenchIdentity identity;
+  std::vector<TrialResult> trials;
+};
+BenchRun parse_bench_run(const nlohmann::json& json, std::string_view source);
+
+// Shards of one bench into the run the whole bench would have been: trials in index order, the
+// summary recomputed. Throws InputError when they belong to different benches, overlap or leave
+// a gap.
+BenchRun merge_bench_runs(std::vector<BenchRun> shards);
 
 }  // namespace graspless::planner
