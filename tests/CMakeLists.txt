@@ -64,6 +64,16 @@ add_test(NAME schema_tests
     ${PROJECT_SOURCE_DIR} $<TARGET_FILE:graspless> ${CMAKE_CURRENT_BINARY_DIR}/schema_work)
 set_tests_properties(schema_tests PROPERTIES LABELS sweep TIMEOUT 300)
 
+# A single-node Slurm cluster (munged, slurmctld, slurmd in a temporary directory) runs a suite
+# and a bench as array jobs through tools/slurm-sweep; the merged results must equal one machine's.
+# Needs root: `tools/test --cluster` runs it, the default run leaves it out.
+if(NOT GRASPLESS_SANITIZE AND NOT GRASPLESS_FUZZ)
+  add_test(NAME slurm_cluster
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh ${PROJECT_SOURCE_DIR}
+      $<TARGET_FILE:graspless>)
+  set_tests_properties(slurm_cluster PROPERTIES LABELS cluster TIMEOUT 600)
+endif()
+
 # cmake --install, then examples/consumer built against the installed package and run. Not in the
 # sanitizer and fuzz builds, whose libraries need their instrumentation at link time.
 if(NOT GRASPLESS_SANITIZE AND NOT GRASPLESS_FUZZ)
