@@ -257,23 +257,29 @@ std::string command_line(int argc, const char* const* argv) {
   return line;
 }
 
-void add_video_speed_option(CLI::App& command, std::optional<double>& speed) {
-  // Written out rather than CLI::Range, which lets "nan" through.
-  const CLI::Validator in_range(
-      [](std::string& text) -> std::string {
-        double value = 0.0;
+CLI::Validator number_validator(std::function<bool(double)> accepts, std::string expected,
+                                std::string type_name) {
+  return CLI::Validator(
+      [accepts = std::move(accepts), expected = std::move(expected)](std::string& text) {
+        double value = std::nan("");
         try {
           std::size_t used = 0;
           value = std::stod(text, &used);
-          if (used != text.size()) value = 0.0;
+          if (used != text.size()) value = std::nan("");
         } catch (const std::exception&) {
-          value = 0.0;
+          value = std::nan("");
         }
-        if (value >= report::kMinPlaybackSpeed && value <= report::kMaxPlaybackSpeed) return {};
-        return "value " + text +
-               " not in range: expected seconds of motion per second of video in [0.001, 1000]";
+        return std::isnan(value) || !accepts(value)
+                   ? "value " + text + " not in range: expected " + expected
+                   : std::string();
       },
-      "SPEED");
+      std::move(type_name));
+}
+
+void add_video_speed_option(CLI::App& command, std::optional<double>& speed) {
+  const CLI::Validator in_range = number_validator(
+      [](double v) { return v >= report::kMinPlaybackSpeed && v <= report::kMaxPlaybackSpeed; },
+      "seconds of motion per second of video in [0.001, 1000]", "SPEED");
   command
       .add_option("--video-speed", speed,
                   "Video playback speed: seconds of motion per second of video, in [0.001, 1000] "

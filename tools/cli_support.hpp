@@ -21,23 +21,16 @@ inline constexpr int kNegative = 1;  // no plan found, validation failed, regres
 inline constexpr int kBadInput = 2;
 inline constexpr int kInternalError = 3;
 
-// Seconds for a budget: positive and finite. CLI::PositiveNumber lets "nan" through, and a NaN
-// budget would never run out.
+// A number that `accepts` takes; otherwise "value TEXT not in range: expected EXPECTED". Written
+// out because CLI::Range and CLI::PositiveNumber let "nan" through, and a NaN budget would never
+// run out. Text that is not a number at all is refused the same way.
+CLI::Validator number_validator(std::function<bool(double)> accepts, std::string expected,
+                                std::string type_name);
+
+// Seconds for a budget: positive and finite.
 inline CLI::Validator finite_positive_seconds() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double value = 0.0;
-        try {
-          std::size_t used = 0;
-          value = std::stod(text, &used);
-          if (used != text.size()) value = 0.0;
-        } catch (const std::exception&) {
-          value = 0.0;
-        }
-        if (std::isfinite(value) && value > 0.0) return {};
-        return "value " + text + " not in range: expected a positive, finite number of seconds";
-      },
-      "POSITIVE");
+  return number_validator([](double v) { return std::isfinite(v) && v > 0.0; },
+                          "a positive, finite number of seconds", "POSITIVE");
 }
 
 // What a subcommand does once its arguments are parsed; returns the exit code.

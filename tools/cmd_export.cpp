@@ -84,20 +84,8 @@ int run_export(const ExportArguments& args) {
 // Rates a controller can use: finite, positive and at most 100 kHz (a 300 s plan at that rate is
 // already 30 million samples).
 CLI::Validator rate_in_range() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double value = 0.0;
-        try {
-          std::size_t used = 0;
-          value = std::stod(text, &used);
-          if (used != text.size()) value = 0.0;
-        } catch (const std::exception&) {
-          value = 0.0;
-        }
-        if (std::isfinite(value) && value > 0.0 && value <= 100000.0) return {};
-        return "value " + text + " not in range: expected a rate in (0, 100000] Hz";
-      },
-      "HZ");
+  return number_validator([](double v) { return v > 0.0 && v <= 100000.0; },
+                          "a rate in (0, 100000] Hz", "HZ");
 }
 
 }  // namespace

@@ -28,21 +28,14 @@ bool force_controlled(const FingerTarget& target) { return target.force_controll
 std::string event_kind(const CommandTrajectory& trajectory, std::size_t index, int slot) {
   const CommandSample& sample = trajectory.samples()[index];
   const FingerTarget& target = sample.fingers[static_cast<std::size_t>(slot)];
-  switch (target.phase) {
-    case FingerPhase::kAbsent:
-      return "absent";
-    case FingerPhase::kLift:
-      return "lift";
-    case FingerPhase::kTravel:
-      return "travel";
-    case FingerPhase::kApproach:
-      // Position fingers creep the last guard distance and stop at first contact.
-      return !force_controlled(target) && target.gap <= trajectory.guard_distance() + 1e-12
-                 ? "guarded_approach"
-                 : "approach";
-    case FingerPhase::kEngaged:
-      break;
+  if (target.phase == FingerPhase::kApproach) {
+    // Position fingers creep the last guard distance and stop at first contact.
+    return !force_controlled(target) && target.gap <= trajectory.guard_distance() + 1e-12
+               ? "guarded_approach"
+               : "approach";
   }
+  // Absent, lifting and travelling fingers do what their phase says.
+  if (target.phase != FingerPhase::kEngaged) return to_string(target.phase);
   const auto& segments = trajectory.segments();
   const auto segment = static_cast<std::size_t>(
       std::clamp<int>(sample.segment, 0, std::max(0, static_cast<int>(segments.size()) - 1)));
