@@ -4,7 +4,6 @@
 
 #include <atomic>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -44,20 +43,33 @@ bool contains(const std::string& text, const std::string& part) {
 }
 
 // Every file the report points at (images, video, links) exists inside the bundle's folder.
+// Every src="..." and href="..." of the page (but in-page "#anchors"). A plain scan rather than
+// a regex: a self-contained page has attribute values of hundreds of kilobytes, which the
+// standard library's recursive regex matcher overflows the stack on.
+std::vector<std::string> link_targets(const std::string& html) {
+  std::vector<std::string> targets;
+  for (const std::string attribute : {"src=\"", "href=\""}) {
+    for (std::size_t at = html.find(attribute); at != std::string::npos;
+         at = html.find(attribute, at + 1)) {
+      const std::size_t begin = at + attribute.size();
+      const std::size_t end = html.find('"', begin);
+      if (end == std::string::npos) break;
+      if (end > begin && html[begin] != '#') targets.push_back(html.substr(begin, end - begin));
+    }
+  }
+  return targets;
+}
+
 void expect_links_resolve(const std::string& html, const std::filesystem::path& directory) {
-  static const std::regex kLink(R"re((?:src|href)="([^"#][^"]*)")re");
-  int links = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), kLink);
-       it != std::sregex_iterator(); ++it) {
-    const std::string target = (*it)[1].str();
-    ++links;
+  const std::vector<std::string> targets = link_targets(html);
+  for (const std::string& target : targets) {
     // A self-contained report holds its pictures.
     if (target.rfind("data:image/png;base64,", 0) == 0) continue;
     EXPECT_FALSE(contains(target, "://")) << target;
     EXPECT_NE(target.front(), '/') << target;
     EXPECT_TRUE(std::filesystem::exists(directory / target)) << target;
   }
-  EXPECT_GT(links, 0);
+  EXPECT_GT(targets.size(), 0U);
 }
 
 void expect_no_temporaries(const TestDirectory& directory) {
