@@ -52,7 +52,7 @@ PipelineResult physics_checked(const Scene& scene, const PipelineOptions& option
   if (result.plan.reason == "interrupted") {
     result.outcome = PipelineOutcome::kInterruptedPlanning;
   } else if (result.plan.reached) {
-    result.check = planner::check_plan(result.plan);
+    // plan_with_physics_check throws for a plan check_plan rejects, so `check` stays valid.
     result.outcome = PipelineOutcome::kValidated;
   } else {
     result.outcome = result.validation ? PipelineOutcome::kValidated : PipelineOutcome::kNoPlan;

@@ -56,11 +56,11 @@ render::DrawList preview_draw_list(const Scene& scene, const Body& body,
   return list;
 }
 
-void draw_caption(render::Image& image, const std::string& text) {
+void draw_caption(render::Image& image, const render::Font& font, const std::string& text) {
   const int scale = std::max(1, image.height() / 360);
   render::TextStyle style;
   style.padding = 3 * scale;
-  render::Font::caption(9 * scale).draw(image, 4 * scale, 4 * scale, text, style);
+  font.draw(image, 4 * scale, 4 * scale, text, style);
 }
 
 }  // namespace
@@ -86,11 +86,12 @@ PreviewResult write_scene_preview(const Scene& scene, const fs::path& directory,
   const std::string caption =
       options.title + ": start (object), goal (green), " + std::to_string(result.candidates) +
       " candidate finger locations on " + std::to_string(result.usable_faces) + " faces (purple)";
+  const render::Font font = render::Font::caption(9 * std::max(1, options.height / 360));
   fs::create_directories(directory);
   for (const auto& [camera, name] :
        {std::pair{perspective, "preview_perspective.png"}, std::pair{top, "preview_top.png"}}) {
     render::Image image = renderer.render(list, camera);
-    draw_caption(image, caption);
+    draw_caption(image, font, caption);
     render::write_png(image, directory / name);
     result.images.push_back(directory / name);
   }

@@ -7,6 +7,7 @@
 
 #include "graspless/model/body.hpp"
 #include "graspless/model/pose.hpp"
+#include "graspless/render/scene_draw_list.hpp"
 #include "graspless/report/html_writer.hpp"
 
 namespace graspless::report {
@@ -22,16 +23,6 @@ json rounded_array(std::initializer_list<double> values) {
   json array = json::array();
   for (const double value : values) array.push_back(rounded(value));
   return array;
-}
-
-// The grid step of the pictures: 1, 2 or 5 times a power of ten near a tenth of the field.
-double grid_step(double field) {
-  const double raw = field / 10.0;
-  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double factor : {1.0, 2.0, 5.0}) {
-    if (factor * decade >= raw * 0.7) return factor * decade;
-  }
-  return 10.0 * decade;
 }
 
 json finger_frame(const MotionTimeline& timeline, const Body& body, const MotionState& state,
@@ -119,7 +110,8 @@ json view3d_data(const MotionTimeline& timeline) {
     fingers.push_back(std::move(frame));
   }
   return {{"field", rounded_array({scene.field.x(), scene.field.y()})},
-          {"grid", grid_step(scene.field.maxCoeff())},
+          // The snapshots' grid, so that view and pictures read alike.
+          {"grid", render::scene_backdrop(scene).floor->grid_spacing},
           {"obstacles", std::move(obstacles)},
           {"footprint", std::move(footprint)},
           {"height", rounded(body.height())},
