@@ -6,6 +6,7 @@ add_library(motion
   src/command_trajectory.cpp
   src/schedule_build.cpp
   src/trace.cpp
+  src/trace_samples.cpp
 )
 add_library(graspless::motion ALIAS motion)
 target_include_directories(motion PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -276,16 +276,28 @@ CLI::Validator number_validator(std::function<bool(double)> accepts, std::string
       std::move(type_name));
 }
 
-void add_video_speed_option(CLI::App& command, std::optional<double>& speed) {
+std::vector<CLI::Option*> add_video_options(CLI::App& command, VideoArguments& video) {
   const CLI::Validator in_range = number_validator(
       [](double v) { return v >= report::kMinPlaybackSpeed && v <= report::kMaxPlaybackSpeed; },
       "seconds of motion per second of video in [0.001, 1000]", "SPEED");
-  command
-      .add_option("--video-speed", speed,
-                  "Video playback speed: seconds of motion per second of video, in [0.001, 1000] "
-                  "(default: real time, or faster for replays over 30 s so that the video lasts "
-                  "30 s); the video may last at most 30 minutes, and its caption shows the speed")
-      ->check(in_range);
+  CLI::Option* speed =
+      command
+          .add_option("--video-speed", video.speed,
+                      "Video playback speed: seconds of motion per second of video, in [0.001, "
+                      "1000] (default: real time, or faster for replays over 30 s so that the "
+                      "video lasts 30 s); the video may last at most 30 minutes, and its caption "
+                      "shows the speed")
+          ->check(in_range);
+  CLI::Option* antialias = command.add_flag(
+      "--video-antialias", video.antialias,
+      "Render the video's frames with 4x multisampling, as the PNG snapshots always are (smoother "
+      "edges, about twice the video's time)");
+  return {speed, antialias};
+}
+
+void apply_video_arguments(const VideoArguments& video, report::BundleOptions& options) {
+  options.playback_speed = video.speed;
+  options.video_samples = video.antialias ? options.samples : 1;
 }
 
 }  // namespace graspless::cli

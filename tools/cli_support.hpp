@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "graspless/report/bundle.hpp"
+
 namespace graspless::cli {
 
 // Exit codes (plus 130/143 after SIGINT/SIGTERM).
@@ -130,9 +132,18 @@ class OutputFile {
   std::filesystem::path path_;
 };
 
-// --video-speed of render and verify: seconds of motion per second of video, in [0.001, 1000].
-// Left out, a replay plays in real time up to 30 s and faster beyond, so the video lasts 30 s.
-void add_video_speed_option(CLI::App& command, std::optional<double>& speed);
+// The video options of render and verify.
+struct VideoArguments {
+  // --video-speed: seconds of motion per second of video, in [0.001, 1000]. Left out, a replay
+  // plays in real time up to 30 s and faster beyond, so the video lasts 30 s.
+  std::optional<double> speed;
+  // --video-antialias: multisample the video's frames as the snapshots are (twice the time).
+  bool antialias = false;
+};
+// Adds --video-speed and --video-antialias; returns them, for excludes().
+std::vector<CLI::Option*> add_video_options(CLI::App& command, VideoArguments& video);
+// What the bundle takes from them.
+void apply_video_arguments(const VideoArguments& video, report::BundleOptions& options);
 
 void add_stability_command(CLI::App& app, Action& action);
 void add_plan_command(CLI::App& app, Action& action);

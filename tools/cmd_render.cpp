@@ -26,7 +26,7 @@ struct RenderArguments {
   std::string out;
   std::optional<std::string> video;
   std::string size = "1280x720";
-  std::optional<double> video_speed;
+  VideoArguments video_options;
   std::string command_line;
 };
 
@@ -71,10 +71,12 @@ bool is_scene_file(const std::string& path) {
 }
 
 int run_scene_preview(const RenderArguments& args) {
-  for (const auto& [given, option] : {std::pair{args.trace.has_value(), "--trace"},
-                                      std::pair{args.validation.has_value(), "--validation"},
-                                      std::pair{args.video.has_value(), "--video"},
-                                      std::pair{args.video_speed.has_value(), "--video-speed"}}) {
+  for (const auto& [given, option] :
+       {std::pair{args.trace.has_value(), "--trace"},
+        std::pair{args.validation.has_value(), "--validation"},
+        std::pair{args.video.has_value(), "--video"},
+        std::pair{args.video_options.speed.has_value(), "--video-speed"},
+        std::pair{args.video_options.antialias, "--video-antialias"}}) {
     if (given) {
       throw InputError("option " + std::string(option) + ": " + args.plan +
                        " is a scene, whose preview has no replay, validation or video; give a "
@@ -115,7 +117,7 @@ int run_render(const RenderArguments& args) {
     // Before any frame: a video of hours would only be noticed when it was too late.
     const double motion_s = report::MotionTimeline(plan, trace ? &*trace : nullptr).duration();
     if (const std::string problem = report::video_length_problem(
-            motion_s, args.video_speed.value_or(report::default_playback_speed(motion_s)));
+            motion_s, args.video_options.speed.value_or(report::default_playback_speed(motion_s)));
         !problem.empty()) {
       throw InputError("option --video-speed: " + problem);
     }
@@ -130,7 +132,7 @@ int run_render(const RenderArguments& args) {
   options.width = size.width;
   options.height = size.height;
   options.video = args.video.has_value();
-  options.playback_speed = args.video_speed;
+  apply_video_arguments(args.video_options, options);
   if (args.video) options.video_path = std::filesystem::absolute(*args.video);
   options.command_line = args.command_line;
   options.title = "graspless report: " + std::filesystem::path(args.plan).filename().string();
@@ -179,10 +181,13 @@ void add_render_command(CLI::App& app, Action& action, const std::string& comman
                       "Validation (validation.json) to include in the report");
   command->add_option("--out", args->out, "Output folder for the snapshots and report.html")
       ->required();
-  command->add_option("--video", args->video, "Also write an MP4 video to this file");
+  CLI::Option* video =
+      command->add_option("--video", args->video, "Also write an MP4 video to this file");
   command->add_option("--size", args->size, "Image and video size WIDTHxHEIGHT")
       ->capture_default_str();
-  add_video_speed_option(*command, args->video_speed);
+  for (CLI::Option* option : add_video_options(*command, args->video_options)) {
+    option->needs(video);
+  }
   command->callback([args, &action] { action = [args] { return run_render(*args); }; });
 }
 

@@ -48,7 +48,7 @@ int report_validation(std::FILE* stream, const validate::Validation& validation)
 
 struct VideoChoice {
   bool enabled = true;
-  std::optional<double> speed;  // the default speed when unset
+  VideoArguments options;
 };
 
 // The report folder: snapshots, replay.mp4 and report.html. A missing ffmpeg is a warning.
@@ -61,7 +61,7 @@ std::size_t write_report(const Plan& plan, const motion::Trace& trace,
   report::BundleOptions options;
   options.command_line = command_line;
   options.video = video.enabled;
-  options.playback_speed = video.speed;
+  apply_video_arguments(video.options, options);
   options.video_path = "replay.mp4";
   options.title = "graspless: " + std::filesystem::path(scene_path).filename().string();
   options.inputs = {{"scene", scene_path},
@@ -214,7 +214,7 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
     PlannerArguments planner;
     PhysicsCheckArguments physics_check;
     bool no_video = false;
-    std::optional<double> video_speed;
+    VideoArguments video;
     std::string command_line;
   };
   auto args = std::make_shared<Arguments>();
@@ -227,8 +227,7 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
       "--no-video", args->no_video,
       "Skip replay.mp4: the PNG snapshots and report.html are still written (the video is most "
       "of verify's time)");
-  add_video_speed_option(*command, args->video_speed);
-  command->get_option("--video-speed")->excludes(no_video);
+  for (CLI::Option* option : add_video_options(*command, args->video)) option->excludes(no_video);
   command->callback([args, &action] {
     action = [args] {
       const Scene scene = load_scene(args->scene);
@@ -284,7 +283,7 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
       }
       const motion::Trace& trace = *run.trace;
       const validate::Validation& validation = *run.validation;
-      motion::save_trace(trace, out / "trace.json");
+      motion::save_trace(*run.trace_file, out / "trace.json");
       print_replay_summary(stdout, trace);
       if (!trace.completed) print_early_stop(stdout, trace);
       validate::save_validation(validation, out / "validation.json");
@@ -292,7 +291,7 @@ void add_verify_command(CLI::App& app, Action& action, const std::string& comman
       std::printf("wrote %s/{plan,trace,validation}.json\n", out.c_str());
       const std::size_t snapshots =
           write_report(plan, trace, validation, out, args->scene, args->command_line,
-                       VideoChoice{!args->no_video, args->video_speed}, guard);
+                       VideoChoice{!args->no_video, args->video}, guard);
       if (guard.interrupted()) {
         print_error(
             "interrupted while writing the report; kept plan.json, trace.json, "

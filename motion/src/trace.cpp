@@ -1,12 +1,16 @@
 #include "graspless/motion/trace.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cassert>
 #include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <span>
+#include <string_view>
 
 #include "graspless/model/atomic_file.hpp"
 #include "graspless/model/digest.hpp"
@@ -14,6 +18,7 @@
 #include "graspless/model/scene.hpp"
 #include "graspless/model/version.hpp"
 #include "json_parts.hpp"
+#include "trace_samples.hpp"
 
 namespace graspless::motion {
 
@@ -23,25 +28,10 @@ namespace {
 
 constexpr const char* kFormat = "graspless-trace";
 // Version 2 added "plan_digest", "unchecked" and "graspless_version". A version 1 trace cannot be
-// tied to its plan, so it is refused with the command that regenerates it.
-constexpr int kVersion = 2;
-
-// Nine significant digits keep the file a third of its full-precision size and are far below
-// what the physics resolves.
-double compact(double value) {
-  if (value == 0.0 || !std::isfinite(value)) return value;
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", value);
-  return std::strtod(buffer, nullptr);
-}
-
-json compact_array(std::initializer_list<double> values) {
-  json array = json::array();
-  for (double v : values) array.push_back(compact(v));
-  return array;
-}
-
-json pose_to_json(const Pose6& p) { return compact_array({p.x, p.y, p.z, p.roll, p.pitch, p.yaw}); }
+// tied to its plan, so it is refused with the command that regenerates it. Version 3 added each
+// finger's "friction" vector; a version 2 trace reads with none.
+constexpr int kVersion = 3;
+constexpr int kOldestReadVersion = 2;
 
 Pose6 pose_from(const JsonNode& node) {
   const std::vector<double> v = node.numbers(6);
@@ -159,23 +149,19 @@ std::vector<Segment> segments_from(const JsonNode& node) {
 
 namespace {
 
-json finger_to_json(const FingerSample& f) {
-  json j = {
-      {"phase", to_string(f.phase)},
-      {"mode", f.mode ? json(to_string(*f.mode)) : json(nullptr)},
-      {"center", compact_array({f.center.x(), f.center.y(), f.center.z()})},
-      {"in_contact", f.in_contact},
-      {"contact_fraction", compact(f.contact_fraction)},
-      {"normal_force", compact(f.normal_force)},
-      {"tangential_force", compact(f.tangential_force)},
-      {"commanded_force", f.commanded_force ? json(compact(*f.commanded_force)) : json(nullptr)},
-      {"slip", compact_array({f.slip.x(), f.slip.y()})}};
-  return j;
-}
-
-FingerSample finger_from(const JsonNode& node) {
-  node.require_object({"phase", "mode", "center", "in_contact", "contact_fraction", "normal_force",
-                       "tangential_force", "commanded_force", "slip"});
+FingerSample finger_from(const JsonNode& node, int version) {
+  static constexpr std::array<std::string_view, 10> kKeys{"phase",
+                                                          "mode",
+                                                          "center",
+                                                          "in_contact",
+                                                          "contact_fraction",
+                                                          "normal_force",
+                                                          "tangential_force",
+                                                          "commanded_force",
+                                                          "slip",
+                                                          "friction"};
+  // Version 2 has every key but the last.
+  node.require_object(std::span(kKeys).first(version >= 3 ? kKeys.size() : kKeys.size() - 1));
   FingerSample s;
   s.phase = *phase_from_string(
       node.child("phase").one_of({"absent", "lift", "travel", "approach", "engaged"}));
@@ -189,20 +175,14 @@ FingerSample finger_from(const JsonNode& node) {
   s.commanded_force = number_or_null(node.child("commanded_force"));
   const std::vector<double> slip = node.child("slip").numbers(2);
   s.slip = {slip[0], slip[1]};
+  if (version >= 3) {
+    const std::vector<double> friction = node.child("friction").numbers(3);
+    s.friction = {friction[0], friction[1], friction[2]};
+  }
   return s;
 }
 
-json sample_to_json(const TraceSample& s) {
-  json fingers = json::array();
-  for (const FingerSample& f : s.fingers) fingers.push_back(finger_to_json(f));
-  return {{"time", s.time},
-          {"segment", s.segment},
-          {"planned", pose_to_json(s.planned)},
-          {"simulated", pose_to_json(s.simulated)},
-          {"fingers", std::move(fingers)}};
-}
-
-TraceSample sample_from(const JsonNode& node, int finger_count) {
+TraceSample sample_from(const JsonNode& node, int finger_count, int version) {
   node.require_object({"time", "segment", "planned", "simulated", "fingers"});
   TraceSample s;
   s.time = node.child("time").number();
@@ -214,7 +194,7 @@ TraceSample sample_from(const JsonNode& node, int finger_count) {
     fingers.fail("one entry per finger slot (finger_count = " + std::to_string(finger_count) + ")");
   }
   for (std::size_t i = 0; i < fingers.array_size(); ++i) {
-    s.fingers.push_back(finger_from(fingers.element(i)));
+    s.fingers.push_back(finger_from(fingers.element(i), version));
   }
   return s;
 }
@@ -261,13 +241,13 @@ ReplayStats stats_from(const JsonNode& node) {
 }
 
 // Samples in time order, each in a known segment.
-std::vector<TraceSample> samples_from(const JsonNode& node, const Trace& trace) {
+std::vector<TraceSample> samples_from(const JsonNode& node, const Trace& trace, int version) {
   const auto segment_count = static_cast<int>(trace.segments.size());
   std::vector<TraceSample> samples;
   samples.reserve(node.array_size());
   for (std::size_t i = 0; i < node.array_size(); ++i) {
     const JsonNode element = node.element(i);
-    TraceSample sample = sample_from(element, trace.finger_count);
+    TraceSample sample = sample_from(element, trace.finger_count, version);
     if (sample.segment < 0 || sample.segment >= segment_count) {
       element.child("segment").fail("an index into \"segments\" (0 to " +
                                     std::to_string(segment_count - 1) + ")");
@@ -287,11 +267,12 @@ double Pose6::tilt() const {
   return std::acos(std::clamp(std::cos(pitch) * std::cos(roll), -1.0, 1.0));
 }
 
-json trace_to_json(const Trace& trace) {
+namespace {
+
+// Every key of the file, with the samples left empty: append_samples_text writes them.
+json header_to_json(const Trace& trace) {
   json segments = json::array();
   for (const Segment& s : trace.segments) segments.push_back(segment_to_json(s));
-  json samples = json::array();
-  for (const TraceSample& s : trace.samples) samples.push_back(sample_to_json(s));
   json blow_up = nullptr;
   if (trace.blow_up) {
     blow_up = {{"time", trace.blow_up->time},
@@ -322,8 +303,21 @@ json trace_to_json(const Trace& trace) {
             {"speed", trace.stats.speed()},
             {"cpu_speed", trace.stats.cpu_speed()}}},
           {"segments", std::move(segments)},
-          {"samples", std::move(samples)}};
+          {"samples", json::array()}};
 }
+
+// The header's text with the samples in their array.
+std::string with_samples(const json& header, const std::string& samples) {
+  std::string text = header.dump();
+  // Inside a string a quote is escaped, so this can only be the key itself.
+  constexpr std::string_view kEmpty = "\"samples\":[]";
+  const std::size_t at = text.find(kEmpty);
+  assert(at != std::string::npos);
+  text.insert(at + kEmpty.size() - 1, samples);
+  return text;
+}
+
+}  // namespace
 
 Trace parse_trace(const json& document, std::string_view source) {
   const JsonNode top(document, std::string(source), "");
@@ -336,7 +330,7 @@ Trace parse_trace(const json& document, std::string_view source) {
                      "TRACE` (expected version " +
                      std::to_string(kVersion) + ")");
   }
-  version.integer(kVersion, kVersion);
+  const int file_version = static_cast<int>(version.integer(kOldestReadVersion, kVersion));
   top.require_object({"format", "version", "graspless_version", "plan_digest", "unchecked",
                       "pose_layout", "time_step", "sample_rate", "solver_iterations",
                       "contact_tolerance", "schedule", "finger_count", "completed", "stop_reason",
@@ -361,15 +355,29 @@ Trace parse_trace(const json& document, std::string_view source) {
   }
   trace.stats = stats_from(top.child("stats"));
   trace.segments = segments_from(top.child("segments"));
-  trace.samples = samples_from(top.child("samples"), trace);
+  trace.samples = samples_from(top.child("samples"), trace, file_version);
   return trace;
 }
 
-std::string trace_digest(const Trace& trace) {
-  json content = trace_to_json(trace);
-  content.erase("stats");
-  content.erase("graspless_version");
-  return sha256_digest(content.dump());
+json trace_to_json(const Trace& trace) { return json::parse(serialize_trace(trace).text); }
+
+std::string trace_digest(const Trace& trace) { return serialize_trace(trace).digest; }
+
+SerializedTrace serialize_trace(const Trace& trace) {
+  json header = header_to_json(trace);
+  std::string samples;
+  append_samples_text(trace.samples, samples);
+  SerializedTrace serialized;
+  serialized.text = with_samples(header, samples) + "\n";
+  // The timings and the writer differ between runs of the same replay, so they are not digested.
+  header.erase("stats");
+  header.erase("graspless_version");
+  serialized.digest = sha256_digest(with_samples(header, samples));
+  return serialized;
+}
+
+void save_trace(const SerializedTrace& serialized, const std::filesystem::path& path) {
+  write_file_atomically(path, serialized.text);
 }
 
 Trace load_trace(const std::filesystem::path& path) {
@@ -377,7 +385,7 @@ Trace load_trace(const std::filesystem::path& path) {
 }
 
 void save_trace(const Trace& trace, const std::filesystem::path& path) {
-  write_file_atomically(path, trace_to_json(trace).dump() + "\n");
+  save_trace(serialize_trace(trace), path);
 }
 
 }  // namespace graspless::motion

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "checked_trace.hpp"
 #include "graspless/model/thread_cpu_time.hpp"
 #include "graspless/planner/plan_checker.hpp"
 
@@ -130,11 +131,12 @@ PhysicsChecked plan_with_physics_check(const Scene& scene, const planner::Planne
                              std::to_string(check.waypoint) + ": " + check.reason);
     }
     result.trace = sim::replay_plan(plan, options.replay, options.on_replay_progress);
-    result.validation = validate::validate_trace(plan, *result.trace, options.thresholds);
+    CheckedTrace checked = validate_and_serialize(plan, *result.trace, options.thresholds);
+    result.trace_file = std::move(checked.file);
+    result.validation = std::move(checked.validation);
     ++record.replays;
     record.passed = result.validation->passed;
-    // The validation has digested the trace already; hashing it again costs a tenth of a replay.
-    record.trace_digest = result.validation->trace_digest;
+    record.trace_digest = result.trace_file->digest;
     PhysicsCheckReplay verdict{record.replays, record.passed, ""};
     if (!record.passed) {
       verdict.failure = describe_first_failure(*result.validation);

@@ -1,7 +1,11 @@
 #include "graspless/physics_check/pipeline.hpp"
 
+#include <atomic>
 #include <exception>
+#include <future>
 #include <utility>
+
+#include "checked_trace.hpp"
 
 namespace graspless::physics_check {
 namespace {
@@ -40,6 +44,7 @@ PipelineResult physics_checked(const Scene& scene, const PipelineOptions& option
     PhysicsChecked checked = plan_with_physics_check(scene, planner_options(options), check);
     result.plan = std::move(checked.plan);
     result.trace = std::move(checked.trace);
+    result.trace_file = std::move(checked.trace_file);
     result.validation = std::move(checked.validation);
   } catch (const ReplayCancelled&) {
     result.outcome = PipelineOutcome::kInterruptedPlanning;
@@ -72,16 +77,28 @@ PipelineResult planned_then_replayed(const Scene& scene, const PipelineOptions& 
     return result;
   }
   // A replay of a plan the checker refuses would test something other than a valid plan, and
-  // its passing would be a false green.
-  result.check = planner::check_plan(result.plan);
-  if (!result.check.valid) {
-    result.outcome = PipelineOutcome::kPlanRejected;
-    return result;
-  }
+  // its passing would be a false green. The check runs on another core beside the replay, which
+  // stops as soon as the check refuses and is then thrown away.
+  std::atomic<bool> refused{false};
+  std::future<planner::PlanCheck> check =
+      std::async(std::launch::async, [&plan = result.plan, &refused] {
+        planner::PlanCheck verdict = planner::check_plan(plan);
+        refused = !verdict.valid;
+        return verdict;
+      });
   if (options.on_planned) options.on_planned(result.plan);
+  const sim::ProgressCallback on_progress = cancellable(options);
+  const auto stop_when = [&on_progress, &refused](const sim::ReplayProgress& progress) {
+    if (refused) throw ReplayCancelled{};
+    on_progress(progress);
+  };
   try {
-    result.trace = sim::replay_plan(result.plan, options.replay, cancellable(options));
-    result.validation = validate::validate_trace(result.plan, *result.trace, options.thresholds);
+    result.trace = sim::replay_plan(result.plan, options.replay, stop_when);
+    result.check = check.get();
+    if (!result.check.valid) throw ReplayCancelled{};
+    CheckedTrace checked = validate_and_serialize(result.plan, *result.trace, options.thresholds);
+    result.trace_file = std::move(checked.file);
+    result.validation = std::move(checked.validation);
     result.outcome = PipelineOutcome::kValidated;
   } catch (const ReplayCancelled&) {
     result.trace.reset();
@@ -89,6 +106,14 @@ PipelineResult planned_then_replayed(const Scene& scene, const PipelineOptions& 
   } catch (const std::exception& error) {
     result.outcome = PipelineOutcome::kReplayError;
     result.error = std::string("replay or validation: ") + error.what();
+  }
+  if (check.valid()) result.check = check.get();
+  if (!result.check.valid) {
+    result.trace.reset();
+    result.trace_file.reset();
+    result.validation.reset();
+    result.error.clear();
+    result.outcome = PipelineOutcome::kPlanRejected;
   }
   return result;
 }

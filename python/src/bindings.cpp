@@ -167,7 +167,9 @@ void bind_files(py::module_& m) {
                              [](const motion::Trace& t) { return trace_finger_values(t, true); })
       .def("to_json", [](const motion::Trace& t) { return motion::trace_to_json(t).dump(); });
   m.def("load_trace", &motion::load_trace, py::arg("path"));
-  m.def("save_trace", &motion::save_trace, py::arg("trace"), py::arg("path"));
+  m.def("save_trace",
+        py::overload_cast<const motion::Trace&, const std::filesystem::path&>(&motion::save_trace),
+        py::arg("trace"), py::arg("path"));
 
   py::class_<validate::Validation>(m, "Validation", "A replay compared with its plan")
       .def_readonly("passed", &validate::Validation::passed)

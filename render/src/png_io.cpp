@@ -23,6 +23,8 @@ void write_png(const Image& image, const std::filesystem::path& path) {
   description.width = static_cast<png_uint_32>(image.width());
   description.height = static_cast<png_uint_32>(image.height());
   description.format = PNG_FORMAT_RGBA;
+  // A third larger and several times faster to write; still lossless.
+  description.flags = PNG_IMAGE_FLAG_FAST;
   const int written =
       png_image_write_to_stdio(&description, file.stream(), 0, image.bytes().data(), 0, nullptr);
   if (written == 0) {

@@ -3,10 +3,16 @@
 #include <sys/socket.h>
 
 #include <cerrno>
+#include <condition_variable>
+#include <cstdint>
 #include <cstring>
+#include <deque>
+#include <mutex>
 #include <optional>
 #include <sstream>
+#include <thread>
 #include <utility>
+#include <vector>
 
 #include "child_process.hpp"
 #include "temporary_file.hpp"
@@ -69,9 +75,11 @@ class VideoEncoder::Impl {
     ffmpeg_ = std::make_unique<ChildProcess>(
         ffmpeg, arguments,
         ChildProcess::Streams{.stdin_fd = ffmpeg_input.get(), .stderr_fd = errors_.fd()});
+    sender_ = std::thread([this] { send_queued_frames(); });
   }
 
   ~Impl() {
+    stop_sender();
     if (ffmpeg_) {
       to_ffmpeg_.reset();
       ffmpeg_->kill_and_wait();  // before the temporary file is removed under it
@@ -90,8 +98,21 @@ class VideoEncoder::Impl {
                                   size_text(frame.width(), frame.height()) + " given to a " +
                                   size_text(width_, height_) + " video");
     }
-    send_all(frame.bytes().data(), frame.bytes().size());
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return queued_.size() < kQueueDepth || !send_error_.empty(); });
+    if (!send_error_.empty()) {
+      lock.unlock();
+      fail_after_send_error();
+    }
+    std::vector<std::uint8_t> buffer;
+    if (!spare_.empty()) {
+      buffer = std::move(spare_.back());
+      spare_.pop_back();
+    }
+    buffer.assign(frame.bytes().begin(), frame.bytes().end());
+    queued_.push_back(std::move(buffer));
     ++frames_;
+    changed_.notify_all();
   }
 
   void finish() {
@@ -99,6 +120,8 @@ class VideoEncoder::Impl {
       return;
     }
     throw_if_failed();
+    drain_sender();
+    if (!send_error_.empty()) fail_after_send_error();
     to_ffmpeg_.reset();  // end of input: ffmpeg flushes the encoder and writes the index
     const int exit_code = ffmpeg_->wait();
     if (exit_code != 0) {
@@ -122,21 +145,76 @@ class VideoEncoder::Impl {
   const std::filesystem::path& output() const { return output_; }
 
  private:
-  void send_all(const std::uint8_t* data, std::size_t size) {
+  // Frames waiting for the sender. Two keep ffmpeg fed while the next frame renders, because
+  // ffmpeg reads its input only between converting frames.
+  static constexpr std::size_t kQueueDepth = 2;
+
+  // The sender thread: sends queued frames in order until told to stop or a send fails.
+  void send_queued_frames() {
+    std::unique_lock lock(mutex_);
+    while (true) {
+      changed_.wait(lock, [&] { return !queued_.empty() || stopping_; });
+      if (queued_.empty()) return;
+      std::vector<std::uint8_t> buffer = std::move(queued_.front());
+      queued_.pop_front();
+      lock.unlock();
+      const std::string error = send_all(buffer.data(), buffer.size());
+      lock.lock();
+      spare_.push_back(std::move(buffer));
+      if (!error.empty()) {
+        send_error_ = error;
+        queued_.clear();
+        changed_.notify_all();
+        return;
+      }
+      ++frames_sent_;
+      changed_.notify_all();
+    }
+  }
+
+  // Sends what is queued, then ends the thread.
+  void drain_sender() {
+    {
+      const std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    changed_.notify_all();
+    if (sender_.joinable()) sender_.join();
+  }
+
+  // Drops what is queued and ends the thread, interrupting a send in progress.
+  void stop_sender() {
+    {
+      const std::lock_guard lock(mutex_);
+      stopping_ = true;
+      queued_.clear();
+    }
+    changed_.notify_all();
+    if (to_ffmpeg_.get() >= 0) ::shutdown(to_ffmpeg_.get(), SHUT_WR);
+    if (sender_.joinable()) sender_.join();
+  }
+
+  // Returns the reason when ffmpeg stopped reading, empty when everything was sent.
+  std::string send_all(const std::uint8_t* data, std::size_t size) {
     while (size > 0) {
       const ssize_t sent = ::send(to_ffmpeg_.get(), data, size, MSG_NOSIGNAL);
       if (sent > 0) {
         data += sent;
         size -= static_cast<std::size_t>(sent);
       } else if (errno != EINTR) {
-        const std::string reason = std::strerror(errno);
-        to_ffmpeg_.reset();
-        const int exit_code = ffmpeg_->wait();
-        fail("ffmpeg stopped reading frames for " + output_.string() + " after " +
-             std::to_string(frames_) + " frames (" + reason + ") " + describe_exit(exit_code) +
-             ": " + errors_.tail());
+        return std::strerror(errno);
       }
     }
+    return {};
+  }
+
+  [[noreturn]] void fail_after_send_error() {
+    if (sender_.joinable()) sender_.join();
+    to_ffmpeg_.reset();
+    const int exit_code = ffmpeg_->wait();
+    fail("ffmpeg stopped reading frames for " + output_.string() + " after " +
+         std::to_string(frames_sent_) + " frames (" + send_error_ + ") " +
+         describe_exit(exit_code) + ": " + errors_.tail());
   }
 
   // A failure is final: later calls repeat it, and nothing is ever published.
@@ -160,6 +238,14 @@ class VideoEncoder::Impl {
   std::unique_ptr<TemporaryFile> temporary_;
   UniqueFd to_ffmpeg_;
   std::unique_ptr<ChildProcess> ffmpeg_;
+  std::mutex mutex_;  // guards the members below it
+  std::condition_variable changed_;
+  std::deque<std::vector<std::uint8_t>> queued_;
+  std::vector<std::vector<std::uint8_t>> spare_;  // sent frames' buffers, for reuse
+  bool stopping_ = false;
+  std::string send_error_;  // set by the sender when ffmpeg stopped reading
+  int frames_sent_ = 0;
+  std::thread sender_;  // last: it starts once everything it uses exists
 };
 
 VideoEncoder::VideoEncoder(const std::filesystem::path& output, int width, int height,

@@ -5,6 +5,7 @@
 #include <ctime>
 #include <exception>
 #include <fstream>
+#include <future>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -91,28 +92,41 @@ std::optional<FramePainter> snapshot_painter(const MotionTimeline& timeline,
   }
 }
 
-// Renders both views of every moment. Returns false when cancelled.
+// Renders both views of every moment: all perspective views, then all top views, so the renderer
+// changes its size once. Returns false when cancelled.
 bool write_snapshots(const MotionTimeline& timeline, FramePainter& painter,
                      const fs::path& directory, const BundleOptions& options, BundleResult& result,
                      std::vector<SnapshotLinks>& links) {
   const std::vector<Moment> moments = snapshot_moments(timeline);
   const int total = static_cast<int>(moments.size()) * 2;
-  for (std::size_t i = 0; i < moments.size(); ++i) {
-    if (cancelled(options)) return false;
-    SnapshotLinks entry{.moment = moments[i], .perspective = {}, .top = {}};
-    for (const View view : {View::kPerspective, View::kTop}) {
-      const bool top = view == View::kTop;
+  for (const Moment& moment : moments)
+    links.push_back({.moment = moment, .perspective = {}, .top = {}});
+  // Each PNG is compressed on another core while the next snapshot renders.
+  std::future<void> writing;
+  const auto write_in_background = [&writing](render::Image image, fs::path path) {
+    if (writing.valid()) writing.get();
+    writing = std::async(std::launch::async, [image = std::move(image), path = std::move(path)] {
+      render::write_png(image, path);
+    });
+  };
+  int done = 0;
+  for (const View view : {View::kPerspective, View::kTop}) {
+    const bool top = view == View::kTop;
+    for (std::size_t i = 0; i < moments.size() && !cancelled(options); ++i) {
       const std::string name = snapshot_name(i, moments[i], top ? "top" : "perspective");
-      render::write_png(painter.paint(moments[i].time, view), directory / name);
-      result.snapshots.push_back(directory / name);
-      (top ? entry.top : entry.perspective) = name;
-      if (options.on_progress) {
-        options.on_progress({"snapshots", static_cast<int>(result.snapshots.size()), total});
-      }
+      write_in_background(painter.paint(moments[i].time, view), directory / name);
+      (top ? links[i].top : links[i].perspective) = name;
+      if (options.on_progress) options.on_progress({"snapshots", ++done, total});
     }
-    links.push_back(entry);
   }
-  return true;
+  if (writing.valid()) writing.get();  // a failed write throws here
+  // Listed moment by moment, each perspective before its top view.
+  for (const SnapshotLinks& entry : links) {
+    for (const std::string& name : {entry.perspective, entry.top}) {
+      if (!name.empty()) result.snapshots.push_back(directory / name);
+    }
+  }
+  return !cancelled(options);
 }
 
 // Writes the video; a failure becomes a warning and the reason goes to `note`. Returns false when
@@ -124,7 +138,7 @@ bool write_bundle_video(const MotionTimeline& timeline, const fs::path& path,
                                .frames_per_second = options.frames_per_second,
                                .playback_speed = options.playback_speed.value_or(
                                    default_playback_speed(timeline.duration())),
-                               .samples = options.samples,
+                               .samples = options.video_samples,
                                .ffmpeg_executable = options.ffmpeg_executable,
                                .preset = options.video_preset};
   const FrameProgress progress = [&options](int done, int total) {
@@ -183,6 +197,13 @@ BundleResult write_report_bundle(const Plan& plan, const motion::Trace* trace,
   content.command_line = options.command_line;
   content.written_at = utc_now();
   content.validation = validation;
+  // The view's data is built on another core while the snapshots render.
+  std::future<View3d> view3d;
+  if (options.interactive_view) {
+    view3d = std::async(std::launch::async, [&timeline, &options] {
+      return view3d_section(timeline, options.three_js_directory);
+    });
+  }
   if (options.snapshots) {
     std::optional<FramePainter> painter = snapshot_painter(timeline, options, result);
     if (painter &&
@@ -193,7 +214,7 @@ BundleResult write_report_bundle(const Plan& plan, const motion::Trace* trace,
     if (options.self_contained) inline_snapshots(directory, content.snapshots);
   }
   if (options.interactive_view) {
-    View3d view = view3d_section(timeline, options.three_js_directory);
+    View3d view = view3d.get();
     content.view3d_html = std::move(view.html);
     content.view3d_note = std::move(view.note);
     if (!content.view3d_note.empty()) result.warnings.push_back(content.view3d_note);

@@ -25,10 +25,18 @@ json rounded_array(std::initializer_list<double> values) {
   return array;
 }
 
+// What the replay measured at a finger: none without a trace.
+struct MeasuredFriction {
+  double magnitude = 0.0;                           // mean of the friction force's magnitude
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // mean friction force on the object
+};
+
 json finger_frame(const MotionTimeline& timeline, const Body& body, const MotionState& state,
-                  int slot, double tangential) {
+                  int slot, const MeasuredFriction& friction) {
   const FingerState& finger = state.fingers[static_cast<std::size_t>(slot)];
-  if (!finger.present || !finger.mode) return json::array({0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+  if (!finger.present || !finger.mode) {
+    return json::array({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+  }
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   const motion::FingerTarget target = timeline.schedule().finger_target(slot, state.time);
   if (target.finger) {
@@ -39,7 +47,8 @@ json finger_frame(const MotionTimeline& timeline, const Body& body, const Motion
   return json::array({mode, finger.on_face ? 1 : 0, rounded(finger.center.x()),
                       rounded(finger.center.y()), rounded(finger.center.z()), rounded(normal.x()),
                       rounded(normal.y()), rounded(normal.z()), rounded(finger.normal_force),
-                      rounded(tangential)});
+                      rounded(friction.magnitude), rounded(friction.force.x()),
+                      rounded(friction.force.y()), rounded(friction.force.z())});
 }
 
 std::string read_file(const std::filesystem::path& path) {
@@ -101,11 +110,13 @@ json view3d_data(const MotionTimeline& timeline) {
     planned.push_back(rounded_array({state.planned.x, state.planned.y, state.planned.yaw}));
     json frame = json::array();
     for (int s = 0; s < static_cast<int>(state.fingers.size()); ++s) {
-      const double tangential =
-          trace != nullptr && static_cast<std::size_t>(s) < trace->samples[i].fingers.size()
-              ? trace->samples[i].fingers[static_cast<std::size_t>(s)].tangential_force
-              : 0.0;
-      frame.push_back(finger_frame(timeline, body, state, s, tangential));
+      MeasuredFriction friction;
+      if (trace != nullptr && static_cast<std::size_t>(s) < trace->samples[i].fingers.size()) {
+        const motion::FingerSample& measured =
+            trace->samples[i].fingers[static_cast<std::size_t>(s)];
+        friction = {measured.tangential_force, measured.friction};
+      }
+      frame.push_back(finger_frame(timeline, body, state, s, friction));
     }
     fingers.push_back(std::move(frame));
   }
@@ -151,11 +162,11 @@ View3d view3d_section(const MotionTimeline& timeline,
       "<p class=\"note\">Drag to orbit, scroll to zoom. The object is where the " +
       std::string(timeline.replayed() ? "replay" : "plan") +
       " had it, the green ghost where the plan had it; fingertips are blue (position control) or "
-      "red (force control), faded while off their face. Arrows show the measured normal force "
-      "on the object, cones the friction cone (mu = " +
+      "red (force control), faded while off their face. Dark arrows show the measured normal "
+      "force on the object, orange arrows the measured friction force along the face (both on "
+      "one scale), cones the friction cone (mu = " +
       format_number(timeline.plan().scene.friction.object_finger, 3) +
-      ") at each contact, turning red as the friction used nears the limit. The trace records "
-      "the friction's size, not its direction.</p>\n"
+      ") at each contact, turning red as the friction used nears the limit.</p>\n"
       "<script type=\"application/json\" id=\"view3d-data\">" +
       script_safe(view3d_data(timeline).dump()) + "</script>\n<script>" + script_safe(three_text) +
       "</script>\n<script>" + script_safe(orbit_text) + "</script>\n<script>" +

@@ -1,6 +1,6 @@
 // The report's interactive 3D view: floor, obstacles, the object (the replay's pose, with the
-// plan's as a ghost), fingertips coloured by mode, arrows for the measured normal forces and the
-// friction cones. Needs THREE (three.js) and THREE.OrbitControls, and the data in
+// plan's as a ghost), fingertips coloured by mode, arrows for the measured normal and friction
+// forces and the friction cones. Needs THREE (three.js) and THREE.OrbitControls, and the data in
 // #view3d-data. With #selftest in the URL it moves the slider itself and writes what the canvas
 // showed into #view3d-selftest, for the browser test.
 (function () {
@@ -12,7 +12,8 @@
   const speedSelect = document.getElementById('view3d-speed');
   const readout = document.getElementById('view3d-readout');
   const COLORS = {position: 0x2d69e1, force: 0xe13232, object: 0xdeb254, ghost: 0x3caf5f,
-                  obstacle: 0x6c7280, floor: 0xc8c6bd, cone: 0x30a050, arrow: 0x202020};
+                  obstacle: 0x6c7280, floor: 0xc8c6bd, cone: 0x30a050, arrow: 0x202020,
+                  friction: 0xd07010};
 
   const renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: true,
                                             preserveDrawingBuffer: true});
@@ -87,8 +88,10 @@
                                      side: THREE.DoubleSide, depthWrite: false}));
     const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, -1), new THREE.Vector3(),
                                         1, COLORS.arrow);
-    scene.add(sphere, cone, arrow);
-    return {sphere, cone, arrow};
+    const friction = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(),
+                                           1, COLORS.friction);
+    scene.add(sphere, cone, arrow, friction);
+    return {sphere, cone, arrow, friction};
   });
 
   const up = new THREE.Vector3(0, 1, 0);
@@ -101,11 +104,13 @@
     ghost.rotation.set(0, 0, pyaw);
     const lines = [];
     data.fingers[index].forEach((f, slot) => {
-      const [mode, onFace, cx, cy, cz, nx, ny, nz, normal, tangential] = f;
+      const [mode, onFace, cx, cy, cz, nx, ny, nz, normal, tangential, fx, fy, fz] = f;
       const view = fingers[slot];
+      const frictionForce = new THREE.Vector3(fx, fy, fz);
       view.sphere.visible = mode !== 0;
       view.cone.visible = mode !== 0 && onFace === 1;
       view.arrow.visible = mode !== 0 && normal > 0;
+      view.friction.visible = mode !== 0 && frictionForce.length() > 1e-6;
       if (mode === 0) return;
       view.sphere.position.set(cx, cy, cz);
       view.sphere.material.color.setHex(mode === 2 ? COLORS.force : COLORS.position);
@@ -121,6 +126,14 @@
         view.arrow.position.copy(contact).addScaledVector(n, length);
         view.arrow.setDirection(n.clone().negate());
         view.arrow.setLength(length, 0.25 * length, 0.15 * length);
+      }
+      if (view.friction.visible) {
+        // Along the face, from the contact point, on the normal arrow's scale: with the normal
+        // arrow it spans the force, which the cone must contain.
+        const length = Math.max(0.05, 4 * data.radius * frictionForce.length() / data.max_force);
+        view.friction.position.copy(contact);
+        view.friction.setDirection(frictionForce.clone().normalize());
+        view.friction.setLength(length, 0.25 * length, 0.15 * length);
       }
       const use = normal > 0 && data.mu > 0 ? tangential / (data.mu * normal) : 0;
       view.cone.material.color.setHSL(0.33 * Math.max(0, 1 - use), 0.7, 0.45);

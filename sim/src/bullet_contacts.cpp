@@ -132,6 +132,7 @@ FingerContact BulletWorld::finger_contact(int finger) const {
   contact.normal_force = touch.normal_force;
   contact.force_on_object = touch.normal_on_object + f.friction_on_object;
   contact.tangential_force = f.friction_on_object.norm();
+  contact.friction_on_object = f.friction_on_object;
   return contact;
 }
 

@@ -100,6 +100,7 @@ void Replayer::measure_contacts() {
     slot.contact_distance = contact.min_distance;
     slot.normal_sum += contact.normal_force;
     slot.tangential_sum += contact.tangential_force;
+    slot.friction_sum += contact.friction_on_object;
     slot.contact_ticks += slot.in_contact ? 1 : 0;
     slot.ticks += 1;
   }
@@ -165,8 +166,10 @@ motion::FingerSample Replayer::sample_finger(int s, int segment, const ObjectSta
     sample.contact_fraction = static_cast<double>(slot.contact_ticks) / slot.ticks;
     sample.normal_force = slot.normal_sum / slot.ticks;
     sample.tangential_force = slot.tangential_sum / slot.ticks;
+    sample.friction = slot.friction_sum / static_cast<double>(slot.ticks);
   }
   slot.normal_sum = slot.tangential_sum = 0.0;
+  slot.friction_sum.setZero();
   slot.contact_ticks = slot.ticks = 0;
   if (!slot.target.finger) return sample;
 

@@ -74,6 +74,7 @@ struct Slot {
   // Accumulated since the last sample.
   double normal_sum = 0.0;
   double tangential_sum = 0.0;
+  Eigen::Vector3d friction_sum = Eigen::Vector3d::Zero();
   int contact_ticks = 0;
   int ticks = 0;
   bool in_contact = false;

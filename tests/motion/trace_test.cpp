@@ -33,6 +33,7 @@ Trace small_trace() {
     position.normal_force = 2.45;
     position.tangential_force = 0.1;
     position.slip = {0.001, -0.002};
+    position.friction = {0.06, -0.08, -0.0};
     FingerSample force = position;
     force.mode = ControlMode::kForce;
     force.commanded_force = 10.0;
@@ -100,6 +101,28 @@ TEST(Trace, RoundTripsThroughItsFile) {
   EXPECT_DOUBLE_EQ(loaded.stats.cpu_speed(), 60.0);
   EXPECT_EQ(loaded.schedule.speed, trace.schedule.speed);
   EXPECT_EQ(loaded.schedule.corner_angle_deg, trace.schedule.corner_angle_deg);
+  EXPECT_EQ(loaded.samples[1].fingers[0].friction, Eigen::Vector3d(0.06, -0.08, 0.0));
+  EXPECT_TRUE(std::signbit(loaded.samples[1].fingers[0].friction.z()));
+}
+
+// The file is written without a JSON document in between; what it holds must read back as the
+// same numbers (nine significant digits) for the digest to survive the file.
+TEST(Trace, FileNumbersReadBackExactly) {
+  Trace trace = small_trace();
+  TraceSample& sample = trace.samples[1];
+  sample.simulated = {1.0 / 3.0, -2e-300, 123456789012.0, -0.0, 5e-324, 1e21};
+  sample.fingers[0].normal_force = 0.1 + 0.2;
+  const SerializedTrace serialized = serialize_trace(trace);
+  EXPECT_EQ(serialized.digest, trace_digest(trace));
+  const Trace loaded = parse_trace(nlohmann::json::parse(serialized.text), "written.json");
+  const Pose6& p = loaded.samples[1].simulated;
+  EXPECT_EQ(p.x, 0.333333333);
+  EXPECT_EQ(p.y, -2e-300);
+  EXPECT_EQ(p.z, 123456789000.0);
+  EXPECT_TRUE(p.roll == 0.0 && std::signbit(p.roll));
+  EXPECT_EQ(p.yaw, 1e21);
+  EXPECT_EQ(loaded.samples[1].fingers[0].normal_force, 0.3);
+  EXPECT_EQ(serialize_trace(loaded).text, serialized.text);
 }
 
 // The message must name the file, the key and what would be accepted.
@@ -151,6 +174,22 @@ TEST(Trace, BadFilesNameFileKeyAndExpectation) {
   nlohmann::json too_few_fingers = good;
   too_few_fingers["samples"][0]["fingers"].erase(1);
   expect_input_error(too_few_fingers, "samples[0].fingers", "finger_count = 2");
+}
+
+// Version 2 traces, written before the friction direction was recorded, still read.
+TEST(Trace, ReadsVersionTwoWithoutFriction) {
+  nlohmann::json old = trace_to_json(small_trace());
+  old["version"] = 2;
+  for (auto& sample : old["samples"]) {
+    for (auto& finger : sample["fingers"]) finger.erase("friction");
+  }
+  const Trace loaded = parse_trace(old, "old.json");
+  EXPECT_EQ(loaded.samples[0].fingers[0].friction, Eigen::Vector3d::Zero());
+  EXPECT_DOUBLE_EQ(loaded.samples[0].fingers[0].tangential_force, 0.1);
+
+  nlohmann::json current = trace_to_json(small_trace());
+  current["samples"][0]["fingers"][0].erase("friction");
+  expect_input_error(current, "samples[0].fingers[0].friction", "missing");
 }
 
 TEST(Trace, UnreadableFileIsAnInputError) {

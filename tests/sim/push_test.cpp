@@ -52,5 +52,33 @@ TEST(Push, TwoLowFingersPushWithMuMg) {
   EXPECT_LT(max_tilt, 1.0 * kPi / 180);
 }
 
+// A pinch drags the box sideways: the fingertips' friction carries the floor's, so the trace's
+// friction vectors point along the drag and sum to about mu m g.
+TEST(Push, APinchDragRecordsFrictionAlongTheDrag) {
+  const Scene scene = test::reference_box_scene();
+  const Plan plan = test::straight_plan(scene, {20.0, 20.0, 0.0}, {0.0, 3.0, 0.0},
+                                        {{0, 0.0, -2.0}, {1, 0.0, -2.0}});
+  const motion::Trace trace = replay_plan(plan);
+  ASSERT_TRUE(trace.completed) << (trace.blow_up ? trace.blow_up->reason : trace.stop_reason);
+  const double along = cruise_mean(trace, [](const motion::TraceSample& s) {
+    return s.fingers[0].friction.y() + s.fingers[1].friction.y();
+  });
+  const double across = cruise_mean(trace, [](const motion::TraceSample& s) {
+    return std::abs(s.fingers[0].friction.x() + s.fingers[1].friction.x());
+  });
+  // The mean of the magnitudes bounds the magnitude of the mean.
+  const double excess = cruise_mean(trace, [](const motion::TraceSample& s) {
+    double worst = 0.0;
+    for (const motion::FingerSample& f : s.fingers) {
+      worst = std::max(worst, f.friction.norm() - f.tangential_force);
+    }
+    return worst;
+  });
+  std::printf("pinch drag: friction along %.4f (mu m g %.4f), across %.4f\n", along, kMuMg, across);
+  EXPECT_NEAR(along, kMuMg, 0.1 * kMuMg);
+  EXPECT_LT(across, 0.1 * kMuMg);
+  EXPECT_LE(excess, 1e-9);
+}
+
 }  // namespace
 }  // namespace graspless::sim

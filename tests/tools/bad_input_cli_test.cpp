@@ -121,7 +121,7 @@ class BadInputCli : public ::testing::TestWithParam<Case> {
     const std::string text = trace.dump();
     write_file(dir_ / "truncated_trace.json", text.substr(0, text.size() - 10));
     json newer = trace;
-    newer["version"] = 3;
+    newer["version"] = 4;
     write_file(dir_ / "newer_trace.json", newer.dump());
     json unknown = trace;
     unknown["samples"][2]["temperature"] = 20;
@@ -245,7 +245,7 @@ INSTANTIATE_TEST_SUITE_P(
              {"plan.json", "key 'format'", "\"graspless-trace\""}},
         Case{"NewerVersion",
              "validate {dir}/plan.json {dir}/newer_trace.json -o {dir}/never.json",
-             {"newer_trace.json", "key 'version'", "[2, 2]"}},
+             {"newer_trace.json", "key 'version'", "[2, 3]"}},
         Case{"UnknownKey",
              "validate {dir}/plan.json {dir}/unknown_key_trace.json -o {dir}/never.json",
              {"unknown_key_trace.json", "unknown key 'samples[2].temperature'"}},

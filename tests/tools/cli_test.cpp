@@ -156,6 +156,7 @@ TEST(VerifyCommand, NoVideoWritesTheRestAndRemovesAnEarlierVideo) {
   const std::string verify = "verify " + (dir / "scene.json").string() + " --out " +
                              (dir / "out").string() + " --no-video";
   EXPECT_EQ(run(verify + " --video-speed 2").exit_code, 2);  // they exclude each other
+  EXPECT_EQ(run(verify + " --video-antialias").exit_code, 2);
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "replay.mp4"));
   const CommandResult result = run(verify);
   ASSERT_EQ(result.exit_code, 0) << result.output;

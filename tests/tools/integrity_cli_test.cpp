@@ -432,6 +432,18 @@ TEST_F(IntegrityCli, StartEqualToGoalIsAPlanWithoutMoves) {
   EXPECT_EQ(run_graspless("check-plan " + path("there_plan.json")).exit_code, 0);
 }
 
+// The video options mean nothing without a video.
+TEST_F(IntegrityCli, VideoOptionsNeedAVideo) {
+  for (const char* option : {" --video-speed 2", " --video-antialias"}) {
+    SCOPED_TRACE(option);
+    const CommandResult result =
+        run_graspless("render " + path("plan1.json") + " --out " + path("render_none") + option);
+    EXPECT_EQ(result.exit_code, 2) << result.output;
+    EXPECT_TRUE(contains(result.output, "--video")) << result.output;
+    EXPECT_FALSE(fs::exists(dir_ / "render_none"));
+  }
+}
+
 TEST_F(IntegrityCli, VideoLengthIsBoundedBeforeAnyFrame) {
   for (const char* speed : {"1e-9", "0.001"}) {
     SCOPED_TRACE(speed);

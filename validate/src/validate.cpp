@@ -1,6 +1,7 @@
 #include "graspless/validate/validate.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -393,8 +394,11 @@ std::vector<Check> Validation::failed_checks() const {
   return failed;
 }
 
-void require_trace_of_plan(const Plan& plan, const Trace& trace) {
-  const std::string digest = plan_digest(plan);
+namespace {
+
+// Returns the plan's digest.
+std::string require_digest_of(const Plan& plan, const Trace& trace) {
+  std::string digest = plan_digest(plan);
   if (trace.plan_digest != digest) {
     throw InputError(
         "trace does not belong to the plan: the trace was replayed from the plan " +
@@ -402,15 +406,32 @@ void require_trace_of_plan(const Plan& plan, const Trace& trace) {
         ", this plan's digest is " + digest +
         " (replay this plan with `graspless replay` to get its trace)");
   }
+  return digest;
 }
 
-Validation validate_trace(const Plan& plan, const Trace& trace, const Thresholds& thresholds) {
-  require_trace_of_plan(plan, trace);
+Validation validated(const Plan& plan, const Trace& trace, const Thresholds& thresholds,
+                     const std::function<std::string()>& trace_digest) {
+  std::string digest = require_digest_of(plan, trace);
   Validator validator(plan, trace, thresholds);
   Validation validation = validator.run();
-  validation.plan_digest = plan_digest(plan);
-  validation.trace_digest = motion::trace_digest(trace);
+  validation.plan_digest = std::move(digest);
+  validation.trace_digest = trace_digest();
+  assert(validation.trace_digest == motion::trace_digest(trace));
   return validation;
+}
+
+}  // namespace
+
+void require_trace_of_plan(const Plan& plan, const Trace& trace) { require_digest_of(plan, trace); }
+
+Validation validate_trace(const Plan& plan, const Trace& trace, const Thresholds& thresholds) {
+  return validated(plan, trace, thresholds, [&trace] { return motion::trace_digest(trace); });
+}
+
+Validation validate_trace(const Plan& plan, const Trace& trace,
+                          const std::function<std::string()>& trace_digest,
+                          const Thresholds& thresholds) {
+  return validated(plan, trace, thresholds, trace_digest);
 }
 
 std::string describe_failures(const Validation& validation) {

@@ -36,7 +36,10 @@ struct FingerSample {
   bool in_contact = false;
   double contact_fraction = 0.0;  // share of the ticks in contact
   double normal_force = 0.0;
-  double tangential_force = 0.0;
+  double tangential_force = 0.0;  // mean magnitude of the friction force
+  // Mean friction force the finger exerts on the object, world frame (zero in traces written
+  // before it was recorded).
+  Eigen::Vector3d friction = Eigen::Vector3d::Zero();
   std::optional<double> commanded_force;  // force-controlled fingers only
   // Drift of the contact point on the face, in face coordinates (du, dv), since the finger first
   // touched in this segment.
@@ -114,5 +117,14 @@ Trace parse_trace(const nlohmann::json& json, std::string_view source);
 Trace load_trace(const std::filesystem::path& path);
 // Written atomically.
 void save_trace(const Trace& trace, const std::filesystem::path& path);
+
+// A trace serialised once: the file's text and its digest come from one JSON document, so a
+// fresh replay that is validated and saved is converted once (that is a tenth of a replay).
+struct SerializedTrace {
+  std::string text;    // what save_trace writes
+  std::string digest;  // trace_digest() of the trace
+};
+SerializedTrace serialize_trace(const Trace& trace);
+void save_trace(const SerializedTrace& serialized, const std::filesystem::path& path);
 
 }  // namespace graspless::motion

@@ -47,7 +47,8 @@ struct PhysicsChecked {
   // "physics_check_budget" (every replay allowed failed, or a failure left nothing to ban) the
   // path is the last one replayed, kept for inspection; the planner's reasons come without one.
   Plan plan;
-  std::optional<motion::Trace> trace;  // of the last replay
+  std::optional<motion::Trace> trace;                 // of the last replay
+  std::optional<motion::SerializedTrace> trace_file;  // of `trace`
   std::optional<validate::Validation> validation;
 };
 

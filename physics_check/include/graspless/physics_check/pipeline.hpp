@@ -30,8 +30,9 @@ struct PipelineOptions {
   const std::atomic<bool>* cancel = nullptr;
   sim::ProgressCallback on_replay_progress;
   std::function<void(const PhysicsCheckReplay&)> on_verdict;  // physics check only
-  // Called once the plan to replay is known and has passed check_plan, before its replay (without
-  // the physics check; with it the plan is known only after its replays).
+  // Called once the plan to replay is known, before its replay (without the physics check; with
+  // it the plan is known only after its replays). Its check_plan runs beside the replay, so a
+  // plan the check then refuses has been announced too.
   std::function<void(const Plan&)> on_planned;
 };
 
@@ -49,6 +50,7 @@ struct PipelineResult {
   Plan plan;
   planner::PlanCheck check;  // of `plan`, when it reached its goal
   std::optional<motion::Trace> trace;
+  std::optional<motion::SerializedTrace> trace_file;  // with `trace`: what trace.json holds
   std::optional<validate::Validation> validation;
   std::string error;  // kReplayError: "replay or validation: <what>"
 

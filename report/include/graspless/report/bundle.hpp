@@ -23,7 +23,10 @@ struct BundleProgress {
 struct BundleOptions {
   int width = 1280;  // of snapshots and video; the video needs both even
   int height = 720;
-  int samples = 4;  // MSAA samples per pixel (1 is faster and jaggier)
+  int samples = 4;  // MSAA samples per pixel of the snapshots (1 is faster and jaggier)
+  // The same for the video's frames. Multisampling costs llvmpipe half of a video's time, and the
+  // video's compression hides most of what it smooths.
+  int video_samples = 1;
   bool snapshots = true;
   bool video = true;
   // Relative to the bundle's directory unless absolute. Keep it inside the directory for a

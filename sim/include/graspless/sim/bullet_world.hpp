@@ -43,8 +43,9 @@ struct FingerContact {
   int points = 0;               // manifold points (including speculative ones)
   double min_distance = 1e300;  // signed, negative when penetrating
   double normal_force = 0.0;    // sum of the normal impulses / dt
-  Eigen::Vector3d force_on_object = Eigen::Vector3d::Zero();  // normal and friction, world frame
-  double tangential_force = 0.0;                              // magnitude of the friction part
+  Eigen::Vector3d force_on_object = Eigen::Vector3d::Zero();     // normal and friction, world frame
+  double tangential_force = 0.0;                                 // magnitude of the friction part
+  Eigen::Vector3d friction_on_object = Eigen::Vector3d::Zero();  // the friction part itself
 };
 
 // Object against floor and obstacles, summed, as resolved in the last step.

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
@@ -70,6 +71,12 @@ struct Validation {
 // forces, modes other than the plan's), a blow-up, or a replay of an unchecked plan is a failed
 // check: neither is ever a pass.
 Validation validate_trace(const Plan& plan, const motion::Trace& trace,
+                          const Thresholds& thresholds = {});
+// The same with the trace's digest from `trace_digest`, called once after the checks: a caller
+// that serialises the trace anyway (motion::serialize_trace) gives that file's digest instead of
+// having it computed twice. It must return motion::trace_digest(trace).
+Validation validate_trace(const Plan& plan, const motion::Trace& trace,
+                          const std::function<std::string()>& trace_digest,
                           const Thresholds& thresholds = {});
 
 // Throws InputError, naming both digests, unless `trace` was replayed from `plan`.
