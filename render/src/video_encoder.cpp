@@ -98,19 +98,25 @@ class VideoEncoder::Impl {
                                   size_text(frame.width(), frame.height()) + " given to a " +
                                   size_text(width_, height_) + " video");
     }
-    std::unique_lock lock(mutex_);
-    changed_.wait(lock, [&] { return queued_.size() < kQueueDepth || !send_error_.empty(); });
-    if (!send_error_.empty()) {
-      lock.unlock();
-      fail_after_send_error();
-    }
     std::vector<std::uint8_t> buffer;
-    if (!spare_.empty()) {
-      buffer = std::move(spare_.back());
-      spare_.pop_back();
+    {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return queued_.size() < kQueueDepth || !send_error_.empty(); });
+      if (!send_error_.empty()) {
+        lock.unlock();
+        fail_after_send_error();
+      }
+      if (!spare_.empty()) {
+        buffer = std::move(spare_.back());
+        spare_.pop_back();
+      }
     }
+    // Copied outside the lock, so the sender can go on meanwhile; only this thread adds frames.
     buffer.assign(frame.bytes().begin(), frame.bytes().end());
-    queued_.push_back(std::move(buffer));
+    {
+      const std::lock_guard lock(mutex_);
+      queued_.push_back(std::move(buffer));
+    }
     ++frames_;
     changed_.notify_all();
   }
