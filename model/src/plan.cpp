@@ -161,7 +161,7 @@ PlanStats plan_stats_from_json(const JsonNode& node) {
   node.require_object({"cpu_time_s", "regrasps", "candidates_per_face", "samples", "iterations",
                        "tree_nodes", "step_checks", "lp_solves", "step_outcomes",
                        "search_path_length", "search_rotation", "path_regrasps", "path_length",
-                       "rotation", "simplify_cpu_s", "candidate_cap_reached"});
+                       "rotation", "simplify_cpu_s", "candidate_cap_reached", "step_check_s"});
   PlanStats stats;
   stats.cpu_time_s = node.child("cpu_time_s").non_negative();
   stats.regrasps = static_cast<int>(node.child("regrasps").integer(0, INT32_MAX));
@@ -184,6 +184,7 @@ PlanStats plan_stats_from_json(const JsonNode& node) {
   stats.path_length = optional_length("path_length");
   stats.rotation = optional_length("rotation");
   stats.simplify_cpu_s = optional_length("simplify_cpu_s");
+  stats.step_check_s = optional_length("step_check_s");
   const auto path_regrasps = node.optional_child("path_regrasps");
   stats.path_regrasps =
       path_regrasps ? static_cast<int>(path_regrasps->integer(0, INT32_MAX)) : stats.regrasps;
@@ -211,6 +212,7 @@ nlohmann::json plan_stats_to_json(const PlanStats& stats) {
           {"tree_nodes", stats.tree_nodes},
           {"step_checks", stats.step_checks},
           {"lp_solves", stats.lp_solves},
+          {"step_check_s", stats.step_check_s},
           {"step_outcomes", step_outcomes_to_json(stats.step_outcomes)},
           {"search_path_length", stats.search_path_length},
           {"search_rotation", stats.search_rotation},

@@ -151,6 +151,15 @@ BenchSummary summarize(const std::vector<TrialResult>& trials) {
     summary.mean_step_checks /= n;
     summary.mean_lp_solves /= n;
   }
+  double check_seconds = 0.0;
+  for (const TrialResult& trial : trials) {
+    if (trial.reached) check_seconds += trial.stats.step_check_s;
+  }
+  if (summary.mean_step_checks > 0.0) {
+    const double checks = summary.mean_step_checks * summary.reached;
+    summary.step_check_us = 1e6 * check_seconds / checks;
+    summary.lp_solves_per_check = summary.mean_lp_solves / summary.mean_step_checks;
+  }
   summarize_paths(trials, summary);
   if (!ratios.empty()) {
     summary.mean_plan_to_check_ratio =
@@ -239,9 +248,11 @@ std::string format_bench_table(const Scene& scene, const std::string& label,
   }
   std::snprintf(line, sizeof line,
                 "trials %d, reached %d, plans failing check-plan %d; mean step checks %.0f, LP "
-                "solves %.0f; planning / checking the returned path: median %.1fx, mean %.1fx\n",
+                "solves %.0f (per step check %.1f us, %.1f LP solves); planning / checking the "
+                "returned path: median %.1fx, mean %.1fx\n",
                 s.trials, s.reached, s.invalid_plans, s.mean_step_checks, s.mean_lp_solves,
-                s.median_plan_to_check_ratio, s.mean_plan_to_check_ratio);
+                s.step_check_us, s.lp_solves_per_check, s.median_plan_to_check_ratio,
+                s.mean_plan_to_check_ratio);
   out += line;
   out += format_path_line(scene, s);
   out += format_step_outcomes(s.step_outcomes) + "\n";
@@ -292,6 +303,8 @@ nlohmann::json bench_to_json(const std::string& label, const BenchSummary& s,
             {"mean_candidates_per_face", s.mean_candidates_per_face},
             {"mean_samples", s.mean_samples},
             {"mean_tree_nodes", s.mean_tree_nodes},
+            {"step_check_us", s.step_check_us},
+            {"lp_solves_per_check", s.lp_solves_per_check},
             {"mean_plan_to_check_ratio", s.mean_plan_to_check_ratio},
             {"median_plan_to_check_ratio", s.median_plan_to_check_ratio},
             {"step_outcomes", step_outcomes_to_json(s.step_outcomes)},

@@ -256,6 +256,7 @@ Plan Gmrrt::finish(bool reached, std::string reason) {
   plan.stats.tree_nodes = static_cast<std::int64_t>(tree_.size());  // removed edges included
   plan.stats.step_checks = mover_.step_checks();
   plan.stats.lp_solves = stability_.lp_solves();
+  plan.stats.step_check_s = mover_.step_check_seconds();
   plan.stats.step_outcomes = mover_.step_outcomes();
   plan.stats.candidate_cap_reached = candidate_cap_reached_;
   if (reached) simplify(plan);

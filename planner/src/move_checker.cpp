@@ -1,6 +1,7 @@
 #include "graspless/planner/move_checker.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace graspless::planner {
@@ -111,8 +112,11 @@ MoveResult MoveChecker::check(const Pose& from, const Pose& to,
       result.stop = MoveStop::kFailedReplay;
       return result;
     }
+    const auto started = std::chrono::steady_clock::now();
     mechanics::StabilityResult stability =
         stability_->evaluate_step(current, step, fingers, params.z_min, controls);
+    step_check_seconds_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     ++outcomes_[stability.outcome];
     if (stability.outcome != StepOutcome::kAccepted) {
       result.stop = MoveStop::kUnstable;

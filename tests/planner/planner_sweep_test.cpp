@@ -78,6 +78,11 @@ TEST(Bench, ShortProblemSuccessRateOverSeeds) {
   EXPECT_GE(summary.mean_candidates_per_face, 4.0);
   EXPECT_LE(summary.median_cpu_s, summary.p90_cpu_s);
   EXPECT_LE(summary.p90_cpu_s, summary.max_cpu_s);
+  // Each step check solves LPs and takes time, and all of it lies within the search's CPU time
+  // (the clocks differ, so with room for the steady clock running on while descheduled).
+  EXPECT_GT(summary.lp_solves_per_check, 1.0);
+  EXPECT_GT(summary.step_check_us, 0.0);
+  EXPECT_LT(summary.step_check_us * 1e-6 * summary.mean_step_checks, 2 * summary.mean_cpu_s);
 }
 
 TEST(PathSimplifier, PlannedPathsStayValidNoLongerAndNoMoreRegrasps) {

@@ -27,6 +27,7 @@ inline std::string without_cpu_time(const Plan& plan) {
   nlohmann::json document = plan_to_json(plan);
   document["stats"].erase("cpu_time_s");
   document["stats"].erase("simplify_cpu_s");
+  document["stats"].erase("step_check_s");
   return document.dump(1);
 }
 

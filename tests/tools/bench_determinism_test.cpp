@@ -25,6 +25,7 @@ nlohmann::json trials_without_timing(const fs::path& path) {
     trial.erase("cpu_time_s");
     trial.erase("check_cpu_s");
     trial.erase("simplify_cpu_s");
+    trial.erase("step_check_s");
   }
   return trials;
 }

@@ -209,11 +209,13 @@ TEST(ExportCommand, WritesTheCommandsAsCsvOrJsonAndRefusesWhatARobotMustNotGet) 
 // Timings differ between runs; everything else must not.
 nlohmann::json without_timings(nlohmann::json run) {
   for (nlohmann::json& trial : run["trials"]) {
-    for (const char* key : {"cpu_time_s", "check_cpu_s", "simplify_cpu_s"}) trial.erase(key);
+    for (const char* key : {"cpu_time_s", "check_cpu_s", "simplify_cpu_s", "step_check_s"}) {
+      trial.erase(key);
+    }
   }
   nlohmann::json kept = nlohmann::json::object();
   for (const auto& [key, value] : run["summary"].items()) {
-    const bool timing = key.find("cpu") != std::string::npos ||
+    const bool timing = key.find("cpu") != std::string::npos || key == "step_check_us" ||
                         key.find("ratio") != std::string::npos ||
                         key.find("share") != std::string::npos;
     if (!timing) kept[key] = value;

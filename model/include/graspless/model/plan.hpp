@@ -65,6 +65,9 @@ struct PlanStats {
   std::int64_t tree_nodes = 0;
   std::int64_t step_checks = 0;
   std::int64_t lp_solves = 0;
+  // Time in the step checks' mechanics (equilibrium, z and the step rules) during the search, by
+  // the steady clock: a CPU clock read costs over a microsecond, a tenth of a check.
+  double step_check_s = 0.0;
   StepOutcomeCounts step_outcomes;  // the step checks by how they ended
   // The path as the search found it (regrasps above) and as returned after simplification.
   double search_path_length = 0.0;  // sum of d over the moves

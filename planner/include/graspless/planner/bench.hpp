@@ -69,6 +69,9 @@ struct BenchSummary {
   double mean_tree_nodes = 0.0;
   double mean_step_checks = 0.0;
   double mean_lp_solves = 0.0;
+  // Per step check of the search, over the reached trials: time and LP solves.
+  double step_check_us = 0.0;
+  double lp_solves_per_check = 0.0;
   StepOutcomeCounts step_outcomes;  // summed over the reached trials
   // Mean over reached trials of planning CPU time / CPU time of checking the returned path.
   double mean_plan_to_check_ratio = 0.0;

@@ -89,6 +89,8 @@ class MoveChecker {
                      std::span<const FingerLocation> fingers) const;
 
   std::int64_t step_checks() const { return outcomes_.total(); }
+  // Time spent in the stability evaluator's step checks so far (PlanStats::step_check_s).
+  double step_check_seconds() const { return step_check_seconds_; }
   // Every step check so far, by how it ended.
   const StepOutcomeCounts& step_outcomes() const { return outcomes_; }
 
@@ -98,6 +100,7 @@ class MoveChecker {
   mechanics::StabilityEvaluator* stability_;
   StepOutcomeCounts outcomes_;
   std::vector<StepBan> bans_;
+  double step_check_seconds_ = 0.0;
 };
 
 }  // namespace graspless::planner
