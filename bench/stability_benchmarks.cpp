@@ -94,7 +94,8 @@ struct RandomConfiguration {
   std::vector<FingerLocation> fingers;
 };
 
-std::vector<RandomConfiguration> random_configurations(const Scene& scene, const Body& body) {
+std::vector<RandomConfiguration> random_configurations(const Scene& scene, const Body& body,
+                                                       int finger_count = 2) {
   std::mt19937_64 rng(7);
   const auto uniform = [&](double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
@@ -105,7 +106,7 @@ std::vector<RandomConfiguration> random_configurations(const Scene& scene, const
     c.pose = {uniform(0, 100), uniform(0, 100), uniform(-kPi, kPi)};
     const double heading = uniform(-kPi, kPi);
     c.step = {0.1 * std::cos(heading), 0.1 * std::sin(heading), n % 2 ? uniform(-0.03, 0.03) : 0.0};
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < finger_count; ++i) {
       const int face = static_cast<int>(uniform(0, body.face_count() - 1));  // not the bottom
       const UvBox box = body.usable_box(face, scene.fingers);
       c.fingers.push_back({face, uniform(box.lo.x(), box.hi.x()), uniform(box.lo.y(), box.hi.y())});
@@ -125,6 +126,29 @@ void step_check_random_configurations(benchmark::State& state) {
     next = (next + 1) % configurations.size();
     benchmark::DoNotOptimize(f.evaluator.evaluate_auto(c.pose, c.step, c.fingers));
   }
+}
+
+// The planner's whole step check (z, modes, commands and the step rules) without previous
+// controls, on random configurations of state.range(0) fingers: how its cost grows with the
+// fingers. Counters: LP solves and the share of steps accepted.
+void step_check_fingers(benchmark::State& state) {
+  Fixture<mechanics::StabilityEvaluator> f;
+  const int finger_count = static_cast<int>(state.range(0));
+  const auto configurations = random_configurations(f.scene, f.body, finger_count);
+  std::size_t next = 0;
+  std::int64_t accepted = 0;
+  const std::int64_t solves_before = f.evaluator.lp_solves();
+  for (auto _ : state) {
+    const RandomConfiguration& c = configurations[next];
+    next = (next + 1) % configurations.size();
+    const auto result = f.evaluator.evaluate_step(c.pose, c.step, c.fingers, kZMin);
+    accepted += result.z >= kZMin ? 1 : 0;
+    benchmark::DoNotOptimize(result);
+  }
+  const auto checks = static_cast<double>(state.iterations());
+  state.counters["lp_solves"] =
+      static_cast<double>(f.evaluator.lp_solves() - solves_before) / checks;
+  state.counters["accepted"] = static_cast<double>(accepted) / checks;
 }
 
 template <typename Evaluator>
@@ -166,6 +190,9 @@ void register_all() {
                 step_check_along_move_pushers<Glpk>);
   register_pair("BM_StepCheckRandomConfigurations", step_check_random_configurations<Fast>,
                 step_check_random_configurations<Glpk>);
+  benchmark::RegisterBenchmark("BM_StepCheckFingers", step_check_fingers)
+      ->DenseRange(1, 8)
+      ->Unit(benchmark::kMicrosecond);
   register_pair("BM_EvaluateFixed", evaluate_fixed_pinch<Fast>, evaluate_fixed_pinch<Glpk>);
   register_pair("BM_EvaluateFixedPushers", evaluate_fixed_pushers<Fast>,
                 evaluate_fixed_pushers<Glpk>);

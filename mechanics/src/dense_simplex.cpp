@@ -36,6 +36,10 @@ void DenseSimplex::reset(int rows, int columns) {
   basis_.assign(r, -1);
   row_of_.assign(w, -1);
   at_upper_.assign(w, 0);
+  start_values_.assign(static_cast<std::size_t>(columns), 0.0);
+  gaps_.assign(r, 0.0);
+  speeds_.assign(r, 0.0);
+  blocks_.assign(r, 0);
   phase_ = kNoBasis;
 }
 
@@ -88,12 +92,14 @@ void DenseSimplex::load_artificial_basis() {
     const auto c = static_cast<std::size_t>(j);
     at_upper_[c] = std::isfinite(lower_[c]) ? 0 : 1;
     row_of_[c] = -1;
+    start_values_[c] = nonbasic_value(j);
   }
   for (int i = 0; i < rows_; ++i) {
     const auto r = static_cast<std::size_t>(i);
     const double* a = matrix_.data() + r * static_cast<std::size_t>(columns_);
     double residual = rhs_[r];
-    for (int j = 0; j < columns_; ++j) residual -= a[j] * nonbasic_value(j);
+    for (int j = 0; j < columns_; ++j)
+      residual -= a[j] * start_values_[static_cast<std::size_t>(j)];
     const double sign = residual >= 0.0 ? 1.0 : -1.0;
     artificial_sign_[r] = sign;
     double* t = row(i);
@@ -192,40 +198,49 @@ int DenseSimplex::choose_entering(bool smallest_index) const {
   return best;
 }
 
-// How far basic row i allows the entering column to move when the basic value changes by
-// -rate per unit step; infinite when it never reaches a bound. `slack` relaxes the bound.
-double DenseSimplex::row_limit(int i, double rate, double slack) const {
+// How far basic row i lets the entering column move, when its basic value changes by -rate per
+// unit step: (gap + slack) / speed, with gap the distance to the bound it moves towards and speed
+// |rate|. False when it never reaches a bound. `slack` relaxes the bound.
+bool DenseSimplex::row_gap(int i, double rate, double& gap, double& speed) const {
   const auto r = static_cast<std::size_t>(i);
   const auto b = static_cast<std::size_t>(basis_[r]);
   if (rate > kPivotTolerance && std::isfinite(lower_[b])) {
-    return (basic_values_[r] - lower_[b] + slack) / rate;
+    gap = basic_values_[r] - lower_[b];
+    speed = rate;
+    return true;
   }
   if (rate < -kPivotTolerance && std::isfinite(upper_[b])) {
-    return (upper_[b] - basic_values_[r] + slack) / -rate;
+    gap = upper_[b] - basic_values_[r];
+    speed = -rate;
+    return true;
   }
-  return kInfinity;
+  return false;
 }
 
 // The leaving row for an entering column moving in `direction`. Harris' two-pass test: the
 // largest pivot among the rows that block within the bounds relaxed by the tolerance, which
 // keeps pivots large on these degenerate problems. Bland's rule takes the first blocking row
-// by basis index instead. Returns -1 when no row blocks; `step` gets the move length.
-int DenseSimplex::choose_leaving(int entering, double direction, bool bland, double& step) const {
+// by basis index instead. Returns -1 when no row blocks; `step` gets the move length. The rows'
+// gaps are found once for both passes.
+int DenseSimplex::choose_leaving(int entering, double direction, bool bland, double& step) {
   const auto q = static_cast<std::size_t>(entering);
   double relaxed = kInfinity;
-  if (!bland) {
-    for (int i = 0; i < rows_; ++i) {
-      relaxed = std::min(relaxed, row_limit(i, direction * row(i)[q], kPrimalTolerance));
-    }
+  for (int i = 0; i < rows_; ++i) {
+    const auto r = static_cast<std::size_t>(i);
+    blocks_[r] = row_gap(i, direction * row(i)[q], gaps_[r], speeds_[r]) ? 1 : 0;
+    if (blocks_[r] && !bland)
+      relaxed = std::min(relaxed, (gaps_[r] + kPrimalTolerance) / speeds_[r]);
   }
   int leaving = -1;
   double best_pivot = 0.0;
   step = kInfinity;
   for (int i = 0; i < rows_; ++i) {
-    const double rate = direction * row(i)[q];
-    const double limit = row_limit(i, rate, 0.0);
+    const auto r = static_cast<std::size_t>(i);
+    if (!blocks_[r]) continue;
+    // `+ 0.0` as with the relaxed limit, so a gap of -0 gives the same limit, +0.
+    const double limit = (gaps_[r] + 0.0) / speeds_[r];
     if (!std::isfinite(limit)) continue;
-    const double pivot = std::abs(rate);
+    const double pivot = speeds_[r];
     if (bland) {
       const bool tie =
           limit == step && leaving >= 0 &&

@@ -87,8 +87,8 @@ class DenseSimplex {
   void enter_phase_two();
   Status iterate();
   int choose_entering(bool smallest_index) const;
-  double row_limit(int i, double rate, double slack) const;
-  int choose_leaving(int entering, double direction, bool bland, double& step) const;
+  bool row_gap(int i, double rate, double& gap, double& speed) const;
+  int choose_leaving(int entering, double direction, bool bland, double& step);
   StepResult step(int entering, bool bland);
   void pivot(int pivot_row, int entering);
   void transform_column(std::span<const double> values, std::vector<double>& out) const;
@@ -112,6 +112,10 @@ class DenseSimplex {
   std::vector<int> row_of_;             // row of a basic column, -1 when nonbasic
   std::vector<std::uint8_t> at_upper_;  // nonbasic column sits at its upper bound
   std::vector<double> column_scratch_;
+  std::vector<double> start_values_;  // load_artificial_basis: each structural column's value
+  std::vector<double> gaps_;          // choose_leaving, per row (see row_gap)
+  std::vector<double> speeds_;
+  std::vector<std::uint8_t> blocks_;
   Phase phase_ = kNoBasis;
   std::int64_t pivots_ = 0;
 };

@@ -34,39 +34,91 @@ Eigen::MatrixXd non_linear_load_patterns(const std::vector<Eigen::Vector2d>& ver
 void ForceSpreadSolver::load(std::span<const Generator> generators,
                              std::span<const FingerControl> controls, const SpreadModel& spread) {
   columns_.assign(generators.begin(), generators.end());
-  const auto& vertices = model_->body().footprint();
-  const Eigen::MatrixXd patterns = spread.compliant_floor && vertices.size() > 3
-                                       ? non_linear_load_patterns(vertices)
-                                       : Eigen::MatrixXd(vertices.size(), 0);
-  std::vector<int> force_row(controls.size(), -1);
+  controls_.assign(controls.begin(), controls.end());
+  compliant_floor_ = spread.compliant_floor;
+  const Eigen::MatrixXd& patterns = load_patterns(spread);
+  force_row_.assign(controls.size(), -1);
   int row_count = kWrenchRows;
   for (std::size_t i = 0; i < controls.size(); ++i) {
-    if (controls[i].mode == ControlMode::kForce) force_row[i] = row_count++;
+    if (controls[i].mode == ControlMode::kForce) force_row_[i] = row_count++;
   }
-  const int pattern_row = row_count;
+  pattern_row_ = row_count;
   const int column_count = static_cast<int>(columns_.size());
-  simplex_.reset(pattern_row + static_cast<int>(patterns.cols()), column_count);
+  simplex_.reset(pattern_row_ + static_cast<int>(patterns.cols()), column_count);
   for (std::size_t i = 0; i < controls.size(); ++i) {
-    if (force_row[i] >= 0) simplex_.set_rhs(force_row[i], controls[i].normal_force);
+    if (force_row_[i] >= 0) simplex_.set_rhs(force_row_[i], controls[i].normal_force);
   }
   const Wrench load = model_->load();
   for (int row = 0; row < kWrenchRows; ++row) simplex_.set_rhs(row, load[row]);
   const double bound = multiplier_bound(*model_);
   for (int c = 0; c < column_count; ++c) {
-    const Generator& g = columns_[static_cast<std::size_t>(c)];
-    for (int row = 0; row < kWrenchRows; ++row) {
-      if (g.wrench[row] != 0.0) simplex_.set_coefficient(row, c, g.wrench[row]);
-    }
-    if (g.finger >= 0 && force_row[static_cast<std::size_t>(g.finger)] >= 0) {
-      simplex_.set_coefficient(force_row[static_cast<std::size_t>(g.finger)], c, 1.0);
-    }
-    // A floor generator's multiplier is its vertex's share of the normal load.
-    for (Eigen::Index p = 0; p < patterns.cols() && g.vertex >= 0; ++p) {
-      const double w = patterns(g.vertex, p);
-      if (w != 0.0) simplex_.set_coefficient(pattern_row + static_cast<int>(p), c, w);
+    column_values(columns_[static_cast<std::size_t>(c)], patterns, column_);
+    for (std::size_t row = 0; row < column_.size(); ++row) {
+      if (column_[row] != 0.0) simplex_.set_coefficient(static_cast<int>(row), c, column_[row]);
     }
     simplex_.set_bounds(c, 0.0, bound);
   }
+}
+
+void ForceSpreadSolver::column_values(const Generator& g, const Eigen::MatrixXd& patterns,
+                                      std::vector<double>& values) const {
+  values.assign(static_cast<std::size_t>(pattern_row_ + patterns.cols()), 0.0);
+  for (int row = 0; row < kWrenchRows; ++row) values[static_cast<std::size_t>(row)] = g.wrench[row];
+  if (g.finger >= 0 && force_row_[static_cast<std::size_t>(g.finger)] >= 0) {
+    values[static_cast<std::size_t>(force_row_[static_cast<std::size_t>(g.finger)])] = 1.0;
+  }
+  // A floor generator's multiplier is its vertex's share of the normal load.
+  for (Eigen::Index p = 0; p < patterns.cols() && g.vertex >= 0; ++p) {
+    values[static_cast<std::size_t>(pattern_row_ + p)] = patterns(g.vertex, p);
+  }
+}
+
+// The strayed directions of a step, and the steps of a move, differ only in the floor
+// generators' friction: when the controls and the generators' fingers and vertices are those
+// loaded, the changed columns are swapped into the last feasible basis. The bounds' optimal
+// values do not depend on the basis a solve starts from, only the pivots do.
+bool ForceSpreadSolver::reload_columns(std::span<const Generator> generators,
+                                       std::span<const FingerControl> controls,
+                                       const SpreadModel& spread) {
+  if (!feasible_basis_ || spread.compliant_floor != compliant_floor_ ||
+      generators.size() != columns_.size() || controls.size() != controls_.size()) {
+    return false;
+  }
+  for (std::size_t i = 0; i < controls.size(); ++i) {
+    if (controls[i].mode != controls_[i].mode ||
+        controls[i].normal_force != controls_[i].normal_force) {
+      return false;
+    }
+  }
+  for (std::size_t c = 0; c < generators.size(); ++c) {
+    if (generators[c].finger != columns_[c].finger || generators[c].vertex != columns_[c].vertex) {
+      return false;
+    }
+  }
+  feasible_basis_ = false;  // until the swaps are done and the basis is checked
+  const Eigen::MatrixXd& patterns = load_patterns(spread);
+  for (std::size_t c = 0; c < generators.size(); ++c) {
+    if (generators[c].wrench == columns_[c].wrench) continue;
+    column_values(generators[c], patterns, column_);
+    if (!simplex_.replace_column(static_cast<int>(c), column_)) return false;
+    columns_[c] = generators[c];
+  }
+  feasible_basis_ = simplex_.primal_feasible();
+  return feasible_basis_;
+}
+
+// The patterns depend on the footprint only, which is the same at every step: made once.
+const Eigen::MatrixXd& ForceSpreadSolver::load_patterns(const SpreadModel& spread) {
+  const auto& vertices = model_->body().footprint();
+  if (!spread.compliant_floor || vertices.size() <= 3) {
+    no_patterns_.resize(static_cast<Eigen::Index>(vertices.size()), 0);
+    return no_patterns_;
+  }
+  if (pattern_footprint_ != vertices) {
+    patterns_ = non_linear_load_patterns(vertices);
+    pattern_footprint_ = vertices;
+  }
+  return patterns_;
 }
 
 bool ForceSpreadSolver::solve_bound(int finger, double sign, double& value) {
@@ -90,14 +142,17 @@ const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generator
   s.highest.assign(n, 0.0);
   s.margin = kZCap;
   s.binding_finger = -1;
-  load(generators, controls, spread);
-  ++solves_;
-  const DenseSimplex::Status status = simplex_.find_feasible_basis();
-  if (status != DenseSimplex::Status::kOptimal) {
-    s.outcome = status == DenseSimplex::Status::kInfeasible ? ForceSpread::Outcome::kNoEquilibrium
-                                                            : ForceSpread::Outcome::kFailed;
-    s.margin = kInfeasibleZ;
-    return s;
+  if (!reload_columns(generators, controls, spread)) {
+    load(generators, controls, spread);
+    ++solves_;
+    const DenseSimplex::Status status = simplex_.find_feasible_basis();
+    if (status != DenseSimplex::Status::kOptimal) {
+      s.outcome = status == DenseSimplex::Status::kInfeasible ? ForceSpread::Outcome::kNoEquilibrium
+                                                              : ForceSpread::Outcome::kFailed;
+      s.margin = kInfeasibleZ;
+      return s;
+    }
+    feasible_basis_ = true;
   }
   s.outcome = ForceSpread::Outcome::kSolved;
   const double limit = model_->max_normal_force();
@@ -109,6 +164,7 @@ const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generator
     const int finger = static_cast<int>(i);
     if (!solve_bound(finger, -1.0, s.lowest[i]) || !solve_bound(finger, 1.0, s.highest[i])) {
       s.outcome = ForceSpread::Outcome::kFailed;
+      feasible_basis_ = false;
       return s;
     }
     const double margin = std::min(s.lowest[i], limit - s.highest[i]);

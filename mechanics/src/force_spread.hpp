@@ -12,6 +12,7 @@
 // inside (0, Nmax) with a margin, so the finger keeps pushing and stays within its limit however
 // the free forces are resolved.
 
+#include <Eigen/Core>
 #include <span>
 #include <vector>
 
@@ -54,13 +55,31 @@ class ForceSpreadSolver {
  private:
   void load(std::span<const Generator> generators, std::span<const FingerControl> controls,
             const SpreadModel& spread);
+  // Swaps changed generator columns into the last feasible basis; false when the problem's
+  // shape differs or the basis is not feasible afterwards (then load() and a phase 1).
+  bool reload_columns(std::span<const Generator> generators,
+                      std::span<const FingerControl> controls, const SpreadModel& spread);
+  // One generator's coefficients in every row of the loaded shape.
+  void column_values(const Generator& g, const Eigen::MatrixXd& patterns,
+                     std::vector<double>& values) const;
   bool solve_bound(int finger, double sign, double& value);
+  // The floor-load patterns a compliant floor cannot produce, one column each (none without
+  // the compliant floor or with three vertices or fewer).
+  const Eigen::MatrixXd& load_patterns(const SpreadModel& spread);
 
   const ContactModel* model_;
   DenseSimplex simplex_;
-  DenseSimplex::Snapshot feasible_;
-  std::vector<Generator> columns_;  // the generators as loaded
-  std::vector<double> objective_;   // scratch
+  std::vector<Generator> columns_;       // the generators as loaded
+  std::vector<FingerControl> controls_;  // the controls as loaded
+  bool compliant_floor_ = true;          // the spread model as loaded
+  std::vector<int> force_row_;           // per finger, its command's row or -1
+  int pattern_row_ = 0;                  // the first floor-compliance row
+  bool feasible_basis_ = false;          // the simplex holds a feasible basis of the loaded LP
+  std::vector<double> column_;           // scratch
+  std::vector<double> objective_;        // scratch
+  std::vector<Eigen::Vector2d> pattern_footprint_;  // the footprint `patterns_` was made for
+  Eigen::MatrixXd patterns_;
+  Eigen::MatrixXd no_patterns_;
   ForceSpread spread_;
   std::int64_t solves_ = 0;
 };

@@ -106,7 +106,7 @@ def timeless(value, key=""):
         return {k: timeless(v, k) for k, v in value.items()
                 if not any(t in k for t in ("cpu", "wall", "speed", "ratio", "share"))
                 and k not in ("shards", "jobs", "graspless_version", "folder", "report",
-                              "snapshot")}
+                              "snapshot", "step_check_s", "step_check_us")}
     if isinstance(value, list):
         return [timeless(v, key) for v in value]
     return value

@@ -304,6 +304,53 @@ TEST_F(Analytic, StrayedDirectionsWidenTheRange) {
   EXPECT_GT(wide.margin, 0.5);
 }
 
+// lp_solves() counts every LP, those of the step rules too: a force range over the planned
+// direction alone is one balance and a lowest and a highest force per position finger.
+TEST_F(Analytic, LpSolvesCountTheForceRangeLps) {
+  Scene planar = scene_;
+  planar.planner.rules.direction_tolerance_deg = 0.0;
+  StabilityEvaluator evaluator(planar, body_);
+  const std::vector<FingerLocation> pushers{{1, -1.5, -3}, {1, 1.5, -3}};
+  const std::int64_t before = evaluator.lp_solves();
+  ASSERT_TRUE(
+      evaluator.force_range(Pose{}, {1, 0, 0}, pushers, std::vector<FingerControl>(2)).equilibrium);
+  EXPECT_EQ(evaluator.lp_solves() - before, 1 + 2 * 2);
+}
+
+// Along a turning push, each step's force ranges (its planned and strayed directions) start from
+// the previous solve's basis. They must equal those of a fresh evaluator, and the reference's.
+TEST_F(Analytic, ForceRangesAlongAMoveMatchColdStartsAndTheReference) {
+  const std::vector<FingerLocation> fingers{{4, 0, 0}, {1, 1.0, -3}};
+  const std::vector<FingerControl> controls{{F, 10.0}, {}};
+  const Eigen::Vector3d step{0.1, 0.02, 0.004};
+  ReferenceStabilityEvaluator reference(scene_, body_);
+  Pose pose{10, 10, 0.3};
+  int with_equilibrium = 0;
+  const std::int64_t warm_before = evaluator_.lp_solves();
+  std::int64_t cold_solves = 0;
+  for (int i = 0; i < 20; ++i) {
+    const ForceRange warm = evaluator_.force_range(pose, step, fingers, controls);
+    StabilityEvaluator cold_evaluator(scene_, body_);
+    const ForceRange cold = cold_evaluator.force_range(pose, step, fingers, controls);
+    cold_solves += cold_evaluator.lp_solves();
+    const ForceRange glpk = reference.force_range(pose, step, fingers, controls);
+    ASSERT_EQ(warm.equilibrium, cold.equilibrium) << "step " << i;
+    ASSERT_EQ(warm.equilibrium, glpk.equilibrium) << "step " << i;
+    EXPECT_NEAR(warm.margin, cold.margin, 1e-9) << "step " << i;
+    EXPECT_NEAR(warm.margin, glpk.margin, 1e-6) << "step " << i;
+    for (std::size_t f = 0; f < fingers.size() && warm.equilibrium; ++f) {
+      EXPECT_NEAR(warm.lowest[f], cold.lowest[f], 1e-9) << "step " << i;
+      EXPECT_NEAR(warm.highest[f], cold.highest[f], 1e-9) << "step " << i;
+      EXPECT_NEAR(warm.highest[f], glpk.highest[f], 1e-6) << "step " << i;
+    }
+    with_equilibrium += warm.equilibrium ? 1 : 0;
+    pose = pose_plus(pose, step);
+  }
+  EXPECT_GT(with_equilibrium, 0);
+  // A warm start skips the phase-1 solve, so the warm evaluator solved fewer LPs.
+  EXPECT_LT(evaluator_.lp_solves() - warm_before, cold_solves);
+}
+
 // A single pusher off the centre line must turn the box, which floor friction resists; when
 // its push passes the centre of friction no equilibrium exists at all, and the check says so.
 TEST_F(Analytic, ForceRangeReportsAMissingEquilibrium) {

@@ -94,6 +94,8 @@ class StabilityEvaluator {
   bool modes_admissible(std::span<const FingerLocation> fingers,
                         std::span<const ControlMode> modes) const;
 
+  // Every LP solved so far: the corners, the command search, the rules' balances and force
+  // ranges, and the reference's.
   std::int64_t lp_solves() const;
   // Calls the fast solver could not answer (a simplex iteration limit or a cutting-plane search
   // that did not converge) and handed to the GLPK reference formulation; expected to stay 0.
