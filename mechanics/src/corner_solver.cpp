@@ -95,16 +95,8 @@ const CornerEvaluation& CornerSolver::evaluate(double stop_below,
   e.complete = false;
   e.z = kInfeasibleZ;
   // Phase 1 with r held at 0: the undisturbed equilibrium, common to every corner.
-  simplex_.set_bounds(r_column(), 0.0, 0.0);
-  ++solves_;
-  const DenseSimplex::Status status = simplex_.find_feasible_basis();
-  if (status == DenseSimplex::Status::kInfeasible) {
-    record_infeasibility();
-    return e;
-  }
-  e.outcome = status == DenseSimplex::Status::kOptimal ? CornerEvaluation::Outcome::kSolved
-                                                       : CornerEvaluation::Outcome::kFailed;
-  if (e.outcome == CornerEvaluation::Outcome::kFailed) return e;
+  e.outcome = undisturbed();
+  if (e.outcome != CornerEvaluation::Outcome::kSolved) return e;
   simplex_.set_bounds(r_column(), 0.0, kZCap);
   simplex_.save(feasible_at_zero_);
 
@@ -135,6 +127,22 @@ const CornerEvaluation& CornerSolver::evaluate(double stop_below,
   e.complete = static_cast<int>(e.corners.size()) + skipped == kCorners;
   first_corner_ = binding;
   return e;
+}
+
+CornerEvaluation::Outcome CornerSolver::undisturbed() {
+  simplex_.set_bounds(r_column(), 0.0, 0.0);
+  ++solves_;
+  switch (simplex_.find_feasible_basis()) {
+    case DenseSimplex::Status::kOptimal:
+      return CornerEvaluation::Outcome::kSolved;
+    case DenseSimplex::Status::kInfeasible:
+      record_infeasibility();
+      return CornerEvaluation::Outcome::kInfeasible;
+    case DenseSimplex::Status::kUnbounded:
+    case DenseSimplex::Status::kIterationLimit:
+      break;
+  }
+  return CornerEvaluation::Outcome::kFailed;
 }
 
 // Every corner starts from the phase-1 basis, which is feasible for all of them (r = 0): a

@@ -64,6 +64,9 @@ class CornerSolver {
   // lower bound on each corner's z: a corner whose bound exceeds the smallest z so far cannot be
   // the smallest and is skipped (z stays exact).
   const CornerEvaluation& evaluate(double stop_below, std::span<const double> lower_bounds = {});
+  // Whether the equilibrium without disturbance exists (kSolved), by phase 1 alone: no corner
+  // is solved. kInfeasible records the infeasibility certificate as evaluate() does.
+  CornerEvaluation::Outcome undisturbed();
 
   int finger_count() const { return finger_count_; }
   std::int64_t solves() const { return solves_; }

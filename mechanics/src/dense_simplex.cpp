@@ -188,9 +188,10 @@ int DenseSimplex::choose_entering(bool smallest_index) const {
   double best_score = kDualTolerance;
   for (int j = 0; j < width_; ++j) {
     const auto c = static_cast<std::size_t>(j);
-    if (row_of_[c] >= 0 || !(upper_[c] > lower_[c])) continue;
+    // The score first: most columns do not improve (a basic one's reduced cost is 0).
     const double score = at_upper_[c] ? -reduced_costs_[c] : reduced_costs_[c];
     if (score <= best_score) continue;
+    if (row_of_[c] >= 0 || !(upper_[c] > lower_[c])) continue;
     if (smallest_index) return j;
     best = j;
     best_score = score;
@@ -201,7 +202,7 @@ int DenseSimplex::choose_entering(bool smallest_index) const {
 // How far basic row i lets the entering column move, when its basic value changes by -rate per
 // unit step: (gap + slack) / speed, with gap the distance to the bound it moves towards and speed
 // |rate|. False when it never reaches a bound. `slack` relaxes the bound.
-bool DenseSimplex::row_gap(int i, double rate, double& gap, double& speed) const {
+inline bool DenseSimplex::row_gap(int i, double rate, double& gap, double& speed) const {
   const auto r = static_cast<std::size_t>(i);
   const auto b = static_cast<std::size_t>(basis_[r]);
   if (rate > kPivotTolerance && std::isfinite(lower_[b])) {

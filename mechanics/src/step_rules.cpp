@@ -22,9 +22,9 @@ std::optional<bool> StabilityEvaluator::Impl::planar_equilibrium(
     std::span<const FingerControl> controls) {
   planar_corners.load_step(planar_generators, planar_finger_count);
   planar_corners.set_controls(controls);
-  const CornerEvaluation& e = planar_corners.evaluate(kZCap);
-  if (e.outcome == CornerEvaluation::Outcome::kFailed) return std::nullopt;
-  return e.outcome == CornerEvaluation::Outcome::kSolved;
+  const CornerEvaluation::Outcome outcome = planar_corners.undisturbed();
+  if (outcome == CornerEvaluation::Outcome::kFailed) return std::nullopt;
+  return outcome == CornerEvaluation::Outcome::kSolved;
 }
 
 ForceRange StabilityEvaluator::Impl::force_range(std::span<const FingerControl> controls,
