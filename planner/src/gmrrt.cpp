@@ -49,7 +49,7 @@ int Gmrrt::add_move_node(int parent, MoveResult move) {
   node.controls = move.steps.back().controls;
   node.parent = parent;
   node.action = WaypointAction::kMove;
-  node.steps = std::move(move.steps);
+  node.steps = PackedSteps(move.steps, static_cast<int>(node.fingers.size()));
   tree_.push_back(std::move(node));
   const int index = static_cast<int>(tree_.size()) - 1;
   if (pose_distance(params_.weights, tree_.back().pose, scene_.goal) <= kGoalTolerance) {
@@ -164,9 +164,10 @@ bool Gmrrt::edge_banned(const Node& node) const {
     });
   }
   Pose from = parent.pose;
-  for (const MoveStep& step : node.steps) {
-    if (mover_.banned_nearby(from, step.pose, node.fingers)) return true;
-    from = step.pose;
+  for (int i = 0; i < node.steps.size(); ++i) {
+    const Pose to = node.steps.pose(i);
+    if (mover_.banned_nearby(from, to, node.fingers)) return true;
+    from = to;
   }
   return false;
 }
@@ -223,7 +224,9 @@ std::vector<Waypoint> Gmrrt::read_path(int goal_node) const {
                       with_controls(node.fingers, default_controls(node.fingers)), std::nullopt});
       continue;
     }
-    for (const MoveStep& step : node.steps) path.push_back(move_waypoint(node.fingers, step));
+    for (int i = 0; i < node.steps.size(); ++i) {
+      path.push_back(move_waypoint(node.fingers, node.steps.step(i)));
+    }
   }
   for (std::size_t i = path.size(); i-- > 1;) {
     if (path[i - 1].action != WaypointAction::kMove && path[i].action == WaypointAction::kMove) {

@@ -16,6 +16,7 @@
 #include "graspless/planner/move_checker.hpp"
 #include "graspless/planner/path_simplifier.hpp"
 #include "graspless/planner/random.hpp"
+#include "packed_steps.hpp"
 
 namespace graspless::planner::gmrrt {
 
@@ -38,7 +39,7 @@ struct Node {
   std::vector<FingerControl> controls;  // of the step that reached it; empty after start/regrasp
   int parent = -1;
   WaypointAction action = WaypointAction::kStart;
-  std::vector<MoveStep> steps;  // a move's steps from the parent's pose
+  PackedSteps steps;  // a move's steps from the parent's pose
   // Cleared when a replay failed on the node's edge or on one it grew from: the search no longer
   // extends it, and no path goes through it.
   bool alive = true;

@@ -185,7 +185,7 @@ TEST_F(Analytic, StepKeepsPreviousCommandsWhenTheyStillWork) {
   EXPECT_LT(moved.controls[0].normal_force, 5.0);
 }
 
-// A low pinch pushed along its axis: z is largest at N = Nmax (SPEC's reading, with vertical
+// A low pinch pushed along its axis: z is largest at N = Nmax (z as defined, with vertical
 // finger friction pressing the box down), but the planner keeps the command where the leading
 // position finger stays within Nmax on the floor friction and z_min alone.
 TEST_F(Analytic, PlannerKeepsPinchCommandsBelowTheCeiling) {
@@ -197,7 +197,7 @@ TEST_F(Analytic, PlannerKeepsPinchCommandsBelowTheCeiling) {
     }
     return -1.0;
   };
-  // SPEC's z is as large with the trailing finger force-controlled at Nmax as anywhere (12.41;
+  // z as defined is as large with the trailing finger force-controlled at Nmax as anywhere (12.41;
   // the optimum is not unique here).
   const StabilityResult spec = evaluator_.evaluate_auto(Pose{}, push, pinch);
   const std::vector<FingerControl> strong{{P, 0.0}, {F, scene_.fingers.max_normal_force}};
@@ -369,7 +369,7 @@ TEST_F(Analytic, StepCheckReportsWhyItTurnsStepsDown) {
   ASSERT_TRUE(accepted.forces.has_value());
   EXPECT_GT(accepted.forces->margin, 0.5);
   EXPECT_LT(accepted.forces->margin, 2.45);
-  // SPEC's row "one pusher cannot resist a moment": z = 0 < z_min.
+  // The reference row "one pusher cannot resist a moment": z = 0 < z_min.
   const std::vector<FingerLocation> one{{1, 0, -3}};
   EXPECT_EQ(evaluator_.evaluate_step(Pose{}, {1, 0, 0}, one, 0.5).outcome, StepOutcome::kBelowZMin);
   // Pushing high tips the box: no equilibrium.
@@ -392,7 +392,7 @@ TEST_F(Analytic, StepRulesCanBeSwitchedOff) {
   EXPECT_NE(result.outcome, StepOutcome::kVerticalFriction);
 }
 
-// A top finger is in no pinch: its command may reach Nmax (SPEC reference row 5).
+// A top finger is in no pinch: its command may reach Nmax (docs/mechanics.md, reference row 5).
 TEST_F(Analytic, TopFingerCommandsMayReachNmax) {
   Scene without_spread = scene_;  // the determinate-forces rule would lighten the press
   without_spread.planner.rules.determinate_forces = false;

@@ -1,6 +1,8 @@
 graspless_add_test(planner_tests
   SOURCES planner_test.cpp plan_checker_test.cpp path_simplifier_test.cpp plan_search_test.cpp
-  LIBS planner)
+    packed_steps_test.cpp
+  LIBS planner
+  INCLUDES ${PROJECT_SOURCE_DIR}/planner/src)
 
 # The same checks over many seeds, profiles and scenes (label `sweep`: the sanitizer run leaves
 # them out).

@@ -157,10 +157,11 @@ pid_t spawn_graspless(std::vector<std::string> arguments, const fs::path& log) {
 
 TEST(RegressCommand, SigtermKeepsFinishedRunsAndExits143) {
   const fs::path root = fresh_folder("regress_cli_sigterm");
-  // Long enough that three turns by pi cannot finish before the signal.
+  // Twelve turns by pi, one at a time, take far longer than the three seconds before the signal
+  // (about a second each here).
   std::ofstream(root / "suite.json")
       << nlohmann::json{{"name", "interrupt"},
-                        {"defaults", {{"seeds", {1, 2, 3}}}},
+                        {"defaults", {{"seeds", {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}}}},
                         {"cases",
                          {{{"name", "turn"},
                            {"scene", (kRegression / "scenes" / "rotate_pi.json").string()}}}}}
@@ -176,7 +177,7 @@ TEST(RegressCommand, SigtermKeepsFinishedRunsAndExits143) {
   EXPECT_EQ(WEXITSTATUS(status), 143);
   const nlohmann::json summary = read_json(root / "out" / "summary.json");
   EXPECT_TRUE(summary["interrupted"].get<bool>());
-  EXPECT_LT(summary["runs"].size(), 3U);
+  EXPECT_LT(summary["runs"].size(), 12U);
   EXPECT_FALSE(fs::exists(root / "baseline.json"));  // an interrupted run never rewrites it
   // It says what it stopped and what it kept.
   std::ifstream log_stream(root / "log.txt");

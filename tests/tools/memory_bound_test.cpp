@@ -1,8 +1,9 @@
 // The planner's memory on a problem it cannot solve: a goal inside concentric square rings of
 // 5,000 unit boxes (before candidate locations had a cap this grew past 800 MB within a minute).
 // Today the candidates stay at their initial count here, since extensions near the start succeed;
-// memory grows with the search tree, and the whole default time budget must run in under 300 MB.
-// A minute per run, so nightly.
+// memory grows with the search tree. The budget is counted in iterations, so the tree is the same
+// on every machine (a time budget grows it with the machine's speed): the nightly suite's 20,000
+// iterations must run in under 300 MB, at most 10 KB per tree node. About 40 s, so nightly.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -26,6 +27,7 @@ using graspless::testing::write_file;
 using nlohmann::json;
 
 constexpr int kObstacles = 5000;
+constexpr int kIterations = 20000;
 
 json walled_in_goal_scene() {
   const double goal_x = 50.0;
@@ -55,15 +57,19 @@ TEST(MemoryBound, AGoalWalledInByFiveThousandObstaclesRunsItsBudgetUnder300MB) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   write_file(dir / "walled_in_goal.json", walled_in_goal_scene().dump());
-  const CommandResult result = run_graspless("plan " + (dir / "walled_in_goal.json").string() +
-                                             " -o " + (dir / "plan.json").string());
+  const CommandResult result = run_graspless(
+      "plan " + (dir / "walled_in_goal.json").string() + " -o " + (dir / "plan.json").string() +
+      " --max-iterations " + std::to_string(kIterations) + " --time-limit 1000");
   EXPECT_EQ(result.exit_code, 1) << result.output;
   const json plan = json::parse(read_text(dir / "plan.json"));
-  EXPECT_EQ(plan["reason"], "time_limit");
+  EXPECT_EQ(plan["reason"], "max_iterations");
   rusage usage{};
   ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
   // ru_maxrss (KiB) of the largest finished child process: here the planner is the only one.
   EXPECT_LT(usage.ru_maxrss, 300 * 1024) << "peak RSS " << usage.ru_maxrss / 1024 << " MiB";
+  const int nodes = plan["stats"]["tree_nodes"].get<int>();
+  ASSERT_GT(nodes, 0);
+  EXPECT_LT(usage.ru_maxrss / nodes, 10) << "KiB per tree node";
   std::printf("peak RSS %ld MiB after %d iterations, %d tree nodes, %.1f candidates per face\n",
               usage.ru_maxrss / 1024, plan["stats"]["iterations"].get<int>(),
               plan["stats"]["tree_nodes"].get<int>(),

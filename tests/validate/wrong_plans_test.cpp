@@ -40,7 +40,7 @@ TEST(WrongPlan, SingleCentralPusherLosesTheHeading) {
   EXPECT_TRUE(failed(v, "max_heading_error_deg"));
 }
 
-// Pushing at v = +3 (height 8) tips the box: SPEC 3 calls the step infeasible.
+// Pushing at v = +3 (height 8) tips the box: the reference table calls the step infeasible.
 TEST(WrongPlan, HighPushersTipTheBox) {
   const Plan plan = test::straight_plan(test::reference_box_scene(), {30.0, 30.0, 0.0},
                                         {5.0, 0.0, 0.0}, {{1, -1.5, 3.0}, {1, 1.5, 3.0}},
