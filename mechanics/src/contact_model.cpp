@@ -157,11 +157,18 @@ std::vector<double> ContactModel::planning_command_ceilings(
     std::span<const FingerLocation> fingers) const {
   std::vector<double> ceilings(fingers.size(), max_normal_force_);
   if (!rules_.pinch_ceilings) return ceilings;
+  // A finger opposed by several carries all their commands at once: each gets its share.
+  std::vector<int> opposed_by(fingers.size(), 0);
+  for (std::size_t i = 0; i < fingers.size(); ++i) {
+    for (std::size_t j = 0; j < fingers.size(); ++j) {
+      if (j != i && opposed(fingers[i], fingers[j])) ++opposed_by[j];
+    }
+  }
   for (std::size_t i = 0; i < fingers.size(); ++i) {
     const double height = body_->location_point(fingers[i]).z();
     for (std::size_t j = 0; j < fingers.size(); ++j) {
       if (j == i || !opposed(fingers[i], fingers[j])) continue;
-      double ceiling = std::max(0.0, max_normal_force_ - pinch_reserve());
+      double ceiling = std::max(0.0, max_normal_force_ - pinch_reserve()) / opposed_by[j];
       const double height_difference = std::abs(height - body_->location_point(fingers[j]).z());
       if (height_difference * ceiling > weight_ * footprint_inradius_) {
         ceiling = weight_ * footprint_inradius_ / height_difference;

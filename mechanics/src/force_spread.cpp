@@ -33,6 +33,7 @@ Eigen::MatrixXd non_linear_load_patterns(const std::vector<Eigen::Vector2d>& ver
 // then the floor-compliance rows.
 void ForceSpreadSolver::load(std::span<const Generator> generators,
                              std::span<const FingerControl> controls, const SpreadModel& spread) {
+  feasible_basis_ = false;  // until a phase 1 finds one
   columns_.assign(generators.begin(), generators.end());
   controls_.assign(controls.begin(), controls.end());
   compliant_floor_ = spread.compliant_floor;

@@ -18,7 +18,7 @@ class PackedSteps {
   PackedSteps() = default;
   PackedSteps(std::span<const MoveStep> steps, int finger_count);
 
-  int size() const { return stride() == 0 ? 0 : static_cast<int>(values_.size() / stride()); }
+  int size() const { return static_cast<int>(values_.size() / stride()); }
   bool empty() const { return values_.empty(); }
   Pose pose(int step) const;
   MoveStep step(int step) const;

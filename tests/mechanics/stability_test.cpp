@@ -236,6 +236,20 @@ TEST_F(Analytic, PinchCeilingsFollowFloorFrictionAndTheCouple) {
             (std::vector<double>(2, scene_.fingers.max_normal_force)));
 }
 
+// Two fingers on one face against one on the opposite face: that one carries both commands, so
+// each of the two gets half the level; it is opposed by one finger each way, so it keeps it.
+TEST_F(Analytic, TwoFingersAgainstOneShareItsCeiling) {
+  const ContactModel model(scene_, body_);
+  const double weight = scene_.object.mass * scene_.gravity;
+  const double level = scene_.fingers.max_normal_force -
+                       (scene_.friction.object_floor * weight + scene_.planner.z_min);
+  const std::vector<FingerLocation> two_against_one{{1, -1.5, -3}, {0, 0, -3}, {1, 1.5, -3}};
+  const auto ceilings = model.planning_command_ceilings(two_against_one);
+  EXPECT_NEAR(ceilings[0], level / 2, 1e-12);
+  EXPECT_NEAR(ceilings[1], level, 1e-12);
+  EXPECT_NEAR(ceilings[2], level / 2, 1e-12);
+}
+
 // A high pinch dragging a tall box: the LP holds the tipping moment of the floor friction with
 // vertical fingertip friction, which the planner does not rely on.
 TEST_F(Analytic, StepsNeedingVerticalFingerFrictionAreRejected) {
