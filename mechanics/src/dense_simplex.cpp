@@ -199,9 +199,9 @@ int DenseSimplex::choose_entering(bool smallest_index) const {
   return best;
 }
 
-// How far basic row i lets the entering column move, when its basic value changes by -rate per
-// unit step: (gap + slack) / speed, with gap the distance to the bound it moves towards and speed
-// |rate|. False when it never reaches a bound. `slack` relaxes the bound.
+// Whether basic row i blocks the entering column when its basic value changes by -rate per unit
+// step, and then `gap`, the distance to the bound it moves towards, and `speed`, |rate|: the row
+// allows a move of (gap + slack) / speed, with a slack that relaxes the bound (Harris).
 inline bool DenseSimplex::row_gap(int i, double rate, double& gap, double& speed) const {
   const auto r = static_cast<std::size_t>(i);
   const auto b = static_cast<std::size_t>(basis_[r]);
