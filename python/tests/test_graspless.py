@@ -4,6 +4,7 @@ import json
 import os
 import pathlib
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -100,21 +101,30 @@ def test_physics_check_records_its_replay(scene):
 
 
 def test_planning_releases_the_gil(scene):
-    # Two plans in threads finish; with the GIL held they would still finish, so also check the
-    # main thread ran while they planned.
+    # With the GIL held while planning, the main thread could not run at all between a worker's
+    # entry into plan() and its return, so count the main thread's ticks inside that interval.
+    # This depends on the plan taking a few milliseconds, not on how fast the machine is.
     ticks = []
-    results = []
-    workers = [threading.Thread(target=lambda: results.append(graspless.plan(scene, seed=s)))
-               for s in (2, 3)]
+    intervals = []
+
+    def plan_and_time(seed, profile):
+        begin = time.perf_counter()
+        planned = graspless.plan(scene, seed=seed, profile=profile)
+        intervals.append((begin, time.perf_counter(), planned.reached))
+
+    workers = [threading.Thread(target=plan_and_time, args=args)
+               for args in ((2, "paper"), (2, "fast"))]
     for w in workers:
         w.start()
     while any(w.is_alive() for w in workers):
-        ticks.append(1)
+        ticks.append(time.perf_counter())
         threading.Event().wait(0.001)
     for w in workers:
         w.join()
-    assert len(results) == 2 and all(r.reached for r in results)
-    assert len(ticks) > 20
+    assert len(intervals) == 2 and all(reached for _, _, reached in intervals)
+    longest = max(intervals, key=lambda i: i[1] - i[0])
+    inside = [t for t in ticks if longest[0] < t < longest[1]]
+    assert len(inside) >= 5, f"{len(inside)} ticks in {longest[1] - longest[0]:.3f} s of planning"
 
 
 def test_render_writes_snapshots_and_the_report(planned, replayed, tmp_path):
