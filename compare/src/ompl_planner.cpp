@@ -183,8 +183,10 @@ std::vector<FingerControl> OmplRun::rest_controls(std::span<const FingerLocation
 
 // One OMPL motion as plan waypoints: the regrasp, if the fingers change, then the move's
 // Delta-steps, checked again by the same MoveChecker that validated the motion. The controls
-// carry over from the previous move when the fingers stay, as GMRRT's do. A step that does not
-// check again is left out, so check_plan rejects the plan rather than the plan hiding it.
+// carry over from the previous move when the fingers stay, as GMRRT's do; where the move does not
+// go through from them, it is checked again from no controls, as the motion validator checked it
+// (the controls a step chooses depend on those before it). A step that does not check again is
+// left out, so check_plan rejects the plan rather than the plan hiding it.
 void OmplRun::append_motion(const ob::State* from, const ob::State* to,
                             std::vector<Waypoint>& path) {
   const Pose start = ManipulationStateSpace::pose(from);
@@ -197,8 +199,11 @@ void OmplRun::append_motion(const ob::State* from, const ob::State* to,
   } else if (path.back().action == WaypointAction::kMove) {
     for (const PlannedFinger& finger : path.back().fingers) previous.push_back(finger.control);
   }
-  const planner::MoveResult move =
-      problem_.mover().check(start, ManipulationStateSpace::pose(to), fingers, previous);
+  const Pose goal = ManipulationStateSpace::pose(to);
+  planner::MoveResult move = problem_.mover().check(start, goal, fingers, previous);
+  if (move.stop != planner::MoveStop::kReached && !previous.empty()) {
+    move = problem_.mover().check(start, goal, fingers, {});
+  }
   for (const planner::MoveStep& step : move.steps) {
     path.push_back(planner::move_waypoint(fingers, step));
   }

@@ -82,14 +82,23 @@ TEST(BenchCommand, RejectsAnUnknownOmplPlannerWithExitTwo) {
   EXPECT_NE(result.output.find("accepted"), std::string::npos) << result.output;
 }
 
+// KPIECE1's second trial joins motions whose controls, carried over from the motion before, do
+// not go through again; its plan must still pass check-plan. The budget is motion checks.
 TEST(BenchCommand, ComparesOmplAndGmrrtInOneRun) {
   const auto result = testing::run_graspless(
       std::string("bench ") + GRASPLESS_SOURCE_DIR +
-      "/assets/scenes/plan_a.json --trials 2 --planner gmrrt:fast --planner ompl:RRTConnect");
+      "/assets/scenes/plan_a.json --trials 2 --jobs 1 --max-iterations 20000 --time-limit 600 "
+      "--planner gmrrt:fast --planner ompl:KPIECE1");
   EXPECT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("planner gmrrt:fast"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("planner ompl:RRTConnect"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("plans failing check-plan 0"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("planner ompl:KPIECE1"), std::string::npos) << result.output;
+  std::size_t tables = 0;
+  for (std::size_t at = result.output.find("trials 2, reached 2, plans failing check-plan 0;");
+       at != std::string::npos;
+       at = result.output.find("trials 2, reached 2, plans failing check-plan 0;", at + 1)) {
+    ++tables;
+  }
+  EXPECT_EQ(tables, 2u) << result.output;
 }
 
 }  // namespace
