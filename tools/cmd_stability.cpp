@@ -64,10 +64,16 @@ void print_text(const mechanics::StabilityResult& result, const std::optional<Fo
     std::printf("\n");
   }
   if (range && range->equilibrium) {
+    if (range->support) {
+      std::printf(
+          "support = %.6g (the lowest load the footprint carries away from one of its edges over "
+          "all undisturbed equilibria; below zero some of them tips the object)\n",
+          *range->support);
+    }
     std::printf(
         "force margin = %.6g (how far every position finger's force stays inside (0, "
-        "max_normal_force) over all undisturbed equilibria)\n",
-        range->margin);
+        "max_normal_force)%s over all undisturbed equilibria)\n",
+        range->margin, range->support ? ", and the support above zero," : "");
   }
 }
 
@@ -88,6 +94,8 @@ void print_json(const mechanics::StabilityResult& result, const std::optional<Fo
   }
   nlohmann::json out = {{"z", result.z}, {"feasible", result.feasible()}, {"fingers", fingers}};
   out["force_margin"] = ranged ? nlohmann::json(range->margin) : nlohmann::json(nullptr);
+  out["support"] =
+      ranged && range->support ? nlohmann::json(*range->support) : nlohmann::json(nullptr);
   std::cout << out.dump() << "\n";
 }
 
@@ -118,7 +126,7 @@ void add_stability_command(CLI::App& app, Action& action) {
       ->required()
       ->allow_extra_args(false);
   command->add_flag("--json", args->json,
-                    "Print one JSON object {z, feasible, force_margin, fingers: [{mode, "
+                    "Print one JSON object {z, feasible, force_margin, support, fingers: [{mode, "
                     "normal_force, force_range}]}");
   command->callback([args, &action] {
     action = [args] {

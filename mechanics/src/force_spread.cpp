@@ -27,16 +27,34 @@ Eigen::MatrixXd non_linear_load_patterns(const std::vector<Eigen::Vector2d>& ver
   return lu.kernel();  // n x (n - rank); a zero column when the kernel is trivial
 }
 
+// The sliding vertices: those with a single floor generator (a vertex at the rotation centre has
+// one per cone edge).
+std::vector<std::size_t> sliding_vertex_generators(std::span<const Generator> generators) {
+  std::vector<std::size_t> sliding;
+  for (std::size_t c = 0; c < generators.size(); ++c) {
+    const int vertex = generators[c].vertex;
+    if (vertex < 0) continue;
+    const auto same_vertex = std::count_if(generators.begin(), generators.end(),
+                                           [&](const Generator& g) { return g.vertex == vertex; });
+    if (same_vertex == 1) sliding.push_back(c);
+  }
+  return sliding;
+}
+
 }  // namespace
 
-// Columns: the generators. Rows: the six equilibrium rows, one per force finger (its command),
-// then the floor-compliance rows.
+// Columns: the generators, then (with free sliding loads) one mirror per sliding vertex that
+// carries the negative part of its load. Rows: the six equilibrium rows, one per force finger
+// (its command), then the floor-compliance rows.
 void ForceSpreadSolver::load(std::span<const Generator> generators,
                              std::span<const FingerControl> controls, const SpreadModel& spread) {
   feasible_basis_ = false;  // until a phase 1 finds one
   columns_.assign(generators.begin(), generators.end());
   controls_.assign(controls.begin(), controls.end());
   compliant_floor_ = spread.compliant_floor;
+  free_sliding_loads_ = spread.free_sliding_loads;
+  mirrored_.clear();
+  if (spread.free_sliding_loads) mirrored_ = sliding_vertex_generators(generators);
   const Eigen::MatrixXd& patterns = load_patterns(spread);
   force_row_.assign(controls.size(), -1);
   int row_count = kWrenchRows;
@@ -44,7 +62,7 @@ void ForceSpreadSolver::load(std::span<const Generator> generators,
     if (controls[i].mode == ControlMode::kForce) force_row_[i] = row_count++;
   }
   pattern_row_ = row_count;
-  const int column_count = static_cast<int>(columns_.size());
+  const int column_count = static_cast<int>(columns_.size() + mirrored_.size());
   simplex_.reset(pattern_row_ + static_cast<int>(patterns.cols()), column_count);
   for (std::size_t i = 0; i < controls.size(); ++i) {
     if (force_row_[i] >= 0) simplex_.set_rhs(force_row_[i], controls[i].normal_force);
@@ -53,12 +71,22 @@ void ForceSpreadSolver::load(std::span<const Generator> generators,
   for (int row = 0; row < kWrenchRows; ++row) simplex_.set_rhs(row, load[row]);
   const double bound = multiplier_bound(*model_);
   for (int c = 0; c < column_count; ++c) {
-    column_values(columns_[static_cast<std::size_t>(c)], patterns, column_);
+    structural_column(static_cast<std::size_t>(c), patterns, column_);
     for (std::size_t row = 0; row < column_.size(); ++row) {
       if (column_[row] != 0.0) simplex_.set_coefficient(static_cast<int>(row), c, column_[row]);
     }
     simplex_.set_bounds(c, 0.0, bound);
   }
+}
+
+void ForceSpreadSolver::structural_column(std::size_t c, const Eigen::MatrixXd& patterns,
+                                          std::vector<double>& values) const {
+  if (c < columns_.size()) {
+    column_values(columns_[c], patterns, values);
+    return;
+  }
+  column_values(columns_[mirrored_[c - columns_.size()]], patterns, values);
+  for (double& v : values) v = -v;
 }
 
 void ForceSpreadSolver::column_values(const Generator& g, const Eigen::MatrixXd& patterns,
@@ -82,7 +110,8 @@ bool ForceSpreadSolver::reload_columns(std::span<const Generator> generators,
                                        std::span<const FingerControl> controls,
                                        const SpreadModel& spread) {
   if (!feasible_basis_ || spread.compliant_floor != compliant_floor_ ||
-      generators.size() != columns_.size() || controls.size() != controls_.size()) {
+      spread.free_sliding_loads != free_sliding_loads_ || generators.size() != columns_.size() ||
+      controls.size() != controls_.size()) {
     return false;
   }
   for (std::size_t i = 0; i < controls.size(); ++i) {
@@ -100,9 +129,14 @@ bool ForceSpreadSolver::reload_columns(std::span<const Generator> generators,
   const Eigen::MatrixXd& patterns = load_patterns(spread);
   for (std::size_t c = 0; c < generators.size(); ++c) {
     if (generators[c].wrench == columns_[c].wrench) continue;
-    column_values(generators[c], patterns, column_);
-    if (!simplex_.replace_column(static_cast<int>(c), column_)) return false;
     columns_[c] = generators[c];
+    structural_column(c, patterns, column_);
+    if (!simplex_.replace_column(static_cast<int>(c), column_)) return false;
+  }
+  for (std::size_t m = 0; m < mirrored_.size(); ++m) {
+    const std::size_t c = columns_.size() + m;
+    structural_column(c, patterns, column_);
+    if (!simplex_.replace_column(static_cast<int>(c), column_)) return false;
   }
   feasible_basis_ = simplex_.primal_feasible();
   return feasible_basis_;
@@ -122,8 +156,33 @@ const Eigen::MatrixXd& ForceSpreadSolver::load_patterns(const SpreadModel& sprea
   return patterns_;
 }
 
+// Row e: each vertex's distance inside footprint edge e over the footprint's width across it, so
+// that the weighted sum of the vertex loads is the load the footprint carries away from that edge
+// (all of it on the far side when the loads sit on the two).
+const Eigen::MatrixXd& ForceSpreadSolver::support_weights() {
+  const auto& vertices = model_->body().footprint();
+  if (support_footprint_ == vertices) return support_weights_;
+  const auto n = static_cast<Eigen::Index>(vertices.size());
+  support_weights_.setZero(n, n);
+  for (Eigen::Index e = 0; e < n; ++e) {
+    const Eigen::Vector2d& a = vertices[static_cast<std::size_t>(e)];
+    const Eigen::Vector2d& b = vertices[static_cast<std::size_t>((e + 1) % n)];
+    Eigen::Vector2d inward(-(b - a).y(), (b - a).x());
+    inward.normalize();
+    if (inward.dot(-a) < 0.0) inward = -inward;  // the frame's origin is the footprint centroid
+    for (Eigen::Index j = 0; j < n; ++j) {
+      support_weights_(e, j) = std::max(0.0, inward.dot(vertices[static_cast<std::size_t>(j)] - a));
+    }
+    const double width = support_weights_.row(e).maxCoeff();
+    assert(width > 0.0);
+    support_weights_.row(e) /= width;
+  }
+  support_footprint_ = vertices;
+  return support_weights_;
+}
+
 bool ForceSpreadSolver::solve_bound(int finger, double sign, double& value) {
-  objective_.assign(columns_.size(), 0.0);
+  objective_.assign(columns_.size() + mirrored_.size(), 0.0);
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     if (columns_[c].finger == finger) objective_[c] = sign;
   }
@@ -131,6 +190,23 @@ bool ForceSpreadSolver::solve_bound(int finger, double sign, double& value) {
   ++solves_;
   if (simplex_.maximize() != DenseSimplex::Status::kOptimal) return false;
   value = sign * simplex_.objective_value();
+  return true;
+}
+
+bool ForceSpreadSolver::solve_support(std::size_t edge, double& value) {
+  const Eigen::MatrixXd& weights = support_weights();
+  objective_.assign(columns_.size() + mirrored_.size(), 0.0);
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    const int vertex = columns_[c].vertex;
+    if (vertex >= 0) objective_[c] = -weights(static_cast<Eigen::Index>(edge), vertex);
+  }
+  for (std::size_t m = 0; m < mirrored_.size(); ++m) {
+    objective_[columns_.size() + m] = -objective_[mirrored_[m]];
+  }
+  simplex_.set_objective(objective_);
+  ++solves_;
+  if (simplex_.maximize() != DenseSimplex::Status::kOptimal) return false;
+  value = -simplex_.objective_value();
   return true;
 }
 
@@ -143,6 +219,7 @@ const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generator
   s.highest.assign(n, 0.0);
   s.margin = kZCap;
   s.binding_finger = -1;
+  s.lowest_support.reset();
   if (!reload_columns(generators, controls, spread)) {
     load(generators, controls, spread);
     ++solves_;
@@ -156,12 +233,40 @@ const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generator
     feasible_basis_ = true;
   }
   s.outcome = ForceSpread::Outcome::kSolved;
+  // A force finger presses with its command in every equilibrium: one that barely presses keeps
+  // no contact to track the object with.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (controls[i].mode != ControlMode::kForce) continue;
+    s.lowest[i] = s.highest[i] = controls[i].normal_force;
+    if (controls[i].normal_force < s.margin) {
+      s.margin = controls[i].normal_force;
+      s.binding_finger = static_cast<int>(i);
+    }
+  }
+  if (s.margin < stop_below) return s;
+  // The support before the position fingers: where a split tips the object, their ranges are
+  // moot.
+  if (spread.free_sliding_loads) {
+    double support = kZCap;
+    for (Eigen::Index edge = 0; edge < support_weights().rows(); ++edge) {
+      double lowest = 0.0;
+      if (!solve_support(static_cast<std::size_t>(edge), lowest)) {
+        s.outcome = ForceSpread::Outcome::kFailed;
+        feasible_basis_ = false;
+        return s;
+      }
+      support = std::min(support, lowest);
+    }
+    s.lowest_support = support;
+    if (support < s.margin) {
+      s.margin = support;
+      s.binding_finger = -1;
+    }
+    if (s.margin < stop_below) return s;
+  }
   const double limit = model_->max_normal_force();
   for (std::size_t i = 0; i < n; ++i) {
-    if (controls[i].mode == ControlMode::kForce) {
-      s.lowest[i] = s.highest[i] = controls[i].normal_force;
-      continue;
-    }
+    if (controls[i].mode == ControlMode::kForce) continue;
     const int finger = static_cast<int>(i);
     if (!solve_bound(finger, -1.0, s.lowest[i]) || !solve_bound(finger, 1.0, s.highest[i])) {
       s.outcome = ForceSpread::Outcome::kFailed;

@@ -13,6 +13,7 @@
 // the free forces are resolved.
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -27,14 +28,24 @@ struct SpreadModel {
   // which fixes them from the net normal force and the two tilting moments. Off: every
   // distribution that balances counts.
   bool compliant_floor = true;
+  // The sliding support vertices' loads may also be negative (the linear floor pulling), so the
+  // splits range over every balance of the fingers' forces whether or not the footprint could
+  // carry it, and the lowest support over them says whether some split tips the object. A
+  // vertex at the rotation centre keeps a load >= 0, as its friction cone needs one.
+  bool free_sliding_loads = false;
 };
 
 struct ForceSpread {
   enum class Outcome { kSolved, kNoEquilibrium, kFailed };
   Outcome outcome = Outcome::kFailed;
-  // min over position fingers of min(lowest normal force, Nmax - highest); kZCap without any.
+  // The lowest of: each force finger's command; over position fingers, min(lowest normal force,
+  // Nmax - highest); with free sliding loads, the lowest support. kZCap without any.
   double margin = kZCap;
-  int binding_finger = -1;      // the finger that sets the margin
+  int binding_finger = -1;  // the finger that sets the margin, -1 when the support does
+  // With free sliding loads: over the splits and the footprint's edges, the lowest load the
+  // footprint carries away from an edge (below zero: some split tips the object over it). Unset
+  // when the solve stopped before it.
+  std::optional<double> lowest_support;
   std::vector<double> lowest;   // per finger, over the equilibria (force fingers: the command)
   std::vector<double> highest;  // per finger
 };
@@ -62,23 +73,35 @@ class ForceSpreadSolver {
   // One generator's coefficients in every row of the loaded shape.
   void column_values(const Generator& g, const Eigen::MatrixXd& patterns,
                      std::vector<double>& values) const;
+  // Structural column c: a generator, or a mirror (the negated generator of a sliding vertex).
+  void structural_column(std::size_t c, const Eigen::MatrixXd& patterns,
+                         std::vector<double>& values) const;
   bool solve_bound(int finger, double sign, double& value);
+  // The lowest load the footprint carries away from one of its edges (see support_weights).
+  bool solve_support(std::size_t edge, double& value);
+  const Eigen::MatrixXd& support_weights();
   // The floor-load patterns a compliant floor cannot produce, one column each (none without
   // the compliant floor or with three vertices or fewer).
   const Eigen::MatrixXd& load_patterns(const SpreadModel& spread);
 
   const ContactModel* model_;
   DenseSimplex simplex_;
-  std::vector<Generator> columns_;       // the generators as loaded
+  std::vector<Generator> columns_;  // the generators as loaded
+  // With free sliding loads: per mirror column (after the generators), the sliding vertex's
+  // generator it negates.
+  std::vector<std::size_t> mirrored_;
   std::vector<FingerControl> controls_;  // the controls as loaded
   bool compliant_floor_ = true;          // the spread model as loaded
-  std::vector<int> force_row_;           // per finger, its command's row or -1
-  int pattern_row_ = 0;                  // the first floor-compliance row
-  bool feasible_basis_ = false;          // the simplex holds a feasible basis of the loaded LP
-  std::vector<double> column_;           // scratch
-  std::vector<double> objective_;        // scratch
+  bool free_sliding_loads_ = false;
+  std::vector<int> force_row_;     // per finger, its command's row or -1
+  int pattern_row_ = 0;            // the first floor-compliance row
+  bool feasible_basis_ = false;    // the simplex holds a feasible basis of the loaded LP
+  std::vector<double> column_;     // scratch
+  std::vector<double> objective_;  // scratch
   std::vector<Eigen::Vector2d> pattern_footprint_;  // the footprint `patterns_` was made for
   Eigen::MatrixXd patterns_;
+  std::vector<Eigen::Vector2d> support_footprint_;  // the footprint `support_weights_` is for
+  Eigen::MatrixXd support_weights_;
   Eigen::MatrixXd no_patterns_;
   ForceSpread spread_;
   std::int64_t solves_ = 0;

@@ -89,9 +89,14 @@ ForceRange ReferenceStabilityEvaluator::force_range_at(const Pose& pose,
       range_lp_.set_row_bounds(force_row[i], controls[i].normal_force, controls[i].normal_force);
     }
   }
+  // With the determinate support, a sliding vertex's load is left free here and its lowest
+  // value over the splits is asked for below.
+  const bool free_sliding_loads = model_.rules().determinate_support;
   for (int j = 0; j < vertex_count; ++j) {
-    range_lp_.set_row_bounds(load_rows + j, 0.0, LinearProgram::kInfinity);
     const bool pivot = sliding_generator[static_cast<std::size_t>(j)] < 0;
+    range_lp_.set_row_bounds(load_rows + j,
+                             free_sliding_loads && !pivot ? -LinearProgram::kInfinity : 0.0,
+                             LinearProgram::kInfinity);
     range_lp_.set_row_bounds(load_rows + vertex_count + j, pivot ? 0.0 : -LinearProgram::kInfinity,
                              pivot ? 0.0 : LinearProgram::kInfinity);
   }
@@ -106,9 +111,34 @@ ForceRange ReferenceStabilityEvaluator::force_range_at(const Pose& pose,
   range.highest.assign(controls.size(), 0.0);
   range.margin = kZCap;
   range.equilibrium = true;
+  // The support: over the splits, the footprint's load away from each edge, sum_j N_j d_j / w
+  // with d_j the vertex's distance inside the edge and w the largest, as a row over a, b and c.
+  for (int e = 0; e < vertex_count && free_sliding_loads; ++e) {
+    const Eigen::Vector2d& from = vertices[static_cast<std::size_t>(e)];
+    const Eigen::Vector2d along =
+        (vertices[static_cast<std::size_t>((e + 1) % vertex_count)] - from).normalized();
+    const double inside_sign = (along.x() * -from.y() - along.y() * -from.x()) > 0.0 ? 1.0 : -1.0;
+    Eigen::Vector3d away = Eigen::Vector3d::Zero();
+    double width = 0.0;
+    for (const Eigen::Vector2d& v : vertices) {
+      const Eigen::Vector2d r = v - from;
+      const double distance = inside_sign * (along.x() * r.y() - along.y() * r.x());
+      away += distance * Eigen::Vector3d(1.0, v.x(), v.y());
+      width = std::max(width, distance);
+    }
+    for (int c = 0; c < columns; ++c) range_lp_.set_objective(c, c < 3 ? -away[c] / width : 0.0);
+    const auto status = range_lp_.maximize();
+    if (status == LinearProgram::Status::kInfeasible) return ForceRange{};
+    const double lowest = status == LinearProgram::Status::kOptimal ? -range_lp_.objective_value()
+                                                                    : -LinearProgram::kInfinity;
+    range.support = std::min(range.support.value_or(kZCap), lowest);
+    range.margin = std::min(range.margin, lowest);
+  }
+  for (int c = 0; c < 3; ++c) range_lp_.set_objective(c, 0.0);
   for (std::size_t i = 0; i < controls.size(); ++i) {
     if (controls[i].mode == ControlMode::kForce) {
       range.lowest[i] = range.highest[i] = controls[i].normal_force;
+      range.margin = std::min(range.margin, controls[i].normal_force);
       continue;
     }
     for (const double sign : {-1.0, 1.0}) {

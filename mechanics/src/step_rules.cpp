@@ -29,14 +29,17 @@ std::optional<bool> StabilityEvaluator::Impl::planar_equilibrium(
 
 ForceRange StabilityEvaluator::Impl::force_range(std::span<const FingerControl> controls,
                                                  double stop_below) {
+  SpreadModel spread_model;
+  spread_model.free_sliding_loads = scene.planner.rules.determinate_support;
   const ForceSpread& spread =
-      spread_solver.solve(planar_generators, controls, SpreadModel{}, stop_below);
+      spread_solver.solve(planar_generators, controls, spread_model, stop_below);
   ForceRange range;
   range.equilibrium = spread.outcome == ForceSpread::Outcome::kSolved;
   range.margin = range.equilibrium ? spread.margin : kInfeasibleZ;
   if (range.equilibrium) {
     range.lowest = spread.lowest;
     range.highest = spread.highest;
+    range.support = spread.lowest_support;
   }
   return range;
 }

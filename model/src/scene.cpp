@@ -137,12 +137,15 @@ Obstacle read_obstacle(const JsonNode& node) {
 StepRules read_step_rules(const JsonNode& node) {
   StepRules rules;
   node.require_object({"pinch_ceilings", "horizontal_finger_friction", "determinate_forces",
-                       "direction_tolerance_deg"});
+                       "determinate_support", "direction_tolerance_deg"});
   if (auto v = node.optional_child("pinch_ceilings")) rules.pinch_ceilings = v->boolean();
   if (auto v = node.optional_child("horizontal_finger_friction")) {
     rules.horizontal_finger_friction = v->boolean();
   }
   if (auto v = node.optional_child("determinate_forces")) rules.determinate_forces = v->boolean();
+  if (auto v = node.optional_child("determinate_support")) {
+    rules.determinate_support = v->boolean();
+  }
   if (auto v = node.optional_child("direction_tolerance_deg")) {
     rules.direction_tolerance_deg = v->in_range(0.0, 45.0);
   }
@@ -324,6 +327,7 @@ json scene_to_json(const Scene& scene) {
          {{"pinch_ceilings", p.rules.pinch_ceilings},
           {"horizontal_finger_friction", p.rules.horizontal_finger_friction},
           {"determinate_forces", p.rules.determinate_forces},
+          {"determinate_support", p.rules.determinate_support},
           {"direction_tolerance_deg", p.rules.direction_tolerance_deg}}}}},
   };
 }

@@ -127,8 +127,9 @@ std::string Checker::check_rules(const Waypoint& previous, const Waypoint& waypo
     case StepOutcome::kIndeterminate: {
       std::ostringstream text;
       text << "force margin " << range->margin << " is below z_min = " << scene_.planner.z_min
-           << ": a position finger's force is left free to reach zero or its limit "
-              "(planner.step_rules.determinate_forces)";
+           << ": a position finger's force is left free to reach zero or its limit, a force "
+              "finger's command is below z_min, or a split of the forces tips the object "
+              "(planner.step_rules.determinate_forces, determinate_support)";
       return text.str();
     }
     default:

@@ -281,11 +281,13 @@ TEST_F(Analytic, TwoPushersShareTheFloorFrictionEvenly) {
 
 // A top finger pressing with 50 N while a side finger pushes: the floor friction grows to
 // mu (m g + 50) = 29.9 and the top finger's cone could carry much of it, so how much the pusher
-// carries is left to chance, up to more than its 50 N limit: the rule refuses the step at 50 N
-// and the step check takes a lighter press that leaves the pusher a determinate share.
+// carries is left to chance, up to more than its 50 N limit: the finger-force rule alone refuses
+// the step at 50 N and the step check takes a lighter press that leaves the pusher a determinate
+// share.
 TEST_F(Analytic, PressingHardFromAboveLeavesThePushToChance) {
   Scene planar = scene_;
   planar.planner.rules.direction_tolerance_deg = 0.0;  // the planned direction alone
+  planar.planner.rules.determinate_support = false;
   StabilityEvaluator evaluator(planar, body_);
   const std::vector<FingerLocation> fingers{{4, 0, 0}, {1, 0, -3}};
   const std::vector<FingerControl> hard{{ControlMode::kForce, 50.0}, {}};
@@ -306,6 +308,69 @@ TEST_F(Analytic, PressingHardFromAboveLeavesThePushToChance) {
   EXPECT_NEAR(evaluator.evaluate_fixed(Pose{}, {1, 0, 0}, fingers, step.controls), step.z, 1e-9);
 }
 
+// A top finger and a pusher low on the back face (height 2), checked along the planned
+// direction alone, by the product and by the GLPK formulation.
+class TopPressAndLowPush : public Analytic {
+ protected:
+  static Scene planned_direction_only(Scene scene) {
+    scene.planner.rules.direction_tolerance_deg = 0.0;
+    return scene;
+  }
+  Scene planar_ = planned_direction_only(scene_);
+  StabilityEvaluator evaluator_{planar_, body_};
+  ReferenceStabilityEvaluator reference_{planar_, body_};
+  const std::vector<FingerLocation> fingers_{{4, 0, 0}, {1, 0, -3}};
+  const Eigen::Vector3d push_{1, 0, 0};
+};
+
+// A force finger that barely presses keeps no contact to track the object with: its command
+// bounds the force margin, and a plan that commands less than z_min is refused.
+TEST_F(TopPressAndLowPush, AForceCommandBelowZMinIsRefused) {
+  const std::vector<FingerControl> barely{{ControlMode::kForce, 0.2}, {}};
+  const ForceRange range = evaluator_.force_range(Pose{}, push_, fingers_, barely);
+  ASSERT_TRUE(range.equilibrium);
+  EXPECT_DOUBLE_EQ(range.margin, 0.2);
+  EXPECT_DOUBLE_EQ(reference_.force_range(Pose{}, push_, fingers_, barely).margin, 0.2);
+  std::optional<ForceRange> checked;
+  EXPECT_EQ(evaluator_.check_rules(Pose{}, push_, fingers_, barely, 0.5, checked),
+            StepOutcome::kIndeterminate);
+  const std::vector<FingerControl> pressing{{ControlMode::kForce, 2.0}, {}};
+  EXPECT_EQ(evaluator_.check_rules(Pose{}, push_, fingers_, pressing, 0.5, checked),
+            StepOutcome::kAccepted);
+  EXPECT_GE(checked->margin, 0.5);
+}
+
+// The drag with the support rule: some split lets the top finger pull the top forward with its
+// whole horizontal friction 0.7 * 10 = 7 N while the pusher adds the rest of the floor friction,
+// 0.5 * 19.8 - 7 = 2.9 N. About the front edge the weight and the press hold 19.8 * 2.5 = 49.5
+// against 7 * 10 + 2.9 * 2 = 75.8, so the footprint would carry (49.5 - 75.8) / 5 = -5.26 away
+// from that edge: the box tips, and no lighter press among the step check's saves it, so the
+// step is refused.
+TEST_F(TopPressAndLowPush, ADragFromAboveThatSomeSplitTipsIsRefused) {
+  const std::vector<FingerControl> light{{ControlMode::kForce, 10.0}, {}};
+  const ForceRange range = evaluator_.force_range(Pose{}, push_, fingers_, light);
+  ASSERT_TRUE(range.equilibrium);
+  EXPECT_NEAR(range.margin, -5.26, 1e-6);
+  ASSERT_TRUE(range.support.has_value());
+  EXPECT_NEAR(*range.support, -5.26, 1e-6);
+  const ForceRange cross_check = reference_.force_range(Pose{}, push_, fingers_, light);
+  EXPECT_NEAR(cross_check.margin, -5.26, 1e-6);
+  ASSERT_TRUE(cross_check.support.has_value());
+  EXPECT_NEAR(*cross_check.support, -5.26, 1e-6);
+  EXPECT_EQ(evaluator_.evaluate_step(Pose{}, push_, fingers_, 0.5).outcome,
+            StepOutcome::kIndeterminate);
+  // Two pushers low on the back face leave the box well supported: the push of 4.9 N at height 2
+  // leaves (9.8 * 2.5 - 4.9 * 2) / 5 = 2.94 N away from the front edge.
+  const std::vector<FingerLocation> pushers{{1, -1.5, -3}, {1, 1.5, -3}};
+  const ForceRange pushed =
+      evaluator_.force_range(Pose{}, push_, pushers, std::vector<FingerControl>(2));
+  ASSERT_TRUE(pushed.equilibrium);
+  EXPECT_NEAR(pushed.margin, 2.45, 1e-6);  // the pushers' share still binds
+  ASSERT_TRUE(pushed.support.has_value());
+  EXPECT_NEAR(*pushed.support, 2.94, 1e-6);
+  EXPECT_EQ(evaluator_.evaluate_step(Pose{}, push_, pushers, 0.5).outcome, StepOutcome::kAccepted);
+}
+
 // Strayed directions widen the range: the pushers of a straight push must also hold when the
 // box turns or drifts a little.
 TEST_F(Analytic, StrayedDirectionsWidenTheRange) {
@@ -319,7 +384,8 @@ TEST_F(Analytic, StrayedDirectionsWidenTheRange) {
 }
 
 // lp_solves() counts every LP, those of the step rules too: a force range over the planned
-// direction alone is one balance and a lowest and a highest force per position finger.
+// direction alone is one balance, the support away from each of the four footprint edges, and a
+// lowest and a highest force per position finger.
 TEST_F(Analytic, LpSolvesCountTheForceRangeLps) {
   Scene planar = scene_;
   planar.planner.rules.direction_tolerance_deg = 0.0;
@@ -328,7 +394,7 @@ TEST_F(Analytic, LpSolvesCountTheForceRangeLps) {
   const std::int64_t before = evaluator.lp_solves();
   ASSERT_TRUE(
       evaluator.force_range(Pose{}, {1, 0, 0}, pushers, std::vector<FingerControl>(2)).equilibrium);
-  EXPECT_EQ(evaluator.lp_solves() - before, 1 + 2 * 2);
+  EXPECT_EQ(evaluator.lp_solves() - before, 1 + 4 + 2 * 2);
 }
 
 // Along a turning push, each step's force ranges (its planned and strayed directions) start from

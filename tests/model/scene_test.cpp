@@ -39,6 +39,29 @@ TEST(Scenes, RoundTripThroughJson) {
   EXPECT_EQ(scene_to_json(parse_scene(once, "again")), once);
 }
 
+TEST(Scenes, StepRulesAreOnByDefaultAndEachCanBeSwitchedOff) {
+  const StepRules defaults = parse_scene(json::object(), "empty.json").planner.rules;
+  EXPECT_TRUE(defaults.pinch_ceilings);
+  EXPECT_TRUE(defaults.horizontal_finger_friction);
+  EXPECT_TRUE(defaults.determinate_forces);
+  EXPECT_TRUE(defaults.determinate_support);
+  EXPECT_DOUBLE_EQ(defaults.direction_tolerance_deg, 10.0);
+  const json off = {{"planner",
+                     {{"step_rules",
+                       {{"pinch_ceilings", false},
+                        {"horizontal_finger_friction", false},
+                        {"determinate_forces", false},
+                        {"determinate_support", false},
+                        {"direction_tolerance_deg", 0.0}}}}}};
+  const Scene scene = parse_scene(off, "off.json");
+  EXPECT_FALSE(scene.planner.rules.pinch_ceilings);
+  EXPECT_FALSE(scene.planner.rules.horizontal_finger_friction);
+  EXPECT_FALSE(scene.planner.rules.determinate_forces);
+  EXPECT_FALSE(scene.planner.rules.determinate_support);
+  EXPECT_DOUBLE_EQ(scene.planner.rules.direction_tolerance_deg, 0.0);
+  EXPECT_EQ(scene_to_json(scene)["planner"]["step_rules"], off["planner"]["step_rules"]);
+}
+
 // Each bad scene must be refused with a message naming the file and the key.
 struct BadScene {
   std::string patch;  // JSON merged into a valid scene
@@ -98,7 +121,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{R"({"planner": {"initial_candidates": 5}})", "planner.initial_candidates"},
         BadScene{R"({"planner": {"profile": "magic"}})", "planner.profile"},
         BadScene{R"({"planner": {"seed": -1}})", "planner.seed"},
-        BadScene{R"({"planner": {"time_limit_s": 0}})", "planner.time_limit_s"}));
+        BadScene{R"({"planner": {"time_limit_s": 0}})", "planner.time_limit_s"},
+        BadScene{R"({"planner": {"step_rules": {"determinate_support": 1}}})",
+                 "planner.step_rules.determinate_support"},
+        BadScene{R"({"planner": {"step_rules": {"direction_tolerance_deg": 50}}})",
+                 "planner.step_rules.direction_tolerance_deg"},
+        BadScene{R"({"planner": {"step_rules": {"tipping": false}}})",
+                 "planner.step_rules.tipping"}));
 
 TEST(Scenes, NonFiniteNumbersAreRefused) {
   // 1e999 overflows the parser's double.

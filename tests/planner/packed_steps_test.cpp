@@ -28,8 +28,8 @@ void expect_same(const MoveStep& a, const MoveStep& b) {
 }
 
 TEST(PackedSteps, GiveBackEveryStepExactly) {
-  const ForceRange ranges{true, 0.1 + 0.2, {1.0 / 3.0, 17.25}, {2.0 / 3.0, 17.25}};
-  const ForceRange no_equilibrium{false, -1.0, {}, {}};
+  const ForceRange ranges{true, 0.1 + 0.2, {1.0 / 3.0, 17.25}, {2.0 / 3.0, 17.25}, std::nullopt};
+  const ForceRange no_equilibrium{false, -1.0, {}, {}, std::nullopt};
   const std::vector<MoveStep> steps{
       {{10.1, -3.3, 0.7},
        {{ControlMode::kForce, 17.25}, {ControlMode::kPosition, 0.0}},

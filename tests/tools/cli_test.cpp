@@ -73,6 +73,22 @@ TEST(StabilityCommand, RulesChooseMissingModes) {
   EXPECT_NEAR(json["z"].get<double>(), 19.615, 0.02);
 }
 
+// Two low pushers leave the footprint well loaded on every side, and the command says how much.
+TEST(StabilityCommand, ReportsTheSupport) {
+  const std::string command = "stability " + kScenes +
+                              "plan_a.json --pose 0 0 0 --step 1 0 0 "
+                              "--finger 1,-1.5,-3,position --finger 1,1.5,-3,position";
+  const CommandResult json_result = run(command + " --json");
+  ASSERT_EQ(json_result.exit_code, 0) << json_result.output;
+  const auto json = nlohmann::json::parse(json_result.output);
+  ASSERT_TRUE(json["support"].is_number()) << json_result.output;
+  EXPECT_GT(json["support"].get<double>(), 0.5);
+  EXPECT_LE(json["force_margin"].get<double>(), json["support"].get<double>());
+  const CommandResult text = run(command);
+  ASSERT_EQ(text.exit_code, 0) << text.output;
+  EXPECT_NE(text.output.find("support = "), std::string::npos) << text.output;
+}
+
 TEST(StabilityCommand, BadFingerArgumentsAreUsageErrors) {
   for (const char* finger : {"9,0,0", "1,0", "1,a,0", "5,0,0", "1,0,-4.5", "1,0,0,sideways"}) {
     const CommandResult result = run(

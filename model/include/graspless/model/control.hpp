@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <vector>
 
 // How a finger is controlled, and the vocabulary of the step check's results that plans and
@@ -28,6 +29,10 @@ struct ForceRange {
   double margin = kInfeasibleZ;
   std::vector<double> lowest;
   std::vector<double> highest;
+  // With the determinate-support rule: over the equilibria and the footprint's edges, the lowest
+  // load the footprint carries away from an edge (below zero, some equilibrium tips the object);
+  // the margin is at most this.
+  std::optional<double> support;
 };
 
 }  // namespace graspless

@@ -64,6 +64,9 @@ struct StepRules {
   // Every position finger keeps pushing, and stays within its limit, over every resolution of
   // the forces the rigid model leaves free (see force_spread.hpp).
   bool determinate_forces = true;
+  // With determinate forces: no resolution of the free forces unloads a sliding support vertex
+  // below z_min, so no split of a drag between fingers tips the object.
+  bool determinate_support = true;
   // The executed motion strays from the planned one: the determinate-forces rule holds for
   // every step direction within this angle of the planned one (at the footprint's rim), so a
   // finger that keeps contact only along the exact planned motion is refused. 0: only the
