@@ -4,6 +4,7 @@
 // paths once each.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -72,17 +73,24 @@ TEST(Bench, ShortProblemSuccessRateOverSeeds) {
   options.jobs = 2;
   options.max_iterations = 20000;
   options.seed = 2026;
+  const auto started = std::chrono::steady_clock::now();
   const BenchSummary summary = summarize(run_bench(testing::short_problem(), options));
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_GE(summary.reached, 19);
   EXPECT_EQ(summary.invalid_plans, 0);
   EXPECT_GE(summary.mean_candidates_per_face, 4.0);
   EXPECT_LE(summary.median_cpu_s, summary.p90_cpu_s);
   EXPECT_LE(summary.p90_cpu_s, summary.max_cpu_s);
-  // Each step check solves LPs and takes time, and all of it lies within the search's CPU time
-  // (the clocks differ, so with room for the steady clock running on while descheduled).
+  // Each step check solves LPs and takes time. The step checks are timed on the steady clock,
+  // which runs on while a thread waits for a core, so on a loaded machine they may take longer
+  // than the search's CPU time; but the reached trials' checks all lie within the bench's wall
+  // time on its `jobs` threads.
   EXPECT_GT(summary.lp_solves_per_check, 1.0);
   EXPECT_GT(summary.step_check_us, 0.0);
-  EXPECT_LT(summary.step_check_us * 1e-6 * summary.mean_step_checks, 2 * summary.mean_cpu_s);
+  const double check_seconds =
+      summary.step_check_us * 1e-6 * summary.mean_step_checks * summary.reached;
+  EXPECT_LT(check_seconds, options.jobs * elapsed);
 }
 
 TEST(PathSimplifier, PlannedPathsStayValidNoLongerAndNoMoreRegrasps) {
