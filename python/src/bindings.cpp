@@ -39,7 +39,8 @@ Scene scene_from_json(const std::string& text, const std::string& source) {
   return parse_scene(nlohmann::json::parse(text), source);
 }
 
-// The step's z, modes, commands and force ranges, as `graspless stability --json` prints them.
+// The step's z, modes and commands, as `graspless stability --json` prints them (without its
+// force ranges and support).
 std::string stability(const Scene& scene, std::array<double, 3> pose, std::array<double, 3> step,
                       const std::vector<FingerTuple>& fingers) {
   const Body body(scene.object);
