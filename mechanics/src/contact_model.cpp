@@ -49,11 +49,7 @@ void merge_force_ranges(std::optional<ForceRange>& into, const ForceRange& range
   }
   into->equilibrium = into->equilibrium && range.equilibrium;
   into->margin = std::min(into->margin, range.margin);
-  if (into->support && range.support) {
-    into->support = std::min(*into->support, *range.support);
-  } else if (range.support) {
-    into->support = range.support;
-  }
+  if (range.support) into->support = std::min(into->support.value_or(kZCap), *range.support);
   if (!into->equilibrium) {
     into->lowest.clear();
     into->highest.clear();

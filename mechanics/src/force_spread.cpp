@@ -193,12 +193,12 @@ bool ForceSpreadSolver::solve_bound(int finger, double sign, double& value) {
   return true;
 }
 
-bool ForceSpreadSolver::solve_support(std::size_t edge, double& value) {
-  const Eigen::MatrixXd& weights = support_weights();
+bool ForceSpreadSolver::solve_support(const Eigen::MatrixXd& weights, Eigen::Index edge,
+                                      double& value) {
   objective_.assign(columns_.size() + mirrored_.size(), 0.0);
   for (std::size_t c = 0; c < columns_.size(); ++c) {
     const int vertex = columns_[c].vertex;
-    if (vertex >= 0) objective_[c] = -weights(static_cast<Eigen::Index>(edge), vertex);
+    if (vertex >= 0) objective_[c] = -weights(edge, vertex);
   }
   for (std::size_t m = 0; m < mirrored_.size(); ++m) {
     objective_[columns_.size() + m] = -objective_[mirrored_[m]];
@@ -247,10 +247,11 @@ const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generator
   // The support before the position fingers: where a split tips the object, their ranges are
   // moot.
   if (spread.free_sliding_loads) {
+    const Eigen::MatrixXd& weights = support_weights();
     double support = kZCap;
-    for (Eigen::Index edge = 0; edge < support_weights().rows(); ++edge) {
+    for (Eigen::Index edge = 0; edge < weights.rows(); ++edge) {
       double lowest = 0.0;
-      if (!solve_support(static_cast<std::size_t>(edge), lowest)) {
+      if (!solve_support(weights, edge, lowest)) {
         s.outcome = ForceSpread::Outcome::kFailed;
         feasible_basis_ = false;
         return s;

@@ -77,8 +77,8 @@ class ForceSpreadSolver {
   void structural_column(std::size_t c, const Eigen::MatrixXd& patterns,
                          std::vector<double>& values) const;
   bool solve_bound(int finger, double sign, double& value);
-  // The lowest load the footprint carries away from one of its edges (see support_weights).
-  bool solve_support(std::size_t edge, double& value);
+  // The lowest load the footprint carries away from one of its edges (a row of support_weights).
+  bool solve_support(const Eigen::MatrixXd& weights, Eigen::Index edge, double& value);
   const Eigen::MatrixXd& support_weights();
   // The floor-load patterns a compliant floor cannot produce, one column each (none without
   // the compliant floor or with three vertices or fewer).
