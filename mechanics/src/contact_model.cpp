@@ -67,7 +67,7 @@ ContactModel::ContactModel(const Scene& scene, const Body& body)
       mu_floor_(scene.friction.object_floor),
       mu_finger_(scene.friction.object_finger),
       weight_(scene.object.mass * scene.gravity),
-      z_min_(scene.planner.z_min),
+      z_min_(scene.planner.step_z_min()),
       rules_(scene.planner.rules),
       footprint_inradius_(inradius(body.footprint())),
       ell_(body.footprint_radius()),

@@ -137,7 +137,7 @@ Obstacle read_obstacle(const JsonNode& node) {
 StepRules read_step_rules(const JsonNode& node) {
   StepRules rules;
   node.require_object({"pinch_ceilings", "horizontal_finger_friction", "determinate_forces",
-                       "determinate_support", "direction_tolerance_deg"});
+                       "determinate_support", "direction_tolerance_deg", "min_z"});
   if (auto v = node.optional_child("pinch_ceilings")) rules.pinch_ceilings = v->boolean();
   if (auto v = node.optional_child("horizontal_finger_friction")) {
     rules.horizontal_finger_friction = v->boolean();
@@ -149,6 +149,7 @@ StepRules read_step_rules(const JsonNode& node) {
   if (auto v = node.optional_child("direction_tolerance_deg")) {
     rules.direction_tolerance_deg = v->in_range(0.0, 45.0);
   }
+  if (auto v = node.optional_child("min_z")) rules.min_z = v->non_negative();
   return rules;
 }
 
@@ -328,7 +329,8 @@ json scene_to_json(const Scene& scene) {
           {"horizontal_finger_friction", p.rules.horizontal_finger_friction},
           {"determinate_forces", p.rules.determinate_forces},
           {"determinate_support", p.rules.determinate_support},
-          {"direction_tolerance_deg", p.rules.direction_tolerance_deg}}}}},
+          {"direction_tolerance_deg", p.rules.direction_tolerance_deg},
+          {"min_z", p.rules.min_z}}}}},
   };
 }
 

@@ -114,7 +114,7 @@ MoveResult MoveChecker::check(const Pose& from, const Pose& to,
     }
     const auto started = std::chrono::steady_clock::now();
     mechanics::StabilityResult stability =
-        stability_->evaluate_step(current, step, fingers, params.z_min, controls);
+        stability_->evaluate_step(current, step, fingers, params.step_z_min(), controls);
     step_check_seconds_ +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     ++outcomes_[stability.outcome];

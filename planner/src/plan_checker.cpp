@@ -96,9 +96,10 @@ std::string Checker::check_move(const Waypoint& previous, const Waypoint& waypoi
   const Eigen::Vector3d step = pose_difference(previous.pose, waypoint.pose);
   const double z =
       stability_.evaluate_fixed(previous.pose, step, locations_of(waypoint), controls_of(waypoint));
-  if (z < scene_.planner.z_min - kZTolerance) {
+  if (z < scene_.planner.step_z_min() - kZTolerance) {
     std::ostringstream text;
-    text << "z = " << z << " is below z_min = " << scene_.planner.z_min;
+    text << "z = " << z << " is below " << scene_.planner.step_z_min()
+         << " (the larger of z_min and planner.step_rules.min_z)";
     return text.str();
   }
   if (!waypoint.z || std::abs(*waypoint.z - z) > kZTolerance * std::max(1.0, z)) {
@@ -115,7 +116,7 @@ std::string Checker::check_rules(const Waypoint& previous, const Waypoint& waypo
   std::optional<ForceRange> range;
   const StepOutcome outcome =
       stability_.check_rules(previous.pose, step, locations_of(waypoint), controls_of(waypoint),
-                             scene_.planner.z_min, range);
+                             scene_.planner.step_z_min(), range);
   switch (outcome) {
     case StepOutcome::kAccepted:
       break;
@@ -126,9 +127,10 @@ std::string Checker::check_rules(const Waypoint& previous, const Waypoint& waypo
              "(planner.step_rules.horizontal_finger_friction)";
     case StepOutcome::kIndeterminate: {
       std::ostringstream text;
-      text << "force margin " << range->margin << " is below z_min = " << scene_.planner.z_min
-           << ": a position finger's force is left free to reach zero or its limit, a force "
-              "finger's command is below z_min, or a split of the forces tips the object "
+      text << "force margin " << range->margin << " is below " << scene_.planner.step_z_min()
+           << " (the larger of z_min and planner.step_rules.min_z): a position finger's force "
+              "is left free to come that close to zero or its limit, a force finger's command "
+              "is below it, or a split of the forces tips the object "
               "(planner.step_rules.determinate_forces, determinate_support)";
       return text.str();
     }

@@ -223,7 +223,7 @@ TEST_F(Analytic, PinchCeilingsFollowFloorFrictionAndTheCouple) {
   const ContactModel model(scene_, body_);
   const double weight = scene_.object.mass * scene_.gravity;
   const double level = scene_.fingers.max_normal_force -
-                       (scene_.friction.object_floor * weight + scene_.planner.z_min);
+                       (scene_.friction.object_floor * weight + scene_.planner.step_z_min());
   const std::vector<FingerLocation> even{{0, 0, -3}, {1, 0, -3}};
   EXPECT_EQ(model.planning_command_ceilings(even), (std::vector<double>{level, level}));
   const std::vector<FingerLocation> uneven{{0, 0, -3}, {1, 0, 1}};
@@ -242,7 +242,7 @@ TEST_F(Analytic, TwoFingersAgainstOneShareItsCeiling) {
   const ContactModel model(scene_, body_);
   const double weight = scene_.object.mass * scene_.gravity;
   const double level = scene_.fingers.max_normal_force -
-                       (scene_.friction.object_floor * weight + scene_.planner.z_min);
+                       (scene_.friction.object_floor * weight + scene_.planner.step_z_min());
   const std::vector<FingerLocation> two_against_one{{1, -1.5, -3}, {0, 0, -3}, {1, 1.5, -3}};
   const auto ceilings = model.planning_command_ceilings(two_against_one);
   EXPECT_NEAR(ceilings[0], level / 2, 1e-12);

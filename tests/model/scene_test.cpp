@@ -46,19 +46,22 @@ TEST(Scenes, StepRulesAreOnByDefaultAndEachCanBeSwitchedOff) {
   EXPECT_TRUE(defaults.determinate_forces);
   EXPECT_TRUE(defaults.determinate_support);
   EXPECT_DOUBLE_EQ(defaults.direction_tolerance_deg, 10.0);
+  EXPECT_DOUBLE_EQ(defaults.min_z, 1.0);
   const json off = {{"planner",
                      {{"step_rules",
                        {{"pinch_ceilings", false},
                         {"horizontal_finger_friction", false},
                         {"determinate_forces", false},
                         {"determinate_support", false},
-                        {"direction_tolerance_deg", 0.0}}}}}};
+                        {"direction_tolerance_deg", 0.0},
+                        {"min_z", 0.0}}}}}};
   const Scene scene = parse_scene(off, "off.json");
   EXPECT_FALSE(scene.planner.rules.pinch_ceilings);
   EXPECT_FALSE(scene.planner.rules.horizontal_finger_friction);
   EXPECT_FALSE(scene.planner.rules.determinate_forces);
   EXPECT_FALSE(scene.planner.rules.determinate_support);
   EXPECT_DOUBLE_EQ(scene.planner.rules.direction_tolerance_deg, 0.0);
+  EXPECT_DOUBLE_EQ(scene.planner.rules.min_z, 0.0);
   EXPECT_EQ(scene_to_json(scene)["planner"]["step_rules"], off["planner"]["step_rules"]);
 }
 
@@ -126,6 +129,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "planner.step_rules.determinate_support"},
         BadScene{R"({"planner": {"step_rules": {"direction_tolerance_deg": 50}}})",
                  "planner.step_rules.direction_tolerance_deg"},
+        BadScene{R"({"planner": {"step_rules": {"min_z": -1}}})",
+                 "planner.step_rules.min_z"},
         BadScene{R"({"planner": {"step_rules": {"tipping": false}}})",
                  "planner.step_rules.tipping"}));
 

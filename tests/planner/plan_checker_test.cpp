@@ -83,7 +83,45 @@ TEST(PlanChecker, RejectsAWrongZAndAWeakCommand) {
   expect_invalid(plan, 2, "the plan says z");
   plan = pinch_drag_plan();
   plan.path[6].fingers[0].control.normal_force = 1.0;  // too weak to carry the friction
-  expect_invalid(plan, 6, "below z_min");
+  expect_invalid(plan, 6, "the larger of z_min and planner.step_rules.min_z");
+}
+
+// Two pushers behind the box push it 1 unit along +x at z = 0.751 (docs/mechanics.md's table):
+// above the paper's z_min of 0.5, below the default min_z of 1.0.
+TEST(PlanChecker, HoldsEveryStepToTheLargerOfZMinAndMinZ) {
+  Plan plan;
+  plan.scene.start = {20, 20, 0};
+  plan.scene.goal = {21, 20, 0};
+  plan.scene.planner.rules.min_z = 0.0;
+  plan.reached = true;
+  const Body body(plan.scene.object);
+  const CollisionChecker collision(plan.scene, body);
+  const std::vector<FingerLocation> pushers{{1, -1.5, -3}, {1, 1.5, -3}};
+  {
+    mechanics::StabilityEvaluator stability(plan.scene, body);
+    MoveChecker mover(plan.scene, body, collision, stability);
+    const MoveResult move = mover.check(plan.scene.start, plan.scene.goal, pushers, {});
+    ASSERT_EQ(move.stop, MoveStop::kReached);
+    plan.path.push_back({WaypointAction::kStart,
+                         plan.scene.start,
+                         {{pushers[0], move.steps.front().controls[0]},
+                          {pushers[1], move.steps.front().controls[1]}},
+                         std::nullopt});
+    for (const MoveStep& step : move.steps) plan.path.push_back(move_waypoint(pushers, step));
+    ASSERT_LT(*plan.path[1].z, 1.0);
+    ASSERT_GE(*plan.path[1].z, 0.5);
+  }
+  const PlanCheck paper_threshold = check_plan(plan);
+  EXPECT_TRUE(paper_threshold.valid) << paper_threshold.reason;
+
+  plan.scene.planner.rules.min_z = StepRules{}.min_z;
+  expect_invalid(plan, 1, "the larger of z_min and planner.step_rules.min_z");
+  mechanics::StabilityEvaluator stability(plan.scene, body);
+  MoveChecker mover(plan.scene, body, collision, stability);
+  const MoveResult move = mover.check(plan.scene.start, plan.scene.goal, pushers, {});
+  EXPECT_EQ(move.stop, MoveStop::kUnstable);
+  EXPECT_EQ(move.steps_done(), 0);
+  EXPECT_EQ(mover.step_outcomes()[StepOutcome::kBelowZMin], 1);
 }
 
 TEST(PlanChecker, RejectsARegraspThatMovesAndAMissedGoal) {

@@ -72,6 +72,10 @@ struct StepRules {
   // finger that keeps contact only along the exact planned motion is refused. 0: only the
   // planned direction.
   double direction_tolerance_deg = 10.0;
+  // The z every step must reach however low z_min is: the replay's own disturbances (the
+  // accelerations where moves start and stop, contact compliance, the force fingers' tracking)
+  // unsettle steps that hold only a smaller one. 0: z_min alone, as the paper has it.
+  double min_z = 1.0;
 
   friend bool operator==(const StepRules&, const StepRules&) = default;
 };
@@ -97,6 +101,10 @@ struct PlannerParams {
   // "paper" is the algorithm exactly as published.
   std::string profile = "fast";
   StepRules rules;
+
+  // What every step of a plan must reach: z and the force margin at least z_min and at least
+  // rules.min_z.
+  double step_z_min() const { return z_min > rules.min_z ? z_min : rules.min_z; }
 };
 
 // Every planner profile, the default first: scene files, the command line and the planner accept
