@@ -63,10 +63,14 @@ TEST(PhysicsCheck, SeededRunsGiveTheSamePlanAndReplays) {
             runs[1].plan.physics_check->repair_iterations);
 }
 
-// A pentagon pushed along a wall is among the scenes the step check predicts worst: some of its
-// first plans fail their replay, so the repair and the budget are exercised for real.
+// A pentagon pushed along a wall, with the paper's threshold alone (min_z 0) and without the
+// determinate support, is among the scenes the step check predicts worst: some of its first
+// plans fail their replay, so the repair and the budget are exercised for real. (With the
+// default rules its first replays pass.)
 TEST(PhysicsCheck, FailedReplaysAreRepairedOrEndInTheBudgetReason) {
-  const Scene scene = scene_file("assets/regression/holdout/pentagon_wall.json");
+  Scene scene = scene_file("assets/regression/holdout/pentagon_wall.json");
+  scene.planner.rules.min_z = 0.0;
+  scene.planner.rules.determinate_support = false;
   constexpr int kMaxReplays = 4;
   PhysicsCheckOptions options;
   options.max_replays = kMaxReplays;
