@@ -8,28 +8,34 @@
 namespace graspless::planner {
 namespace {
 
-// A hand-made valid plan: a pinch across the x faces drags the box 1 unit along +y in 10 steps.
-Plan pinch_drag_plan() {
+// A plan of one move from the scene's start to its goal with `fingers`, as the move checker
+// finds it.
+Plan one_move_plan(const Scene& scene, const std::vector<FingerLocation>& fingers) {
   Plan plan;
-  plan.scene.start = {20, 20, 0};
-  plan.scene.goal = {20, 21, 0};
+  plan.scene = scene;
   plan.reached = true;
   const Body body(plan.scene.object);
   const CollisionChecker collision(plan.scene, body);
   mechanics::StabilityEvaluator stability(plan.scene, body);
   MoveChecker mover(plan.scene, body, collision, stability);
-  const std::vector<FingerLocation> pinch{{0, 0, -2}, {1, 0, -2}};
-  const MoveResult move = mover.check(plan.scene.start, plan.scene.goal, pinch, {});
+  const MoveResult move = mover.check(plan.scene.start, plan.scene.goal, fingers, {});
   EXPECT_EQ(move.stop, MoveStop::kReached);
-  const auto planned = [&](const std::vector<FingerControl>& controls) {
-    return std::vector<PlannedFinger>{{pinch[0], controls[0]}, {pinch[1], controls[1]}};
-  };
-  plan.path.push_back({WaypointAction::kStart, plan.scene.start,
-                       planned(move.steps.front().controls), std::nullopt});
-  for (const MoveStep& step : move.steps) {
-    plan.path.push_back(move_waypoint(pinch, step));
+  if (move.steps.empty()) return plan;
+  std::vector<PlannedFinger> start;
+  for (std::size_t i = 0; i < fingers.size(); ++i) {
+    start.push_back({fingers[i], move.steps.front().controls[i]});
   }
+  plan.path.push_back({WaypointAction::kStart, plan.scene.start, start, std::nullopt});
+  for (const MoveStep& step : move.steps) plan.path.push_back(move_waypoint(fingers, step));
   return plan;
+}
+
+// A hand-made valid plan: a pinch across the x faces drags the box 1 unit along +y in 10 steps.
+Plan pinch_drag_plan() {
+  Scene scene;
+  scene.start = {20, 20, 0};
+  scene.goal = {20, 21, 0};
+  return one_move_plan(scene, {{0, 0, -2}, {1, 0, -2}});
 }
 
 void expect_invalid(const Plan& plan, int waypoint, const std::string& words) {
@@ -89,33 +95,22 @@ TEST(PlanChecker, RejectsAWrongZAndAWeakCommand) {
 // Two pushers behind the box push it 1 unit along +x at z = 0.751 (docs/mechanics.md's table):
 // above the paper's z_min of 0.5, below the default min_z of 1.0.
 TEST(PlanChecker, HoldsEveryStepToTheLargerOfZMinAndMinZ) {
-  Plan plan;
-  plan.scene.start = {20, 20, 0};
-  plan.scene.goal = {21, 20, 0};
-  plan.scene.planner.rules.min_z = 0.0;
-  plan.reached = true;
-  const Body body(plan.scene.object);
-  const CollisionChecker collision(plan.scene, body);
+  Scene scene;
+  scene.start = {20, 20, 0};
+  scene.goal = {21, 20, 0};
+  scene.planner.rules.min_z = 0.0;
   const std::vector<FingerLocation> pushers{{1, -1.5, -3}, {1, 1.5, -3}};
-  {
-    mechanics::StabilityEvaluator stability(plan.scene, body);
-    MoveChecker mover(plan.scene, body, collision, stability);
-    const MoveResult move = mover.check(plan.scene.start, plan.scene.goal, pushers, {});
-    ASSERT_EQ(move.stop, MoveStop::kReached);
-    plan.path.push_back({WaypointAction::kStart,
-                         plan.scene.start,
-                         {{pushers[0], move.steps.front().controls[0]},
-                          {pushers[1], move.steps.front().controls[1]}},
-                         std::nullopt});
-    for (const MoveStep& step : move.steps) plan.path.push_back(move_waypoint(pushers, step));
-    ASSERT_LT(*plan.path[1].z, 1.0);
-    ASSERT_GE(*plan.path[1].z, 0.5);
-  }
+  Plan plan = one_move_plan(scene, pushers);
+  ASSERT_EQ(plan.path.size(), 11u);
+  ASSERT_LT(*plan.path[1].z, 1.0);
+  ASSERT_GE(*plan.path[1].z, 0.5);
   const PlanCheck paper_threshold = check_plan(plan);
   EXPECT_TRUE(paper_threshold.valid) << paper_threshold.reason;
 
   plan.scene.planner.rules.min_z = StepRules{}.min_z;
   expect_invalid(plan, 1, "the larger of z_min and planner.step_rules.min_z");
+  const Body body(plan.scene.object);
+  const CollisionChecker collision(plan.scene, body);
   mechanics::StabilityEvaluator stability(plan.scene, body);
   MoveChecker mover(plan.scene, body, collision, stability);
   const MoveResult move = mover.check(plan.scene.start, plan.scene.goal, pushers, {});
