@@ -8,17 +8,29 @@
 namespace graspless::planner {
 namespace {
 
+// The planner's move checker for a scene, with what it needs (the scene must outlive it).
+struct SceneMover {
+  explicit SceneMover(const Scene& scene)
+      : body(scene.object),
+        collision(scene, body),
+        stability(scene, body),
+        mover(scene, body, collision, stability) {}
+  MoveResult check(const Scene& scene, const std::vector<FingerLocation>& fingers) {
+    return mover.check(scene.start, scene.goal, fingers, {});
+  }
+  Body body;
+  CollisionChecker collision;
+  mechanics::StabilityEvaluator stability;
+  MoveChecker mover;
+};
+
 // A plan of one move from the scene's start to its goal with `fingers`, as the move checker
 // finds it.
 Plan one_move_plan(const Scene& scene, const std::vector<FingerLocation>& fingers) {
   Plan plan;
   plan.scene = scene;
   plan.reached = true;
-  const Body body(plan.scene.object);
-  const CollisionChecker collision(plan.scene, body);
-  mechanics::StabilityEvaluator stability(plan.scene, body);
-  MoveChecker mover(plan.scene, body, collision, stability);
-  const MoveResult move = mover.check(plan.scene.start, plan.scene.goal, fingers, {});
+  const MoveResult move = SceneMover(plan.scene).check(plan.scene, fingers);
   EXPECT_EQ(move.stop, MoveStop::kReached);
   if (move.steps.empty()) return plan;
   std::vector<PlannedFinger> start;
@@ -109,14 +121,11 @@ TEST(PlanChecker, HoldsEveryStepToTheLargerOfZMinAndMinZ) {
 
   plan.scene.planner.rules.min_z = StepRules{}.min_z;
   expect_invalid(plan, 1, "the larger of z_min and planner.step_rules.min_z");
-  const Body body(plan.scene.object);
-  const CollisionChecker collision(plan.scene, body);
-  mechanics::StabilityEvaluator stability(plan.scene, body);
-  MoveChecker mover(plan.scene, body, collision, stability);
-  const MoveResult move = mover.check(plan.scene.start, plan.scene.goal, pushers, {});
+  SceneMover at_default(plan.scene);
+  const MoveResult move = at_default.check(plan.scene, pushers);
   EXPECT_EQ(move.stop, MoveStop::kUnstable);
   EXPECT_EQ(move.steps_done(), 0);
-  EXPECT_EQ(mover.step_outcomes()[StepOutcome::kBelowZMin], 1);
+  EXPECT_EQ(at_default.mover.step_outcomes()[StepOutcome::kBelowZMin], 1);
 }
 
 TEST(PlanChecker, RejectsARegraspThatMovesAndAMissedGoal) {
