@@ -84,9 +84,9 @@ class Simplifier {
       if (waypoint.action != WaypointAction::kMove) continue;
       strides_.push_back(stride_of(waypoint));
     }
-    const double straight = pose_distance(weights_, start_, strides_.back().pose);
+    const double searched = length_between(0, vertex_count() - 1);
     budget_ =
-        static_cast<std::int64_t>(options.step_budget * std::max(1.0, std::ceil(straight / step_)));
+        static_cast<std::int64_t>(options.step_budget * std::max(1.0, std::ceil(searched / step_)));
   }
 
   std::vector<Waypoint> run(SimplifyReport& report);

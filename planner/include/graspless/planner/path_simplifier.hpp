@@ -14,12 +14,15 @@ namespace graspless::planner {
 
 // Effort limits. Shortcuts are drawn at random; simplification ends after `max_attempts` draws,
 // after `max_failures` draws in a row that improved nothing, or when its step checks exceed
-// `step_budget` times the steps of a straight move from start to goal, whichever comes first.
+// `step_budget` times the Delta-steps of the path it was given, whichever comes first. The
+// budget grows with that path because a longer, more winding path has more to shorten: counted
+// against the straight line from start to goal, the paper profile's paths (about 4.6 times
+// that line on Plan B) ran out of checks with most of their detours left.
 // All three count work, not time, so the result does not depend on the machine.
 struct SimplifyOptions {
   int max_attempts = 200;
   int max_failures = 40;
-  double step_budget = 8.0;
+  double step_budget = 3.0;
   // A shortcut's far end is drawn within this share of the path's waypoints of its near end
   // (but at least a few), so that most draws are short and cheap and some reach far.
   double range_ratio = 1.0;
