@@ -39,7 +39,6 @@ void DenseSimplex::reset(int rows, int columns) {
   start_values_.assign(static_cast<std::size_t>(columns), 0.0);
   gaps_.assign(r, 0.0);
   speeds_.assign(r, 0.0);
-  blocks_.assign(r, 0);
   phase_ = kNoBasis;
 }
 
@@ -225,23 +224,29 @@ inline bool DenseSimplex::row_gap(int i, double rate, double& gap, double& speed
 // gaps are found once for both passes.
 int DenseSimplex::choose_leaving(int entering, double direction, bool bland, double& step) {
   const auto q = static_cast<std::size_t>(entering);
+  // Raw pointers: stores through a byte-typed flag array would make the compiler reload every
+  // vector's data pointer in these loops; a row that does not block gets speed 0 instead.
+  double* gaps = gaps_.data();
+  double* speeds = speeds_.data();
   double relaxed = kInfinity;
   for (int i = 0; i < rows_; ++i) {
     const auto r = static_cast<std::size_t>(i);
-    blocks_[r] = row_gap(i, direction * row(i)[q], gaps_[r], speeds_[r]) ? 1 : 0;
-    if (blocks_[r] && !bland)
-      relaxed = std::min(relaxed, (gaps_[r] + kPrimalTolerance) / speeds_[r]);
+    if (!row_gap(i, direction * row(i)[q], gaps[r], speeds[r])) {
+      speeds[r] = 0.0;
+      continue;
+    }
+    if (!bland) relaxed = std::min(relaxed, (gaps[r] + kPrimalTolerance) / speeds[r]);
   }
   int leaving = -1;
   double best_pivot = 0.0;
   step = kInfinity;
   for (int i = 0; i < rows_; ++i) {
     const auto r = static_cast<std::size_t>(i);
-    if (!blocks_[r]) continue;
+    const double pivot = speeds[r];
+    if (pivot == 0.0) continue;
     // `+ 0.0` as with the relaxed limit, so a gap of -0 gives the same limit, +0.
-    const double limit = (gaps_[r] + 0.0) / speeds_[r];
+    const double limit = (gaps[r] + 0.0) / pivot;
     if (!std::isfinite(limit)) continue;
-    const double pivot = speeds_[r];
     if (bland) {
       const bool tie =
           limit == step && leaving >= 0 &&
@@ -325,10 +330,31 @@ void DenseSimplex::transform_column(std::span<const double> values,
 }
 
 bool DenseSimplex::replace_column(int column, std::span<const double> values) {
-  const auto j = static_cast<std::size_t>(column);
   assert(phase_ != kNoBasis && static_cast<int>(values.size()) == rows_);
   transform_column(values, column_scratch_);
-  const std::vector<double>& entry = column_scratch_;
+  if (!install_column(column, column_scratch_)) return false;
+  for (int i = 0; i < rows_; ++i) {
+    matrix_[static_cast<std::size_t>(i * columns_ + column)] = values[static_cast<std::size_t>(i)];
+  }
+  return true;
+}
+
+// B^-1 (-a) is minus the source's tableau column, so no transform is needed.
+bool DenseSimplex::replace_column_with_negation(int column, int source) {
+  assert(phase_ != kNoBasis && column != source);
+  const auto s = static_cast<std::size_t>(source);
+  column_scratch_.resize(static_cast<std::size_t>(rows_));
+  for (int r = 0; r < rows_; ++r) column_scratch_[static_cast<std::size_t>(r)] = -row(r)[s];
+  if (!install_column(column, column_scratch_)) return false;
+  for (int i = 0; i < rows_; ++i) {
+    const auto at = static_cast<std::size_t>(i * columns_);
+    matrix_[at + static_cast<std::size_t>(column)] = -matrix_[at + s];
+  }
+  return true;
+}
+
+bool DenseSimplex::install_column(int column, const std::vector<double>& entry) {
+  const auto j = static_cast<std::size_t>(column);
   const int basic_row = row_of_[j];
   if (basic_row >= 0) {
     // The row equations read x_B + entry * x_j (in x_j's row) = current values: pivoting on the
@@ -347,20 +373,17 @@ bool DenseSimplex::replace_column(int column, std::span<const double> values) {
       basic_values_[static_cast<std::size_t>(r)] -= entry[static_cast<std::size_t>(r)] * x;
     pivot(basic_row, column);
     basic_values_[static_cast<std::size_t>(basic_row)] = x;
-  } else {
-    const double x = nonbasic_value(column);
-    double reduced = phase_cost_[j];
-    for (int r = 0; r < rows_; ++r) {
-      const double e = entry[static_cast<std::size_t>(r)];
-      if (x != 0.0) basic_values_[static_cast<std::size_t>(r)] -= (e - row(r)[j]) * x;
-      row(r)[j] = e;
-      reduced -= phase_cost_[static_cast<std::size_t>(basis_[static_cast<std::size_t>(r)])] * e;
-    }
-    reduced_costs_[j] = reduced;
+    return true;
   }
-  for (int i = 0; i < rows_; ++i) {
-    matrix_[static_cast<std::size_t>(i * columns_ + column)] = values[static_cast<std::size_t>(i)];
+  const double x = nonbasic_value(column);
+  double reduced = phase_cost_[j];
+  for (int r = 0; r < rows_; ++r) {
+    const double e = entry[static_cast<std::size_t>(r)];
+    if (x != 0.0) basic_values_[static_cast<std::size_t>(r)] -= (e - row(r)[j]) * x;
+    row(r)[j] = e;
+    reduced -= phase_cost_[static_cast<std::size_t>(basis_[static_cast<std::size_t>(r)])] * e;
   }
+  reduced_costs_[j] = reduced;
   return true;
 }
 

@@ -61,6 +61,8 @@ class DenseSimplex {
   // back into its row. False (nothing changed) when that would make the basis singular. The
   // basis may then be primal infeasible: see primal_feasible().
   bool replace_column(int column, std::span<const double> values);
+  // The same, with the negation of another column's current coefficients (a mirror column).
+  bool replace_column_with_negation(int column, int source);
   bool primal_feasible() const;
 
   void save(Snapshot& snapshot) const;
@@ -92,6 +94,8 @@ class DenseSimplex {
   StepResult step(int entering, bool bland);
   void pivot(int pivot_row, int entering);
   void transform_column(std::span<const double> values, std::vector<double>& out) const;
+  // replace_column once the new tableau column B^-1 a is known (the matrix is the caller's).
+  bool install_column(int column, const std::vector<double>& entry);
 
   int rows_ = 0;
   int columns_ = 0;             // structural
@@ -114,8 +118,7 @@ class DenseSimplex {
   std::vector<double> column_scratch_;
   std::vector<double> start_values_;  // load_artificial_basis: each structural column's value
   std::vector<double> gaps_;          // choose_leaving, per row (see row_gap)
-  std::vector<double> speeds_;
-  std::vector<std::uint8_t> blocks_;
+  std::vector<double> speeds_;        // 0 for a row that does not block
   Phase phase_ = kNoBasis;
   std::int64_t pivots_ = 0;
 };

@@ -105,7 +105,8 @@ void ForceSpreadSolver::column_values(const Generator& g, const Eigen::MatrixXd&
 // The strayed directions of a step, and the steps of a move, differ only in the floor
 // generators' friction: when the controls and the generators' fingers and vertices are those
 // loaded, the changed columns are swapped into the last feasible basis. The bounds' optimal
-// values do not depend on the basis a solve starts from, only the pivots do.
+// values do not depend on the basis a solve starts from, only the pivots do. A mirror changes
+// only with its generator, and takes the negation of the generator's new tableau column.
 bool ForceSpreadSolver::reload_columns(std::span<const Generator> generators,
                                        std::span<const FingerControl> controls,
                                        const SpreadModel& spread) {
@@ -127,16 +128,20 @@ bool ForceSpreadSolver::reload_columns(std::span<const Generator> generators,
   }
   feasible_basis_ = false;  // until the swaps are done and the basis is checked
   const Eigen::MatrixXd& patterns = load_patterns(spread);
+  changed_.assign(generators.size(), 0);
   for (std::size_t c = 0; c < generators.size(); ++c) {
     if (generators[c].wrench == columns_[c].wrench) continue;
+    changed_[c] = 1;
     columns_[c] = generators[c];
     structural_column(c, patterns, column_);
     if (!simplex_.replace_column(static_cast<int>(c), column_)) return false;
   }
   for (std::size_t m = 0; m < mirrored_.size(); ++m) {
-    const std::size_t c = columns_.size() + m;
-    structural_column(c, patterns, column_);
-    if (!simplex_.replace_column(static_cast<int>(c), column_)) return false;
+    if (!changed_[mirrored_[m]]) continue;
+    const auto mirror = static_cast<int>(columns_.size() + m);
+    if (!simplex_.replace_column_with_negation(mirror, static_cast<int>(mirrored_[m]))) {
+      return false;
+    }
   }
   feasible_basis_ = simplex_.primal_feasible();
   return feasible_basis_;

@@ -13,6 +13,7 @@
 // the free forces are resolved.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -93,11 +94,12 @@ class ForceSpreadSolver {
   std::vector<FingerControl> controls_;  // the controls as loaded
   bool compliant_floor_ = true;          // the spread model as loaded
   bool free_sliding_loads_ = false;
-  std::vector<int> force_row_;     // per finger, its command's row or -1
-  int pattern_row_ = 0;            // the first floor-compliance row
-  bool feasible_basis_ = false;    // the simplex holds a feasible basis of the loaded LP
-  std::vector<double> column_;     // scratch
-  std::vector<double> objective_;  // scratch
+  std::vector<int> force_row_;         // per finger, its command's row or -1
+  int pattern_row_ = 0;                // the first floor-compliance row
+  bool feasible_basis_ = false;        // the simplex holds a feasible basis of the loaded LP
+  std::vector<double> column_;         // scratch
+  std::vector<std::uint8_t> changed_;  // scratch: reload_columns' replaced generators
+  std::vector<double> objective_;      // scratch
   std::vector<Eigen::Vector2d> pattern_footprint_;  // the footprint `patterns_` was made for
   Eigen::MatrixXd patterns_;
   std::vector<Eigen::Vector2d> support_footprint_;  // the footprint `support_weights_` is for

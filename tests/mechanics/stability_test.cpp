@@ -1029,5 +1029,62 @@ TEST(DenseSimplex, ReplacesAColumnAndRestoresASnapshot) {
   EXPECT_NEAR(lp.value(0), 2.0, 1e-12);
 }
 
+// A mirror column (the negation of another, as the force spread's sliding loads use) installed
+// into a solved basis gives the optimum of the same LP loaded and solved from scratch, whether
+// the mirror was basic or not.
+TEST(DenseSimplex, ReplacesAColumnWithTheNegationOfAnother) {
+  constexpr int kRows = 3;
+  constexpr int kColumns = 6;
+  std::mt19937 generator(7);
+  std::uniform_real_distribution<double> coefficient(-1.0, 1.0);
+  std::uniform_real_distribution<double> start(0.0, 5.0);
+  const auto load = [&](DenseSimplex& lp, const std::vector<double>& matrix,
+                        const std::vector<double>& rhs, const std::vector<double>& cost) {
+    lp.reset(kRows, kColumns);
+    for (int i = 0; i < kRows; ++i) {
+      for (int j = 0; j < kColumns; ++j) lp.set_coefficient(i, j, matrix[i * kColumns + j]);
+      lp.set_rhs(i, rhs[static_cast<std::size_t>(i)]);
+    }
+    for (int j = 0; j < kColumns; ++j) lp.set_bounds(j, 0.0, 5.0);
+    lp.set_objective(cost);
+  };
+  int compared = 0;
+  int basic_mirrors = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<double> matrix(kRows * kColumns);
+    for (double& a : matrix) a = coefficient(generator);
+    std::vector<double> cost(kColumns);
+    for (double& c : cost) c = coefficient(generator);
+    // Feasible for any columns 0 and 1: a point with both at zero.
+    std::vector<double> rhs(kRows, 0.0);
+    for (int j = 2; j < kColumns; ++j) {
+      const double x = start(generator);
+      for (int i = 0; i < kRows; ++i)
+        rhs[static_cast<std::size_t>(i)] += matrix[i * kColumns + j] * x;
+    }
+    DenseSimplex lp;
+    load(lp, matrix, rhs, cost);
+    ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+    std::vector<double> replacement(kRows);
+    for (double& a : replacement) a = coefficient(generator);
+    for (int i = 0; i < kRows; ++i) {
+      matrix[i * kColumns] = replacement[static_cast<std::size_t>(i)];
+      matrix[i * kColumns + 1] = -replacement[static_cast<std::size_t>(i)];
+    }
+    ASSERT_TRUE(lp.replace_column(0, replacement));
+    const bool mirror_basic = lp.value(1) > 1e-9 && lp.value(1) < 5.0 - 1e-9;
+    if (!lp.replace_column_with_negation(1, 0) || !lp.primal_feasible()) continue;
+    ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+    DenseSimplex fresh;
+    load(fresh, matrix, rhs, cost);
+    ASSERT_EQ(fresh.maximize(), DenseSimplex::Status::kOptimal);
+    EXPECT_NEAR(lp.objective_value(), fresh.objective_value(), 1e-9) << "trial " << trial;
+    ++compared;
+    basic_mirrors += mirror_basic ? 1 : 0;
+  }
+  EXPECT_GE(compared, 10);
+  EXPECT_GE(basic_mirrors, 1);
+}
+
 }  // namespace
 }  // namespace graspless::mechanics
