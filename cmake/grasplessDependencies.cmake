@@ -15,6 +15,8 @@ find_package(GLPK REQUIRED)
 find_package(PNG REQUIRED)
 # The overlays' text (DejaVu Sans, rendered once into glyph bitmaps).
 find_package(Freetype REQUIRED)
+# Convex hulls of polyhedral objects (the reentrant C library).
+find_package(Qhull 8.0 REQUIRED CONFIG)
 # SHA-256 digests of plans and traces (libcrypto only).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 set(CMAKE_MODULE_PATH "${_graspless_module_path}")

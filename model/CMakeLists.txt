@@ -10,6 +10,7 @@ add_library(model
   src/candidates.cpp
   src/collision.cpp
   src/control.cpp
+  src/convex_polyhedron.cpp
   src/digest.cpp
   src/json_reader.cpp
   src/json_text.cpp
@@ -26,4 +27,4 @@ target_include_directories(model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE
 target_compile_features(model PUBLIC cxx_std_20)
 target_link_libraries(model
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE graspless_build_flags fcl OpenSSL::Crypto Threads::Threads)
+  PRIVATE graspless_build_flags fcl Qhull::qhull_r OpenSSL::Crypto Threads::Threads)

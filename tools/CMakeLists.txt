@@ -13,6 +13,7 @@ add_executable(graspless
   cmd_regress.cpp
   cmd_render.cpp
   cmd_stability.cpp
+  cmd_faces.cpp
   cmd_verify.cpp
   planning.cpp
 )

@@ -146,6 +146,7 @@ std::vector<CLI::Option*> add_video_options(CLI::App& command, VideoArguments& v
 void apply_video_arguments(const VideoArguments& video, report::BundleOptions& options);
 
 void add_stability_command(CLI::App& app, Action& action);
+void add_faces_command(CLI::App& app, Action& action);
 void add_plan_command(CLI::App& app, Action& action);
 void add_check_plan_command(CLI::App& app, Action& action);
 void add_bench_command(CLI::App& app, Action& action);

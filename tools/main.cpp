@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   cli::Action action;
   const std::string command_line = cli::command_line(argc, argv);
   cli::add_stability_command(app, action);
+  cli::add_faces_command(app, action);
   cli::add_plan_command(app, action);
   cli::add_check_plan_command(app, action);
   cli::add_bench_command(app, action);

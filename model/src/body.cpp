@@ -73,6 +73,16 @@ double inset_distance(const std::vector<Eigen::Vector2d>& polygon, const Eigen::
 
 }  // namespace
 
+double polygon_area(std::span<const Eigen::Vector2d> polygon) {
+  double twice_area = 0.0;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+    twice_area += a.x() * b.y() - b.x() * a.y();
+  }
+  return twice_area / 2;
+}
+
 Body::Body(const ObjectSpec& spec) : height_(spec.object_height()), mass_(spec.mass) {
   if (spec.shape == ShapeKind::kBox) {
     const Eigen::Vector3d& s = spec.size;

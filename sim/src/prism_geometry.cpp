@@ -21,16 +21,6 @@ double hull_margin_for(const std::vector<Eigen::Vector2d>& polygon, double heigh
 
 }  // namespace
 
-double polygon_area(const std::vector<Eigen::Vector2d>& polygon) {
-  double twice_area = 0.0;
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const Eigen::Vector2d& a = polygon[i];
-    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
-    twice_area += a.x() * b.y() - b.x() * a.y();
-  }
-  return twice_area / 2;
-}
-
 Eigen::Vector3d polygon_second_moments(const std::vector<Eigen::Vector2d>& polygon) {
   double xx = 0.0;
   double yy = 0.0;

@@ -26,7 +26,6 @@ PrismGeometry prism_geometry(const ObjectSpec& spec, const Body& body);
 
 // Second moments of a polygon's area about the origin: (integral x^2, integral y^2, integral xy).
 Eigen::Vector3d polygon_second_moments(const std::vector<Eigen::Vector2d>& polygon);
-double polygon_area(const std::vector<Eigen::Vector2d>& polygon);
 // The polygon with every edge moved inwards by `offset` (convex, counter-clockwise input).
 std::vector<Eigen::Vector2d> shrink_polygon(const std::vector<Eigen::Vector2d>& polygon,
                                             double offset);

@@ -8,6 +8,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "command_runner.hpp"
 
@@ -96,6 +97,53 @@ TEST(StabilityCommand, BadFingerArgumentsAreUsageErrors) {
     EXPECT_EQ(result.exit_code, 2) << finger << ": " << result.output;
     EXPECT_NE(result.output.find("--finger"), std::string::npos) << result.output;
   }
+}
+
+// The box of Plan A (5 x 5 x 10, fingers of radius 1, edge margin 0.5) face by face.
+TEST(FacesCommand, ListsTheBoxFacesWithFramesAreasAndUsableRegions) {
+  const CommandResult result = run("faces " + kScenes + "plan_a.json --json");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto faces = nlohmann::json::parse(result.output)["faces"];
+  ASSERT_EQ(faces.size(), 6u);
+  const std::vector<std::array<double, 3>> normals{{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                                   {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const auto& face = faces[i];
+    EXPECT_EQ(face["index"].get<std::size_t>(), i);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(face["normal"][k].get<double>(), normals[i][k], 1e-12) << "face " << i;
+    }
+    EXPECT_NEAR(face["area"].get<double>(), i < 4 ? 50.0 : 25.0, 1e-9) << "face " << i;
+  }
+  // A side face: u over its 5-wide outline less the margin; v from the fingertip's clearance of
+  // the floor (centre 5 below the face centroid, radius 1) to the top less the margin.
+  const auto& side = faces[0]["usable"];
+  EXPECT_NEAR(side["u"][0].get<double>(), -2.0, 1e-12);
+  EXPECT_NEAR(side["u"][1].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(side["v"][0].get<double>(), -4.0, 1e-12);
+  EXPECT_NEAR(side["v"][1].get<double>(), 4.5, 1e-12);
+  EXPECT_NEAR(faces[0]["t2"][2].get<double>(), 1.0, 1e-12);
+  EXPECT_TRUE(faces[5]["usable"].is_null());
+  EXPECT_NE(faces[5]["unusable_because"].get<std::string>().find("resting face"),
+            std::string::npos);
+  const CommandResult text = run("faces " + kScenes + "plan_a.json");
+  ASSERT_EQ(text.exit_code, 0) << text.output;
+  EXPECT_NE(text.output.find("face 5: normal (0, 0, -1)"), std::string::npos) << text.output;
+  EXPECT_NE(text.output.find("not usable: the resting face"), std::string::npos) << text.output;
+}
+
+TEST(FacesCommand, NumbersAPrismsSidesThenTopAndBottom) {
+  const CommandResult result = run("faces " + std::string(GRASPLESS_SOURCE_DIR) +
+                                   "/assets/regression/scenes/prism_hexagon.json --json");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto faces = nlohmann::json::parse(result.output)["faces"];
+  ASSERT_EQ(faces.size(), 8u);
+  EXPECT_NEAR(faces[6]["normal"][2].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(faces[7]["normal"][2].get<double>(), -1.0, 1e-12);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(faces[i]["normal"][2].get<double>(), 0.0, 1e-12);
+  const CommandResult missing = run("faces /nonexistent/scene.json");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("/nonexistent/scene.json"), std::string::npos) << missing.output;
 }
 
 TEST(SceneErrors, ExitTwoNamingFileAndKey) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "graspless/model/scene.hpp"
@@ -25,6 +26,9 @@ struct Face {
   std::vector<Eigen::Vector2d> outline;  // face polygon in (u, v), counter-clockwise about normal
   bool is_bottom = false;
 };
+
+// Signed area of a polygon (positive when counter-clockwise).
+double polygon_area(std::span<const Eigen::Vector2d> polygon);
 
 // Rectangle in face coordinates; the Halton candidates are mapped onto it.
 struct UvBox {
