@@ -253,6 +253,27 @@ TEST(Diagnosis, ForceOutsideItsPredictedRangeIsAModelFailure) {
   EXPECT_EQ(again.diagnosis->classification, FailureClass::kModel);
 }
 
+// A position finger that lets go while the move speeds up from rest, and is back in contact by
+// cruise speed: the evidence names it from the moment of the failure.
+TEST(Diagnosis, AFingerThatLetsGoBeforeCruiseSpeedIsNamed) {
+  const Plan plan = pinch_plan();
+  const auto& move = move_segment(perfect_trace(plan));
+  const double from = move.start_time + 0.02;
+  const double to = move.start_time + 0.15;
+  const Validation v = validate_trace(plan, perfect_trace(plan, [&](TraceSample& s) {
+                                        if (s.time <= from || s.time >= to) return;
+                                        s.fingers[1].normal_force = 0.0;
+                                        s.fingers[1].contact_fraction = 0;
+                                        s.fingers[1].in_contact = false;
+                                      }));
+  ASSERT_TRUE(v.diagnosis.has_value());
+  EXPECT_EQ(v.diagnosis->check, "contact_loss_s_finger_1");
+  EXPECT_EQ(v.diagnosis->classification, FailureClass::kModel);
+  const std::string& evidence = v.diagnosis->evidence;
+  EXPECT_NE(evidence.find("finger 1 measured 0 N"), std::string::npos) << evidence;
+  EXPECT_NE(evidence.find("below the move's cruise speed"), std::string::npos) << evidence;
+}
+
 TEST(Diagnosis, AStrikeAtTheStartOfAMoveIsExecution) {
   const Plan plan = pinch_plan();
   const Trace good = perfect_trace(plan);

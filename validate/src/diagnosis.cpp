@@ -151,8 +151,24 @@ std::optional<Departure> impact(const Plan& plan, const motion::Trace& trace,
   return std::nullopt;
 }
 
+// An engaged finger whose force at the failure lies outside its predicted range: found there
+// when the failure comes while the move speeds up or slows down, where first_departure does not
+// look.
+std::optional<Departure> off_range_at_failure(const Plan& plan, const Diagnosis& diagnosis) {
+  const double tolerance = kRangeTolerance * plan.scene.fingers.max_normal_force;
+  for (std::size_t slot = 0; slot < diagnosis.fingers.size(); ++slot) {
+    const FingerAtFailure& f = diagnosis.fingers[slot];
+    if (f.phase != motion::to_string(motion::FingerPhase::kEngaged) || !f.predicted_range) continue;
+    if (outside(f.measured_normal_force, *f.predicted_range) > tolerance) {
+      return Departure{diagnosis.time, static_cast<int>(slot), f.measured_normal_force,
+                       *f.predicted_range};
+    }
+  }
+  return std::nullopt;
+}
+
 std::string describe(const char* format, const Departure& d) {
-  char text[256];
+  char text[320];
   std::snprintf(text, sizeof text, format, d.slot, d.measured, d.range[0], d.range[1], d.time);
   return text;
 }
@@ -194,13 +210,23 @@ void classify(const Plan& plan, const motion::Trace& trace, const motion::Schedu
     return;
   }
   diagnosis.classification = FailureClass::kModel;
+  if (departure) {
+    diagnosis.evidence = describe(
+        "finger %d measured %.3g N outside the predicted [%.3g, %.3g] N from t = %.2f s on",
+        *departure);
+    return;
+  }
+  if (const auto at_failure = off_range_at_failure(plan, diagnosis)) {
+    diagnosis.evidence = describe(
+        "finger %d measured %.3g N against the predicted [%.3g, %.3g] N when it failed "
+        "(t = %.2f s), below the move's cruise speed, where the forces are not compared with the "
+        "sliding prediction",
+        *at_failure);
+    return;
+  }
   diagnosis.evidence =
-      departure ? describe(
-                      "finger %d measured %.3g N outside the predicted [%.3g, %.3g] N from "
-                      "t = %.2f s on",
-                      *departure)
-                : "the finger forces stayed within their predicted ranges but the object did "
-                  "not follow the planned motion";
+      "the finger forces stayed within their predicted ranges but the object did not follow the "
+      "planned motion";
 }
 
 }  // namespace
