@@ -257,7 +257,8 @@ TEST(Diagnosis, ForceOutsideItsPredictedRangeIsAModelFailure) {
 // cruise speed: the evidence names it from the moment of the failure.
 TEST(Diagnosis, AFingerThatLetsGoBeforeCruiseSpeedIsNamed) {
   const Plan plan = pinch_plan();
-  const auto& move = move_segment(perfect_trace(plan));
+  const Trace good = perfect_trace(plan);
+  const auto& move = move_segment(good);
   const double from = move.start_time + 0.02;
   const double to = move.start_time + 0.15;
   const Validation v = validate_trace(plan, perfect_trace(plan, [&](TraceSample& s) {
