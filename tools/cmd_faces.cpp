@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "cli_support.hpp"
@@ -18,14 +19,20 @@ nlohmann::json vector_json(const Eigen::Vector3d& v) {
   return {t.x(), t.y(), t.z()};
 }
 
-// Why a face carries no finger, or empty when it can.
-std::string unusable_reason(const Body& body, int index, const FingerSpec& fingers) {
-  const Face& face = body.face(index);
-  if (face.is_bottom) return "the resting face, on the floor";
-  if (body.usable_box(index, fingers).empty()) {
-    return "no point lies edge_margin inside its edges with the fingertip above the floor";
+// Where a fingertip may go on a face, or why it may go nowhere.
+struct UsableRegion {
+  std::optional<UvBox> box;
+  std::string unusable_because;
+};
+
+UsableRegion usable_region(const Body& body, int index, const FingerSpec& fingers) {
+  if (body.face(index).is_bottom) return {std::nullopt, "the resting face, on the floor"};
+  const UvBox box = body.usable_box(index, fingers);
+  if (box.empty()) {
+    return {std::nullopt,
+            "no point lies edge_margin inside its edges with the fingertip above the floor"};
   }
-  return "";
+  return {box, ""};
 }
 
 nlohmann::json faces_json(const Body& body, const FingerSpec& fingers) {
@@ -41,13 +48,12 @@ nlohmann::json faces_json(const Body& body, const FingerSpec& fingers) {
     nlohmann::json outline = nlohmann::json::array();
     for (const Eigen::Vector2d& p : face.outline) outline.push_back({p.x(), p.y()});
     entry["outline"] = outline;
-    const std::string reason = unusable_reason(body, i, fingers);
-    if (reason.empty()) {
-      const UvBox box = body.usable_box(i, fingers);
-      entry["usable"] = {{"u", {box.lo.x(), box.hi.x()}}, {"v", {box.lo.y(), box.hi.y()}}};
+    const UsableRegion region = usable_region(body, i, fingers);
+    if (const auto& box = region.box) {
+      entry["usable"] = {{"u", {box->lo.x(), box->hi.x()}}, {"v", {box->lo.y(), box->hi.y()}}};
     } else {
       entry["usable"] = nullptr;
-      entry["unusable_because"] = reason;
+      entry["unusable_because"] = region.unusable_because;
     }
     faces.push_back(entry);
   }
@@ -66,13 +72,12 @@ void print_text(const Body& body, const FingerSpec& fingers) {
                 n.x(), n.y(), n.z(), c.x(), c.y(), c.z(), polygon_area(face.outline));
     std::printf("  t1 (%.4g, %.4g, %.4g)  t2 (%.4g, %.4g, %.4g)\n", t1.x(), t1.y(), t1.z(), t2.x(),
                 t2.y(), t2.z());
-    const std::string reason = unusable_reason(body, i, fingers);
-    if (reason.empty()) {
-      const UvBox box = body.usable_box(i, fingers);
+    const UsableRegion region = usable_region(body, i, fingers);
+    if (const auto& box = region.box) {
       std::printf("  usable: u in [%.6g, %.6g], v in [%.6g, %.6g] (inside the outline)\n",
-                  box.lo.x(), box.hi.x(), box.lo.y(), box.hi.y());
+                  box->lo.x(), box->hi.x(), box->lo.y(), box->hi.y());
     } else {
-      std::printf("  not usable: %s\n", reason.c_str());
+      std::printf("  not usable: %s\n", region.unusable_because.c_str());
     }
   }
 }

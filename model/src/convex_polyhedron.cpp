@@ -117,7 +117,7 @@ void require_solid(std::span<const Eigen::Vector3d> points, const std::string& k
 
 // The hull's facet normal orders the corners; the ordered polygon then gives the face's exact
 // normal, area and centroid.
-std::vector<int> counter_clockwise(const std::vector<Eigen::Vector3d>& points,
+std::vector<int> counter_clockwise(std::span<const Eigen::Vector3d> points,
                                    std::vector<int> corners, const Eigen::Vector3d& normal) {
   Eigen::Vector3d t1;
   Eigen::Vector3d t2;
@@ -247,9 +247,8 @@ ConvexPolyhedron ConvexPolyhedron::from_points(std::span<const Eigen::Vector3d> 
     renumbered[i] = static_cast<int>(hull.vertices_.size());
     hull.vertices_.push_back(points[i]);
   }
-  const std::vector<Eigen::Vector3d> input(points.begin(), points.end());
   for (const QhullRun::Facet& facet : facets) {
-    std::vector<int> corners = counter_clockwise(input, facet.points, facet.normal);
+    std::vector<int> corners = counter_clockwise(points, facet.points, facet.normal);
     for (int& c : corners) c = renumbered[static_cast<std::size_t>(c)];
     hull.faces_.push_back(make_face(hull.vertices_, std::move(corners)));
   }
