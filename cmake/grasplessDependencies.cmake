@@ -17,6 +17,8 @@ find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
 # Convex hulls of polyhedral objects (the reentrant C library).
 find_package(Qhull 8.0 REQUIRED CONFIG)
+# Mesh files of polyhedral objects (OBJ, STL, PLY and the other formats assimp reads).
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 # SHA-256 digests of plans and traces (libcrypto only).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 set(CMAKE_MODULE_PATH "${_graspless_module_path}")

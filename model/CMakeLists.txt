@@ -14,6 +14,7 @@ add_library(model
   src/digest.cpp
   src/json_reader.cpp
   src/json_text.cpp
+  src/mesh_file.cpp
   src/plan.cpp
   src/pose.cpp
   src/scene.cpp
@@ -27,4 +28,5 @@ target_include_directories(model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE
 target_compile_features(model PUBLIC cxx_std_20)
 target_link_libraries(model
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE graspless_build_flags fcl Qhull::qhull_r OpenSSL::Crypto Threads::Threads)
+  PRIVATE graspless_build_flags fcl Qhull::qhull_r PkgConfig::ASSIMP OpenSSL::Crypto
+  Threads::Threads)

@@ -5,7 +5,7 @@ add_library(sim
   src/bullet_world.cpp
   src/contact_friction.cpp
   src/force_controller.cpp
-  src/prism_geometry.cpp
+  src/object_geometry.cpp
   src/guarded_approach.cpp
   src/replay.cpp
 )

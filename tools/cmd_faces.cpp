@@ -26,7 +26,7 @@ struct UsableRegion {
 };
 
 UsableRegion usable_region(const Body& body, int index, const FingerSpec& fingers) {
-  if (body.face(index).is_bottom) return {std::nullopt, "the resting face, on the floor"};
+  if (auto reason = body.unusable_reason(index)) return {std::nullopt, *reason};
   const UvBox box = body.usable_box(index, fingers);
   if (box.empty()) {
     return {std::nullopt,

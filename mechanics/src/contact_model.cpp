@@ -115,7 +115,12 @@ void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& ste
   for (std::size_t i = 0; i < fingers.size(); ++i) {
     const Face& face = body_->face(fingers[i].face);
     const Eigen::Vector3d lever = body_->location_point(fingers[i]) - com;
-    if (friction == FingerFriction::kHorizontal && !on_top_face(fingers[i])) {
+    const bool horizontal = friction != FingerFriction::kCone;
+    if (friction == FingerFriction::kHorizontalWithoutPressingFriction && on_top_face(fingers[i])) {
+      out.push_back({unit_wrench(lever, -face.normal), static_cast<int>(i)});
+      continue;
+    }
+    if (horizontal && !on_top_face(fingers[i])) {
       // Side faces have t1 horizontal and t2 = +z.
       for (const double sign : {1.0, -1.0}) {
         const Eigen::Vector3d force = -face.normal + sign * mu_finger_ * face.t1;

@@ -47,6 +47,8 @@ class ContactModel {
   enum class FingerFriction {
     kCone,        // docs/mechanics.md: the polyhedral cone
     kHorizontal,  // only its horizontal part: a side-face finger gets -n +- mu t1
+    // kHorizontal, and a finger pressing from above (on_top_face) only presses: no friction.
+    kHorizontalWithoutPressingFriction,
   };
 
   // Floor vertex generators (one per sliding vertex, a cone for a vertex that does not move),
@@ -86,8 +88,11 @@ class ContactModel {
   // friction and a disturbance of z_min.
   double pinch_reserve() const { return mu_floor_ * weight_ + z_min_; }
 
- private:
+  // A finger on a face whose normal points up (n_z >= 0.5): it presses from above and is
+  // force-controlled.
   bool on_top_face(const FingerLocation& finger) const;
+
+ private:
   bool opposed(const FingerLocation& a, const FingerLocation& b) const;
 
   const Body* body_;

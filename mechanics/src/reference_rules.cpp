@@ -165,8 +165,23 @@ ForceRange ReferenceStabilityEvaluator::force_range_at(const Pose& pose,
 bool ReferenceStabilityEvaluator::holds_without_vertical_friction(
     const Pose& pose, const Eigen::Vector3d& step, std::span<const FingerLocation> fingers,
     std::span<const FingerControl> controls) {
-  model_.build_generators(pose, step, fingers, generators_,
-                          ContactModel::FingerFriction::kHorizontal);
+  return undisturbed_equilibrium(pose, step, fingers, controls,
+                                 ContactModel::FingerFriction::kHorizontal);
+}
+
+bool ReferenceStabilityEvaluator::holds_without_pressing_friction(
+    const Pose& pose, const Eigen::Vector3d& step, std::span<const FingerLocation> fingers,
+    std::span<const FingerControl> controls) {
+  return undisturbed_equilibrium(pose, step, fingers, controls,
+                                 ContactModel::FingerFriction::kHorizontalWithoutPressingFriction);
+}
+
+bool ReferenceStabilityEvaluator::undisturbed_equilibrium(const Pose& pose,
+                                                          const Eigen::Vector3d& step,
+                                                          std::span<const FingerLocation> fingers,
+                                                          std::span<const FingerControl> controls,
+                                                          ContactModel::FingerFriction friction) {
+  model_.build_generators(pose, step, fingers, generators_, friction);
   load_corner_lp(controls);
   // Every corner: one corner's disturbance may itself balance the object, but no pair of
   // opposite corners can unless the undisturbed equilibrium exists (their solutions average).

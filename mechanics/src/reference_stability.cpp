@@ -275,34 +275,50 @@ StabilityResult ReferenceStabilityEvaluator::evaluate_step(
     result.outcome = StepOutcome::kVerticalFriction;
     return result;
   }
-  if (rules.determinate_forces) {
-    ForceRange range = force_range(pose, step, fingers, result.controls);
-    // The same lighter commands as the fast path tries, in the same order.
-    const bool any_force =
-        std::any_of(result.controls.begin(), result.controls.end(),
-                    [](const FingerControl& c) { return c.mode == ControlMode::kForce; });
-    for (const double scale : {0.7, 0.5, 0.35, 0.25, 0.15}) {
-      if (range.margin >= z_min || !any_force) break;
-      std::vector<FingerControl> lighter = result.controls;
-      for (FingerControl& c : lighter) c.normal_force *= scale;
-      const double z = evaluate_fixed(pose, step, fingers, lighter);
-      if (z < z_min) continue;
-      if (rules.horizontal_finger_friction &&
-          !holds_without_vertical_friction(pose, step, fingers, lighter)) {
-        continue;
-      }
-      ForceRange lighter_range = force_range(pose, step, fingers, lighter);
-      if (lighter_range.margin < z_min) continue;
-      result = StabilityResult(z, std::move(lighter));
-      range = std::move(lighter_range);
-    }
-    if (range.margin < z_min) {
-      result.z = kInfeasibleZ;
-      result.outcome = StepOutcome::kIndeterminate;
-      return result;
-    }
-    result.forces = std::move(range);
+  const bool pressing = std::any_of(fingers.begin(), fingers.end(),
+                                    [&](const FingerLocation& f) { return model_.on_top_face(f); });
+  const auto drag_carried = [&](std::span<const FingerControl> controls) {
+    return !rules.pushers_carry_the_drag || !pressing ||
+           holds_without_pressing_friction(pose, step, fingers, controls);
+  };
+  const bool drag_fails = !drag_carried(result.controls);
+  if (!drag_fails && !rules.determinate_forces) return result;
+  ForceRange range;
+  bool holds = !drag_fails;
+  if (holds) {
+    range = force_range(pose, step, fingers, result.controls);
+    holds = range.margin >= z_min;
   }
+  // The same lighter commands as the fast path tries, in the same order.
+  const bool any_force =
+      std::any_of(result.controls.begin(), result.controls.end(),
+                  [](const FingerControl& c) { return c.mode == ControlMode::kForce; });
+  for (const double scale : {0.7, 0.5, 0.35, 0.25, 0.15}) {
+    if (holds || !any_force) break;
+    std::vector<FingerControl> lighter = result.controls;
+    for (FingerControl& c : lighter) c.normal_force *= scale;
+    const double z = evaluate_fixed(pose, step, fingers, lighter);
+    if (z < z_min) continue;
+    if (rules.horizontal_finger_friction &&
+        !holds_without_vertical_friction(pose, step, fingers, lighter)) {
+      continue;
+    }
+    if (!drag_carried(lighter)) continue;
+    ForceRange lighter_range;
+    if (rules.determinate_forces) {
+      lighter_range = force_range(pose, step, fingers, lighter);
+      if (lighter_range.margin < z_min) continue;
+    }
+    result = StabilityResult(z, std::move(lighter));
+    range = std::move(lighter_range);
+    holds = true;
+  }
+  if (!holds) {
+    result.z = kInfeasibleZ;
+    result.outcome = drag_fails ? StepOutcome::kPressingDrag : StepOutcome::kIndeterminate;
+    return result;
+  }
+  if (rules.determinate_forces) result.forces = std::move(range);
   return result;
 }
 

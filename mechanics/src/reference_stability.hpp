@@ -31,12 +31,17 @@ class ReferenceStabilityEvaluator {
   StabilityResult evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers, double z_min,
                                 std::span<const FingerControl> previous = {});
-  // The parts of evaluate_step (see graspless/mechanics/stability.hpp): the controls, and the
-  // vertical-friction rule.
+  // The parts of evaluate_step (see graspless/mechanics/stability.hpp): the controls, the
+  // vertical-friction rule and the pushers' drag.
   StabilityResult step_controls(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers, double z_min,
                                 std::span<const FingerControl> previous);
   bool holds_without_vertical_friction(const Pose& pose, const Eigen::Vector3d& step,
+                                       std::span<const FingerLocation> fingers,
+                                       std::span<const FingerControl> controls);
+  // The rule that pushers carry the drag: the undisturbed equilibrium with the fingers that press
+  // from above exerting no friction (and the others only horizontal friction).
+  bool holds_without_pressing_friction(const Pose& pose, const Eigen::Vector3d& step,
                                        std::span<const FingerLocation> fingers,
                                        std::span<const FingerControl> controls);
 
@@ -49,6 +54,11 @@ class ReferenceStabilityEvaluator {
   const ContactModel& model() const { return model_; }
 
  private:
+  // Whether the undisturbed equilibrium exists at `controls` with the finger friction given.
+  bool undisturbed_equilibrium(const Pose& pose, const Eigen::Vector3d& step,
+                               std::span<const FingerLocation> fingers,
+                               std::span<const FingerControl> controls,
+                               ContactModel::FingerFriction friction);
   // force_range() at one step direction.
   ForceRange force_range_at(const Pose& pose, const Eigen::Vector3d& step,
                             std::span<const FingerLocation> fingers,

@@ -45,6 +45,29 @@ struct StabilityEvaluator::Impl {
   // load_planar(); nullopt when the solve failed.
   std::optional<bool> planar_equilibrium(std::span<const FingerControl> controls);
 
+  // Whether the undisturbed equilibrium exists at `controls` with only the horizontal part of
+  // the side fingers' cones (load_planar()'s generators); the GLPK reference answers when the
+  // solve fails.
+  bool holds_with_horizontal_friction(const Pose& pose, const Eigen::Vector3d& step,
+                                      std::span<const FingerLocation> fingers,
+                                      std::span<const FingerControl> controls);
+
+  // Whether a finger presses from above (the rule that pushers carry the drag concerns them).
+  bool presses_from_above(std::span<const FingerLocation> fingers) const;
+
+  // Whether the undisturbed equilibrium exists at `controls` with the fingers that press from
+  // above exerting no friction (and the others only horizontal friction); the GLPK reference
+  // answers when the solve fails.
+  bool drag_carried_by_pushers(const Pose& pose, const Eigen::Vector3d& step,
+                               std::span<const FingerLocation> fingers,
+                               std::span<const FingerControl> controls);
+
+  // The rules beyond z that lighter commands must pass as well: the vertical-friction rule and
+  // the pushers' drag (those the scene has on).
+  bool undisturbed_rules_hold(const Pose& pose, const Eigen::Vector3d& step,
+                              std::span<const FingerLocation> fingers,
+                              std::span<const FingerControl> controls);
+
   // The force range over the undisturbed equilibria of load_planar()'s generators; stops once
   // the margin is below `stop_below`.
   ForceRange force_range(std::span<const FingerControl> controls, double stop_below);
@@ -58,9 +81,9 @@ struct StabilityEvaluator::Impl {
 
   // A force finger pressing hard raises the floor friction, which a position finger and the
   // force finger's tangential control then share in a way the model does not fix; lighter
-  // commands shrink what is shared. Tries the chosen commands scaled down until the force range
-  // and z both reach z_min (and the vertical-friction rule holds); on success replaces `result`
-  // and `range`.
+  // commands shrink what is shared, and what pushers must carry alone. Tries the chosen commands
+  // scaled down until z reaches z_min, the undisturbed rules hold and (with determinate forces)
+  // the force range does; on success replaces `result` and `range`.
   bool lighter_commands(const Pose& pose, const Eigen::Vector3d& step,
                         std::span<const FingerLocation> fingers, double z_min,
                         StabilityResult& result, ForceRange& range);
@@ -119,6 +142,7 @@ struct StabilityEvaluator::Impl {
   CommandSearch search;
   std::vector<Generator> generators;
   std::vector<Generator> planar_generators;
+  std::vector<Generator> drag_generators;  // for drag_carried_by_pushers()
   int planar_finger_count = 0;
   std::int64_t reference_solves = 0;
   std::int64_t fallbacks = 0;

@@ -60,6 +60,50 @@ ForceRange StabilityEvaluator::Impl::step_force_range(const Pose& pose, const Ei
   return *combined;
 }
 
+bool StabilityEvaluator::Impl::holds_with_horizontal_friction(
+    const Pose& pose, const Eigen::Vector3d& step, std::span<const FingerLocation> fingers,
+    std::span<const FingerControl> controls) {
+  load_planar(pose, step, fingers);
+  if (const std::optional<bool> holds = planar_equilibrium(controls)) return *holds;
+  return with_reference([&](ReferenceStabilityEvaluator& reference) {
+    return reference.holds_without_vertical_friction(pose, step, fingers, controls);
+  });
+}
+
+bool StabilityEvaluator::Impl::presses_from_above(std::span<const FingerLocation> fingers) const {
+  return std::any_of(fingers.begin(), fingers.end(),
+                     [&](const FingerLocation& f) { return model.on_top_face(f); });
+}
+
+bool StabilityEvaluator::Impl::drag_carried_by_pushers(const Pose& pose,
+                                                       const Eigen::Vector3d& step,
+                                                       std::span<const FingerLocation> fingers,
+                                                       std::span<const FingerControl> controls) {
+  model.build_generators(pose, step, fingers, drag_generators,
+                         ContactModel::FingerFriction::kHorizontalWithoutPressingFriction);
+  planar_corners.load_step(drag_generators, static_cast<int>(fingers.size()));
+  planar_corners.set_controls(controls);
+  const CornerEvaluation::Outcome outcome = planar_corners.undisturbed();
+  if (outcome != CornerEvaluation::Outcome::kFailed) {
+    return outcome == CornerEvaluation::Outcome::kSolved;
+  }
+  return with_reference([&](ReferenceStabilityEvaluator& reference) {
+    return reference.holds_without_pressing_friction(pose, step, fingers, controls);
+  });
+}
+
+bool StabilityEvaluator::Impl::undisturbed_rules_hold(const Pose& pose, const Eigen::Vector3d& step,
+                                                      std::span<const FingerLocation> fingers,
+                                                      std::span<const FingerControl> controls) {
+  const StepRules& rules = scene.planner.rules;
+  if (rules.horizontal_finger_friction &&
+      !holds_with_horizontal_friction(pose, step, fingers, controls)) {
+    return false;
+  }
+  return !rules.pushers_carry_the_drag || !presses_from_above(fingers) ||
+         drag_carried_by_pushers(pose, step, fingers, controls);
+}
+
 bool StabilityEvaluator::Impl::lighter_commands(const Pose& pose, const Eigen::Vector3d& step,
                                                 std::span<const FingerLocation> fingers,
                                                 double z_min, StabilityResult& result,
@@ -75,11 +119,12 @@ bool StabilityEvaluator::Impl::lighter_commands(const Pose& pose, const Eigen::V
     const CornerEvaluation& e = fixed(lighter, z_min);
     if (e.outcome != CornerEvaluation::Outcome::kSolved || !e.complete || e.z < z_min) continue;
     const double z = e.z;
-    if (scene.planner.rules.horizontal_finger_friction && planar_equilibrium(lighter) != true) {
-      continue;
+    if (!undisturbed_rules_hold(pose, step, fingers, lighter)) continue;
+    ForceRange lighter_range;
+    if (scene.planner.rules.determinate_forces) {
+      lighter_range = step_force_range(pose, step, fingers, lighter, z_min);
+      if (lighter_range.margin < z_min) continue;
     }
-    ForceRange lighter_range = step_force_range(pose, step, fingers, lighter, z_min);
-    if (lighter_range.margin < z_min) continue;
     result = StabilityResult(z, std::move(lighter));
     range = std::move(lighter_range);
     return true;
@@ -116,19 +161,24 @@ StabilityResult StabilityEvaluator::evaluate_step(const Pose& pose, const Eigen:
     }
     return result;
   }
-  impl_->load_planar(pose, step, fingers);
-  if (rules.horizontal_finger_friction) {
-    std::optional<bool> holds = impl_->planar_equilibrium(result.controls);
-    if (!holds) {
-      holds = impl_->with_reference([&](ReferenceStabilityEvaluator& reference) {
-        return reference.holds_without_vertical_friction(pose, step, fingers, result.controls);
-      });
-    }
-    if (!*holds) {
+  if (rules.horizontal_finger_friction &&
+      !impl_->holds_with_horizontal_friction(pose, step, fingers, result.controls)) {
+    result.z = kInfeasibleZ;
+    result.outcome = StepOutcome::kVerticalFriction;
+    return result;
+  }
+  // Pushers that cannot carry the drag alone at the chosen commands may at lighter ones, which
+  // lower the floor friction a press adds.
+  if (rules.pushers_carry_the_drag && impl_->presses_from_above(fingers) &&
+      !impl_->drag_carried_by_pushers(pose, step, fingers, result.controls)) {
+    ForceRange range;
+    if (!impl_->lighter_commands(pose, step, fingers, z_min, result, range)) {
       result.z = kInfeasibleZ;
-      result.outcome = StepOutcome::kVerticalFriction;
+      result.outcome = StepOutcome::kPressingDrag;
       return result;
     }
+    if (rules.determinate_forces) result.forces = std::move(range);
+    return result;
   }
   if (rules.determinate_forces) {
     ForceRange range = impl_->step_force_range(pose, step, fingers, result.controls, z_min);
@@ -151,15 +201,13 @@ StepOutcome StabilityEvaluator::check_rules(const Pose& pose, const Eigen::Vecto
   if (!impl_->model.planning_controls_admissible(fingers, controls)) {
     return StepOutcome::kPinchCeiling;
   }
-  impl_->load_planar(pose, step, fingers);
-  if (rules.horizontal_finger_friction) {
-    std::optional<bool> holds = impl_->planar_equilibrium(controls);
-    if (!holds) {
-      holds = impl_->with_reference([&](ReferenceStabilityEvaluator& reference) {
-        return reference.holds_without_vertical_friction(pose, step, fingers, controls);
-      });
-    }
-    if (!*holds) return StepOutcome::kVerticalFriction;
+  if (rules.horizontal_finger_friction &&
+      !impl_->holds_with_horizontal_friction(pose, step, fingers, controls)) {
+    return StepOutcome::kVerticalFriction;
+  }
+  if (rules.pushers_carry_the_drag && impl_->presses_from_above(fingers) &&
+      !impl_->drag_carried_by_pushers(pose, step, fingers, controls)) {
+    return StepOutcome::kPressingDrag;
   }
   if (!rules.determinate_forces) return StepOutcome::kAccepted;
   range = impl_->step_force_range(pose, step, fingers, controls, -kZCap);

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "graspless/model/convex_polyhedron.hpp"
+
 namespace graspless {
 namespace {
 
@@ -84,6 +86,17 @@ double polygon_area(std::span<const Eigen::Vector2d> polygon) {
 }
 
 Body::Body(const ObjectSpec& spec) : height_(spec.object_height()), mass_(spec.mass) {
+  if (spec.shape == ShapeKind::kPolyhedron) {
+    build_from_hull(ConvexPolyhedron::from_points(spec.vertices, "object.vertices"));
+  } else {
+    build_prism(spec);
+  }
+  for (const auto& vertex : footprint_) {
+    footprint_radius_ = std::max(footprint_radius_, vertex.norm());
+  }
+}
+
+void Body::build_prism(const ObjectSpec& spec) {
   if (spec.shape == ShapeKind::kBox) {
     const Eigen::Vector3d& s = spec.size;
     const double h = s.z();
@@ -108,9 +121,35 @@ Body::Body(const ObjectSpec& spec) : height_(spec.object_height()), mass_(spec.m
   faces_.push_back(make_top_face(footprint_, height_));
   bottom_face_ = static_cast<int>(faces_.size());
   faces_.push_back(make_bottom_face(footprint_));
-  for (const auto& vertex : footprint_) {
-    footprint_radius_ = std::max(footprint_radius_, vertex.norm());
+  // The footprint's centroid is the origin, so the solid's centre is straight above it.
+  center_of_mass_ = {0.0, 0.0, height_ / 2};
+}
+
+void Body::build_from_hull(const ConvexPolyhedron& hull) {
+  const std::optional<int> resting = hull.resting_face();
+  // The scene reader refuses a hull without one, with the file and key.
+  if (!resting) throw std::invalid_argument("object.vertices: no face rests in z = 0");
+  top_face_ = -1;
+  for (std::size_t i = 0; i < hull.faces().size(); ++i) {
+    const PolyhedronFace& hull_face = hull.faces()[i];
+    Face face;
+    face.center = hull_face.centroid;
+    face.normal = hull_face.normal;
+    face.t1 = hull_face.t1;
+    face.t2 = hull_face.t2;
+    face.outline = hull_face.outline;
+    face.is_bottom = static_cast<int>(i) == *resting;
+    if (hull_face.normal.z() > 1.0 - 1e-9) top_face_ = static_cast<int>(i);
+    faces_.push_back(std::move(face));
   }
+  bottom_face_ = *resting;
+  // The resting face's corners run counter-clockwise about -z; seen from above, reversed.
+  const std::vector<int>& corners = hull.faces()[static_cast<std::size_t>(*resting)].vertices;
+  for (auto it = corners.rbegin(); it != corners.rend(); ++it) {
+    const Eigen::Vector3d& corner = hull.vertices()[static_cast<std::size_t>(*it)];
+    footprint_.emplace_back(corner.x(), corner.y());
+  }
+  center_of_mass_ = hull.solid().centroid;
 }
 
 const Face& Body::face(int index) const {
@@ -131,11 +170,21 @@ Eigen::Vector3d Body::sphere_center(const FingerLocation& location, double radiu
   return location_point(location) + radius * face(location.face).normal;
 }
 
+std::optional<std::string> Body::unusable_reason(int index) const {
+  const Face& f = face(index);
+  if (f.is_bottom) return "the resting face, on the floor";
+  if (f.normal.z() < kOverhangNormalZ) {
+    return "it hangs over the floor (normal z " + std::to_string(f.normal.z()) + " < " +
+           std::to_string(kOverhangNormalZ) + ")";
+  }
+  return std::nullopt;
+}
+
 bool Body::location_on_usable_area(const FingerLocation& location,
                                    const FingerSpec& fingers) const {
   if (location.face < 0 || location.face >= face_count()) return false;
+  if (unusable_reason(location.face)) return false;
   const Face& f = face(location.face);
-  if (f.is_bottom) return false;
   constexpr double kTolerance = 1e-9;
   if (inset_distance(f.outline, {location.u, location.v}) < fingers.edge_margin - kTolerance) {
     return false;
@@ -147,16 +196,18 @@ UvBox Body::usable_box(int index, const FingerSpec& fingers) const {
   const Face& f = face(index);
   UvBox box{Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()),
             Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity())};
-  if (f.is_bottom) return {Eigen::Vector2d::Ones(), Eigen::Vector2d::Zero()};
+  if (unusable_reason(index)) return {Eigen::Vector2d::Ones(), Eigen::Vector2d::Zero()};
   for (const auto& p : f.outline) {
     box.lo = box.lo.cwiseMin(p);
     box.hi = box.hi.cwiseMax(p);
   }
   box.lo.array() += fingers.edge_margin;
   box.hi.array() -= fingers.edge_margin;
-  // Side faces (t2 = +z): the sphere centre sits at height c.z + v; it must be >= radius.
-  if (f.t2.z() > 0.5 && std::abs(f.normal.z()) < 1e-12) {
-    box.lo.y() = std::max(box.lo.y(), fingers.radius - f.center.z());
+  // On a face that is not horizontal t1 is horizontal and t2 climbs, so the sphere centre's
+  // height c.z + v t2.z + radius n.z must stay >= radius: a lower bound on v.
+  if (f.t2.z() > 1e-9) {
+    const double lowest_v = (fingers.radius * (1.0 - f.normal.z()) - f.center.z()) / f.t2.z();
+    box.lo.y() = std::max(box.lo.y(), lowest_v);
   }
   return box;
 }

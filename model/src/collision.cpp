@@ -12,6 +12,8 @@
 #include <memory>
 #include <vector>
 
+#include "graspless/model/convex_polyhedron.hpp"
+
 namespace graspless {
 namespace {
 
@@ -46,10 +48,25 @@ bool nearest_distance(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* 
   return false;
 }
 
+// The hull's corners and faces, shifted down by half the height like the box (which FCL centres).
+std::shared_ptr<fcl::CollisionGeometryd> make_polyhedron_shape(const ObjectSpec& object) {
+  const ConvexPolyhedron hull = ConvexPolyhedron::from_points(object.vertices, "object.vertices");
+  const Eigen::Vector3d shift(0.0, 0.0, object.object_height() / 2);
+  auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>();
+  for (const Eigen::Vector3d& v : hull.vertices()) vertices->push_back(v - shift);
+  auto faces = std::make_shared<std::vector<int>>();
+  for (const PolyhedronFace& face : hull.faces()) {
+    faces->push_back(static_cast<int>(face.vertices.size()));
+    faces->insert(faces->end(), face.vertices.begin(), face.vertices.end());
+  }
+  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.faces().size()), faces);
+}
+
 std::shared_ptr<fcl::CollisionGeometryd> make_object_shape(const Scene& scene, const Body& body) {
   if (scene.object.shape == ShapeKind::kBox) {
     return std::make_shared<fcl::Boxd>(scene.object.size);
   }
+  if (scene.object.shape == ShapeKind::kPolyhedron) return make_polyhedron_shape(scene.object);
   // Vertices: bottom ring then top ring, centred on the centre of mass like the box.
   const auto& footprint = body.footprint();
   const int n = static_cast<int>(footprint.size());

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <initializer_list>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -263,6 +264,29 @@ ConvexPolyhedron ConvexPolyhedron::from_points(std::span<const Eigen::Vector3d> 
                      "); a polyhedron needs points that span a volume");
   }
   return hull;
+}
+
+std::optional<int> ConvexPolyhedron::resting_face() const {
+  double extent = 0.0;
+  for (const Eigen::Vector3d& v : vertices_) extent = std::max(extent, v.cwiseAbs().maxCoeff());
+  // Faces with normal -z come last, and a convex hull has at most one.
+  const PolyhedronFace& last = faces_.back();
+  if (last.normal.z() < -(1.0 - kFlatness) && std::abs(last.offset) <= kFlatness * extent) {
+    return static_cast<int>(faces_.size()) - 1;
+  }
+  return std::nullopt;
+}
+
+double ConvexPolyhedron::lowest_z() const {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& v : vertices_) lowest = std::min(lowest, v.z());
+  return lowest;
+}
+
+double ConvexPolyhedron::highest_z() const {
+  double highest = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& v : vertices_) highest = std::max(highest, v.z());
+  return highest;
 }
 
 }  // namespace graspless

@@ -1,12 +1,15 @@
 #include "graspless/model/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "graspless/model/body.hpp"
 #include "graspless/model/candidates.hpp"
 #include "graspless/model/collision.hpp"
+#include "graspless/model/convex_polyhedron.hpp"
 #include "graspless/model/json_reader.hpp"
+#include "mesh_file.hpp"
 
 namespace graspless {
 namespace {
@@ -74,26 +77,104 @@ void validate_polygon(const JsonNode& node, const std::vector<Eigen::Vector2d>& 
   }
 }
 
+Eigen::Vector3d read_vector3(const JsonNode& node) {
+  const auto values = node.numbers(3);
+  return {values[0], values[1], values[2]};
+}
+
+[[noreturn]] void refuse_keys_of_other_shapes(const JsonNode& node, std::string_view shape,
+                                              std::string_view takes) {
+  throw InputError(node.source() + ": key '" + node.key() + "': a " + std::string(shape) +
+                   " takes " + std::string(takes) +
+                   "; 'polygon' and 'height' belong to \"shape\": \"prism\", 'vertices' to "
+                   "\"shape\": \"polyhedron\", 'size' to \"shape\": \"box\"");
+}
+
+// The hull's lowest face must lie at z = 0 (it is the footprint); names `key` when it does not.
+void require_resting_face(const ConvexPolyhedron& hull, const std::string& key) {
+  if (hull.resting_face()) return;
+  throw InputError(key +
+                   ": the lowest face of the points' hull must lie in z = 0 with outward "
+                   "normal -z (it rests on the floor); the lowest point is at z = " +
+                   std::to_string(hull.lowest_z()) +
+                   (hull.lowest_z() == 0.0 ? " but the hull touches z = 0 only at a vertex or an "
+                                             "edge"
+                                           : ""));
+}
+
+// The hull of the vertices must rest on its own face in z = 0: that face is the footprint.
+void read_polyhedron(const JsonNode& node, ObjectSpec& object) {
+  if (node.has("size") || node.has("polygon") || node.has("height")) {
+    refuse_keys_of_other_shapes(node, "polyhedron", "'vertices' [[x, y, z], ...] and 'mass'");
+  }
+  const JsonNode vertices = node.child("vertices");
+  const std::size_t count = vertices.array_size();
+  if (count < 4) vertices.fail("an array of at least 4 [x, y, z] points spanning a volume");
+  for (std::size_t i = 0; i < count; ++i) {
+    object.vertices.push_back(read_vector3(vertices.element(i)));
+  }
+  const std::string key = vertices.source() + ": key '" + vertices.key() + "'";
+  require_resting_face(ConvexPolyhedron::from_points(object.vertices, key), key);
+}
+
+// A mesh file becomes the polyhedron of its corners, so that plans carry the object itself and
+// not a path to it. The mesh must be its own hull unless convex_hull asks for the hull.
+void read_mesh(const JsonNode& node, ObjectSpec& object) {
+  node.require_object({"shape", "file", "scale", "convex_hull", "mass"});
+  if (auto mass = node.optional_child("mass")) object.mass = mass->positive();
+  const JsonNode file = node.child("file");
+  const std::filesystem::path relative = file.string();
+  const std::filesystem::path path =
+      relative.is_absolute() ? relative
+                             : std::filesystem::path(node.source()).parent_path() / relative;
+  const double scale = node.has("scale") ? node.child("scale").positive() : 1.0;
+  const bool take_hull = node.has("convex_hull") && node.child("convex_hull").boolean();
+  const std::string key = node.source() + ": key '" + file.key() + "', mesh";
+  const TriangleMesh mesh = read_mesh_file(path, scale, key);
+  const std::string where = key + " '" + path.string() + "'";
+  const ConvexPolyhedron hull = ConvexPolyhedron::from_points(mesh.vertices, where);
+  const double hull_volume = hull.solid().volume;
+  const double mesh_volume = enclosed_volume(mesh);
+  if (!take_hull && !(std::abs(mesh_volume - hull_volume) <= 1e-6 * hull_volume)) {
+    throw InputError(where + ": the mesh is not convex (it encloses " +
+                     std::to_string(mesh_volume) + " of its convex hull's " +
+                     std::to_string(hull_volume) +
+                     ", or it is not closed); set \"convex_hull\": true to use the hull");
+  }
+  require_resting_face(hull, where);
+  object.shape = ShapeKind::kPolyhedron;
+  object.vertices = hull.vertices();
+}
+
 ObjectSpec read_object(const JsonNode& node) {
   ObjectSpec object;
-  node.require_object({"shape", "size", "polygon", "height", "mass"});
-  const std::string shape =
-      node.has("shape") ? node.child("shape").one_of({"box", "prism"}) : std::string("box");
-  object.shape = shape == "box" ? ShapeKind::kBox : ShapeKind::kPrism;
+  const nlohmann::json& raw = node.raw();
+  if (raw.is_object() && raw.contains("shape") && raw["shape"] == "mesh") {
+    read_mesh(node, object);
+    return object;
+  }
+  node.require_object({"shape", "size", "polygon", "height", "vertices", "mass"});
   if (auto mass = node.optional_child("mass")) object.mass = mass->positive();
+  const std::string shape = node.has("shape")
+                                ? node.child("shape").one_of({"box", "prism", "polyhedron", "mesh"})
+                                : std::string("box");
+  object.shape = shape == "box"     ? ShapeKind::kBox
+                 : shape == "prism" ? ShapeKind::kPrism
+                                    : ShapeKind::kPolyhedron;
+  if (object.shape == ShapeKind::kPolyhedron) {
+    read_polyhedron(node, object);
+    return object;
+  }
+  if (node.has("vertices")) {
+    refuse_keys_of_other_shapes(node, shape, shape == "box" ? "'size'" : "'polygon' and 'height'");
+  }
   if (object.shape == ShapeKind::kBox) {
-    if (node.has("polygon") || node.has("height")) {
-      throw InputError(node.source() + ": key '" + node.key() +
-                       "': a box takes 'size' [sx, sy, sz]; 'polygon' and 'height' belong to "
-                       "\"shape\": \"prism\"");
-    }
+    if (node.has("polygon") || node.has("height"))
+      refuse_keys_of_other_shapes(node, "box", "'size' [sx, sy, sz]");
     if (auto size = node.optional_child("size")) object.size = read_positive_size3(*size);
     return object;
   }
-  if (node.has("size")) {
-    throw InputError(node.source() + ": key '" + node.key() +
-                     ".size': a prism takes 'polygon' and 'height', not 'size'");
-  }
+  if (node.has("size")) refuse_keys_of_other_shapes(node, "prism", "'polygon' and 'height'");
   const JsonNode polygon = node.child("polygon");
   const std::size_t count = polygon.array_size();
   if (count < 3) polygon.fail("an array of at least 3 [x, y] vertices");
@@ -136,11 +217,15 @@ Obstacle read_obstacle(const JsonNode& node) {
 
 StepRules read_step_rules(const JsonNode& node) {
   StepRules rules;
-  node.require_object({"pinch_ceilings", "horizontal_finger_friction", "determinate_forces",
-                       "determinate_support", "direction_tolerance_deg", "min_z"});
+  node.require_object({"pinch_ceilings", "horizontal_finger_friction", "pushers_carry_the_drag",
+                       "determinate_forces", "determinate_support", "direction_tolerance_deg",
+                       "min_z"});
   if (auto v = node.optional_child("pinch_ceilings")) rules.pinch_ceilings = v->boolean();
   if (auto v = node.optional_child("horizontal_finger_friction")) {
     rules.horizontal_finger_friction = v->boolean();
+  }
+  if (auto v = node.optional_child("pushers_carry_the_drag")) {
+    rules.pushers_carry_the_drag = v->boolean();
   }
   if (auto v = node.optional_child("determinate_forces")) rules.determinate_forces = v->boolean();
   if (auto v = node.optional_child("determinate_support")) {
@@ -272,6 +357,20 @@ Scene parse_scene(const json& document, std::string_view source_view) {
   return scene;
 }
 
+double ObjectSpec::object_height() const {
+  switch (shape) {
+    case ShapeKind::kBox:
+      return size.z();
+    case ShapeKind::kPrism:
+      return height;
+    case ShapeKind::kPolyhedron:
+      break;
+  }
+  double highest = 0.0;
+  for (const Eigen::Vector3d& v : vertices) highest = std::max(highest, v.z());
+  return highest;
+}
+
 Scene load_scene(const std::filesystem::path& path) {
   return parse_scene(read_json_file(path), path.string());
 }
@@ -281,6 +380,10 @@ json scene_to_json(const Scene& scene) {
   if (scene.object.shape == ShapeKind::kBox) {
     object = {{"shape", "box"},
               {"size", {scene.object.size.x(), scene.object.size.y(), scene.object.size.z()}}};
+  } else if (scene.object.shape == ShapeKind::kPolyhedron) {
+    json vertices = json::array();
+    for (const auto& p : scene.object.vertices) vertices.push_back({p.x(), p.y(), p.z()});
+    object = {{"shape", "polyhedron"}, {"vertices", vertices}};
   } else {
     json polygon = json::array();
     for (const auto& p : scene.object.polygon) polygon.push_back({p.x(), p.y()});
@@ -327,6 +430,7 @@ json scene_to_json(const Scene& scene) {
         {"step_rules",
          {{"pinch_ceilings", p.rules.pinch_ceilings},
           {"horizontal_finger_friction", p.rules.horizontal_finger_friction},
+          {"pushers_carry_the_drag", p.rules.pushers_carry_the_drag},
           {"determinate_forces", p.rules.determinate_forces},
           {"determinate_support", p.rules.determinate_support},
           {"direction_tolerance_deg", p.rules.direction_tolerance_deg},

@@ -6,8 +6,10 @@ namespace graspless {
 namespace {
 
 constexpr std::array<std::string_view, kStepOutcomeCount> kNames = {
-    "accepted",      "object_collision",  "finger_collision",     "no_equilibrium", "below_z_min",
-    "pinch_ceiling", "vertical_friction", "indeterminate_forces", "failed_replay"};
+    "accepted",          "object_collision", "finger_collision",
+    "no_equilibrium",    "below_z_min",      "pinch_ceiling",
+    "vertical_friction", "pressing_drag",    "indeterminate_forces",
+    "failed_replay"};
 
 }  // namespace
 

@@ -125,6 +125,9 @@ std::string Checker::check_rules(const Waypoint& previous, const Waypoint& waypo
     case StepOutcome::kVerticalFriction:
       return "the step needs vertical fingertip friction "
              "(planner.step_rules.horizontal_finger_friction)";
+    case StepOutcome::kPressingDrag:
+      return "the step needs the friction of a finger pressing from above: the other fingers "
+             "cannot carry the drag alone (planner.step_rules.pushers_carry_the_drag)";
     case StepOutcome::kIndeterminate: {
       std::ostringstream text;
       text << "force margin " << range->margin << " is below " << scene_.planner.step_z_min()

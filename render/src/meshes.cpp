@@ -1,5 +1,6 @@
 #include "meshes.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -116,6 +117,23 @@ std::vector<VertexRange> append_prism(std::vector<SurfaceVertex>& vertices,
   first = size_of(vertices);
   append_fan(vertices, cap, -Eigen::Vector3d::UnitZ());
   ranges.push_back({first, size_of(vertices) - first});
+  return ranges;
+}
+
+std::vector<VertexRange> append_convex_faces(std::vector<SurfaceVertex>& vertices,
+                                             std::span<const std::vector<Eigen::Vector3d>> faces) {
+  std::vector<VertexRange> ranges;
+  for (const std::vector<Eigen::Vector3d>& corners : faces) {
+    if (corners.size() < 3) throw std::invalid_argument("a solid's face needs at least 3 corners");
+    // Newell's normal: exact for a planar polygon, and independent of which corner comes first.
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      normal += corners[i].cross(corners[(i + 1) % corners.size()]);
+    }
+    const int first = size_of(vertices);
+    append_fan(vertices, corners, normal.normalized());
+    ranges.push_back({first, size_of(vertices) - first});
+  }
   return ranges;
 }
 

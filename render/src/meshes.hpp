@@ -31,6 +31,10 @@ VertexRange append_unit_sphere(std::vector<SurfaceVertex>& vertices, int slices,
 std::vector<VertexRange> append_prism(std::vector<SurfaceVertex>& vertices,
                                       std::span<const Eigen::Vector2d> footprint, double height);
 
+// Each face (a polygon counter-clockwise about its outward normal) as one range, flat-shaded.
+std::vector<VertexRange> append_convex_faces(std::vector<SurfaceVertex>& vertices,
+                                             std::span<const std::vector<Eigen::Vector3d>> faces);
+
 // An upward-facing rectangle [x0, x1] x [y0, y1] at z = 0.
 VertexRange append_floor_rectangle(std::vector<SurfaceVertex>& vertices, double x0, double y0,
                                    double x1, double y1);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <span>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -86,6 +87,7 @@ struct FrameGeometry {
   std::vector<VertexRange> floor_border;
   VertexRange grid;
   std::vector<std::vector<VertexRange>> prism_faces;  // per prism, per face
+  std::vector<std::vector<VertexRange>> solid_faces;  // per convex solid, per face
   std::vector<VertexRange> polylines;
 };
 
@@ -207,6 +209,9 @@ class Renderer::Impl {
       }
       geometry.prism_faces.push_back(append_prism(surface_scratch_, prism.footprint, prism.height));
     }
+    for (const ConvexSolid& solid : scene.solids) {
+      geometry.solid_faces.push_back(append_convex_faces(surface_scratch_, solid.faces));
+    }
     for (const Polyline& polyline : scene.polylines) {
       const int first = static_cast<int>(line_scratch_.size());
       for (const Eigen::Vector3d& point : polyline.points) {
@@ -298,7 +303,12 @@ class Renderer::Impl {
     }
     streamed_surfaces_.bind();
     for (std::size_t i = 0; i < scene.prisms.size(); ++i) {
-      draw_prism(scene.prisms[i], geometry.prism_faces[i], pass);
+      const Prism& prism = scene.prisms[i];
+      draw_faces(prism.pose, prism.color, prism.face_colors, geometry.prism_faces[i], pass);
+    }
+    for (std::size_t i = 0; i < scene.solids.size(); ++i) {
+      const ConvexSolid& solid = scene.solids[i];
+      draw_faces(solid.pose, solid.color, {}, geometry.solid_faces[i], pass);
     }
     line_program_.use();
     streamed_lines_.bind();
@@ -328,10 +338,13 @@ class Renderer::Impl {
     }
   }
 
-  void draw_prism(const Prism& prism, const std::vector<VertexRange>& faces, Pass pass) {
-    set_model(to_float(prism.pose.matrix()), prism.pose.linear().cast<float>());
+  // A prism or convex solid: its faces in one colour, or each in its own.
+  void draw_faces(const Eigen::Isometry3d& pose, const Color& solid_color,
+                  std::span<const Color> face_colors, const std::vector<VertexRange>& faces,
+                  Pass pass) {
+    set_model(to_float(pose.matrix()), pose.linear().cast<float>());
     for (std::size_t face = 0; face < faces.size(); ++face) {
-      const Color& color = prism.face_colors.empty() ? prism.color : prism.face_colors[face];
+      const Color& color = face_colors.empty() ? solid_color : face_colors[face];
       if (belongs_to(color, pass)) {
         draw_surface_range(color, faces[face]);
       }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "graspless/model/convex_polyhedron.hpp"
 #include "graspless/model/pose.hpp"
 
 namespace graspless::render {
@@ -55,6 +56,17 @@ void add_object(DrawList& list, const ObjectSpec& object, const Eigen::Isometry3
         {.pose = object_to_world * Eigen::Translation3d(0.0, 0.0, object.size.z() / 2),
          .half_extents = object.size / 2,
          .color = color});
+    return;
+  }
+  if (object.shape == ShapeKind::kPolyhedron) {
+    const ConvexPolyhedron hull = ConvexPolyhedron::from_points(object.vertices, "object.vertices");
+    ConvexSolid solid{.pose = object_to_world, .color = color};
+    for (const PolyhedronFace& face : hull.faces()) {
+      std::vector<Eigen::Vector3d>& corners = solid.faces.emplace_back();
+      for (const int v : face.vertices)
+        corners.push_back(hull.vertices()[static_cast<std::size_t>(v)]);
+    }
+    list.solids.push_back(std::move(solid));
     return;
   }
   list.prisms.push_back({.footprint = object.polygon,

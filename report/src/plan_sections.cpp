@@ -10,14 +10,18 @@
 namespace graspless::report {
 namespace {
 
+// Faces whose outward normal is an axis are named by it (a box's +x, -x, +y, -y), the others
+// by their kind.
 std::string face_name(const Body& body, int face) {
   if (face == body.top_face()) return "top";
   if (face == body.bottom_face()) return "bottom";
-  if (body.face_count() == 6) {
-    static const char* const kBoxFaces[] = {"+x", "-x", "+y", "-y"};
-    if (face >= 0 && face < 4) return kBoxFaces[face];
-  }
-  return "side " + std::to_string(face);
+  const Eigen::Vector3d& n = body.face(face).normal;
+  constexpr double kAxis = 1.0 - 1e-9;
+  if (n.x() > kAxis) return "+x";
+  if (n.x() < -kAxis) return "-x";
+  if (n.y() > kAxis) return "+y";
+  if (n.y() < -kAxis) return "-y";
+  return std::abs(n.z()) < 1e-9 ? "side" : "slanted";
 }
 
 std::string finger_text(const Body& body, const PlannedFinger& finger) {
@@ -188,6 +192,12 @@ std::string scene_section(const Scene& scene) {
   const ObjectSpec& object = scene.object;
   if (object.shape == ShapeKind::kBox) {
     table.add("object", "box " + vector_text(object.size) + ", mass " + format_number(object.mass));
+  } else if (object.shape == ShapeKind::kPolyhedron) {
+    const Body body(object);
+    table.add("object", "convex polyhedron of " + std::to_string(object.vertices.size()) +
+                            " points, " + std::to_string(body.face_count()) + " faces, height " +
+                            format_number(object.object_height()) + ", mass " +
+                            format_number(object.mass));
   } else {
     std::vector<std::string> vertices;
     for (const Eigen::Vector2d& v : object.polygon) {

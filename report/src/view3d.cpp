@@ -79,9 +79,16 @@ json view3d_data(const MotionTimeline& timeline) {
     obstacles.push_back(
         rounded_array({o.center.x(), o.center.y(), o.size.x(), o.size.y(), o.size.z(), o.yaw}));
   }
-  json footprint = json::array();
-  for (const Eigen::Vector2d& corner : body.footprint()) {
-    footprint.push_back(rounded_array({corner.x(), corner.y()}));
+  // Every face as its corners in the object frame, counter-clockwise about its outward normal:
+  // one description for boxes, prisms and polyhedra.
+  json faces = json::array();
+  for (const Face& face : body.faces()) {
+    json corners = json::array();
+    for (const Eigen::Vector2d& uv : face.outline) {
+      const Eigen::Vector3d corner = face.center + uv.x() * face.t1 + uv.y() * face.t2;
+      corners.push_back(rounded_array({corner.x(), corner.y(), corner.z()}));
+    }
+    faces.push_back(std::move(corners));
   }
   json segments = json::array();
   for (const motion::Segment& s : timeline.segments()) {
@@ -124,8 +131,7 @@ json view3d_data(const MotionTimeline& timeline) {
           // The snapshots' grid, so that view and pictures read alike.
           {"grid", render::scene_backdrop(scene).floor->grid_spacing},
           {"obstacles", std::move(obstacles)},
-          {"footprint", std::move(footprint)},
-          {"height", rounded(body.height())},
+          {"faces", std::move(faces)},
           {"radius", scene.fingers.radius},
           {"mu", scene.friction.object_finger},
           {"max_force", scene.fingers.max_normal_force},

@@ -55,10 +55,17 @@
     scene.add(box);
   }
 
-  function prism(color, opacity) {
-    const shape = new THREE.Shape(data.footprint.map(([x, y]) => new THREE.Vector2(x, y)));
-    const geometry = new THREE.ExtrudeBufferGeometry(shape, {depth: data.height,
-                                                              bevelEnabled: false});
+  // The object from its faces, each a fan of triangles: flat-shaded, as the snapshots are.
+  function solid(color, opacity) {
+    const positions = [];
+    for (const corners of data.faces) {
+      for (let i = 1; i + 1 < corners.length; ++i) {
+        positions.push(...corners[0], ...corners[i], ...corners[i + 1]);
+      }
+    }
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
+    geometry.computeVertexNormals();
     const material = new THREE.MeshLambertMaterial({color: color, transparent: opacity < 1,
                                                     opacity: opacity, depthWrite: opacity >= 1});
     const mesh = new THREE.Mesh(geometry, material);
@@ -66,8 +73,8 @@
     scene.add(mesh);
     return mesh;
   }
-  const object = prism(COLORS.object, 1.0);
-  const ghost = prism(COLORS.ghost, 0.3);
+  const object = solid(COLORS.object, 1.0);
+  const ghost = solid(COLORS.ghost, 0.3);
 
   const path = new THREE.BufferGeometry();
   path.setAttribute('position', new THREE.Float32BufferAttribute(

@@ -10,7 +10,7 @@
 
 #include "bullet_world_impl.hpp"
 #include "contact_friction.hpp"
-#include "prism_geometry.hpp"
+#include "object_geometry.hpp"
 
 namespace graspless::sim {
 
@@ -107,7 +107,7 @@ void BulletWorld::Impl::add_obstacle(const Obstacle& obstacle) {
 }
 
 void BulletWorld::Impl::add_object(const Scene& scene, const Body& body, const Pose& pose) {
-  const PrismGeometry geometry = prism_geometry(scene.object, body);
+  const ObjectGeometry geometry = object_geometry(scene.object, body);
   body_in_object = geometry.body_in_object;
   std::unique_ptr<btCollisionShape> shape;
   if (scene.object.shape == ShapeKind::kBox) {

@@ -371,6 +371,45 @@ TEST_F(TopPressAndLowPush, ADragFromAboveThatSomeSplitTipsIsRefused) {
   EXPECT_EQ(evaluator_.evaluate_step(Pose{}, push_, pushers, 0.5).outcome, StepOutcome::kAccepted);
 }
 
+// A flat box (10 x 10 x 2, 1 kg) dragged by one finger pressing on its top with 40 N: its
+// friction, up to 0.7 x 40 = 28 N, can carry the floor's 0.5 x (9.8 + 40) = 24.9 N, but only
+// through its tangential tracking, which gives way under load (the object lags the plan). With
+// a pusher low on the back face, which carries the floor friction however hard the top finger
+// presses, the step holds at a lighter press.
+TEST(PushersCarryTheDrag, ADragByAPressingFingerAloneIsRefused) {
+  Scene scene;
+  scene.object.size = {10.0, 10.0, 2.0};
+  scene.planner.rules.direction_tolerance_deg = 0.0;  // a lone top finger cannot resist a turn
+  const Body body(scene.object);
+  const Eigen::Vector3d drag(1, 0, 0);
+  const std::vector<FingerLocation> from_above{{body.top_face(), 0, 0}};
+  const std::vector<FingerControl> pressing{{ControlMode::kForce, 40.0}};
+  StabilityEvaluator evaluator(scene, body);
+  ReferenceStabilityEvaluator reference(scene, body);
+  EXPECT_TRUE(reference.holds_without_vertical_friction(Pose{}, drag, from_above, pressing));
+  EXPECT_FALSE(reference.holds_without_pressing_friction(Pose{}, drag, from_above, pressing));
+  std::optional<ForceRange> range;
+  EXPECT_EQ(evaluator.check_rules(Pose{}, drag, from_above, pressing, 1.0, range),
+            StepOutcome::kPressingDrag);
+  Scene relaxed = scene;
+  relaxed.planner.rules.pushers_carry_the_drag = false;
+  StabilityEvaluator without_rule(relaxed, body);
+  EXPECT_EQ(without_rule.check_rules(Pose{}, drag, from_above, pressing, 1.0, range),
+            StepOutcome::kAccepted);
+
+  const std::vector<FingerLocation> with_pusher{{body.top_face(), 0, 0}, {1, 0, -0.5}};
+  const std::vector<FingerControl> pressing_and_pushing{{ControlMode::kForce, 40.0}, {}};
+  EXPECT_TRUE(
+      reference.holds_without_pressing_friction(Pose{}, drag, with_pusher, pressing_and_pushing));
+  // At 40 N the pusher's share is left to chance (the determinate-forces rule); a lighter press
+  // settles it.
+  EXPECT_EQ(evaluator.check_rules(Pose{}, drag, with_pusher, pressing_and_pushing, 1.0, range),
+            StepOutcome::kIndeterminate);
+  const StabilityResult pushed = evaluator.evaluate_step(Pose{}, drag, with_pusher, 1.0);
+  EXPECT_EQ(pushed.outcome, StepOutcome::kAccepted);
+  EXPECT_GE(reference.evaluate_step(Pose{}, drag, with_pusher, 1.0).z, 1.0);
+}
+
 // Strayed directions widen the range: the pushers of a straight push must also hold when the
 // box turns or drifts a little.
 TEST_F(Analytic, StrayedDirectionsWidenTheRange) {
@@ -800,6 +839,7 @@ TEST_P(CrossCheck, FastPathMatchesGlpk) {
     const auto rule_holds = [&](const StabilityResult& result) {
       return result.controls.size() == fingers.size() &&
              reference.holds_without_vertical_friction(pose, step, fingers, result.controls) &&
+             reference.holds_without_pressing_friction(pose, step, fingers, result.controls) &&
              reference.force_range(pose, step, fingers, result.controls).margin >= z_min;
     };
     const bool explained_by_rule =

@@ -81,6 +81,95 @@ TEST(Usability, MarginsFloorAndBottom) {
   EXPECT_TRUE(body.usable_box(5, fingers).empty());
 }
 
+ObjectSpec polyhedron(std::vector<Eigen::Vector3d> vertices) {
+  ObjectSpec spec;
+  spec.shape = ShapeKind::kPolyhedron;
+  spec.vertices = std::move(vertices);
+  return spec;
+}
+
+// The 6 x 4 wedge, 3 high at x = -3 and sloping down to the floor at x = 3.
+ObjectSpec wedge() {
+  return polyhedron({{-3, -2, 0}, {3, -2, 0}, {3, 2, 0}, {-3, 2, 0}, {-3, -2, 3}, {-3, 2, 3}});
+}
+
+// A box given as a polyhedron is numbered in the hull's order (by the normals' azimuth, then
+// top and bottom), with the same face frames as the box.
+TEST(PolyhedronFaces, ABoxIsNumberedByAzimuth) {
+  std::vector<Eigen::Vector3d> corners;
+  for (double x : {-2.5, 2.5})
+    for (double y : {-2.5, 2.5})
+      for (double z : {0.0, 10.0}) corners.emplace_back(x, y, z);
+  const Body body(polyhedron(corners));
+  const Body box(ObjectSpec{});
+  ASSERT_EQ(body.face_count(), 6);
+  const int box_face_of[] = {0, 2, 1, 3, 4, 5};  // +x, +y, -x, -y, top, bottom
+  for (int i = 0; i < 6; ++i) {
+    const Face& face = body.face(i);
+    const Face& same = box.face(box_face_of[i]);
+    expect_vector(face.normal, same.normal);
+    expect_vector(face.center, same.center);
+    expect_vector(face.t1, same.t1);
+    expect_vector(face.t2, same.t2);
+  }
+  EXPECT_EQ(body.top_face(), 4);
+  EXPECT_EQ(body.bottom_face(), 5);
+  expect_vector(body.center_of_mass(), {0, 0, 5});
+  EXPECT_DOUBLE_EQ(body.height(), 10.0);
+  EXPECT_NEAR(body.footprint_radius(), std::hypot(2.5, 2.5), 1e-12);
+  EXPECT_NEAR(polygon_area(body.footprint()), 25.0, 1e-12);  // counter-clockwise from above
+}
+
+TEST(PolyhedronFaces, AWedgeHasASlopeAndNoTop) {
+  const Body body(wedge());
+  // +x slope, +y side, -x back, -y side, then the base.
+  ASSERT_EQ(body.face_count(), 5);
+  const Eigen::Vector3d slope = Eigen::Vector3d(1, 0, 2).normalized();
+  expect_vector(body.face(0).normal, slope);
+  expect_vector(body.face(0).t1, {0, 1, 0});
+  expect_vector(body.face(0).t2, slope.cross(Eigen::Vector3d::UnitY()));
+  expect_vector(body.face(2).normal, {-1, 0, 0});
+  EXPECT_EQ(body.top_face(), -1);
+  EXPECT_EQ(body.bottom_face(), 4);
+  expect_vector(body.center_of_mass(), {-1, 0, 1});
+  EXPECT_EQ(body.footprint().size(), 4u);
+  EXPECT_NEAR(polygon_area(body.footprint()), 24.0, 1e-12);
+  FingerSpec fingers;  // radius 1
+  fingers.edge_margin = 0.0;
+  // On the slope the sphere centre rises by t2.z per unit of v and sits r n_z above the face:
+  // the lowest usable v keeps it at least r above the floor (here before the edge does).
+  const UvBox on_slope = body.usable_box(0, fingers);
+  ASSERT_FALSE(on_slope.empty());
+  const double lowest_v = on_slope.lo.y();
+  EXPECT_NEAR(body.sphere_center({0, 0.0, lowest_v}, fingers.radius).z(), fingers.radius, 1e-9);
+  EXPECT_TRUE(body.location_on_usable_area({0, 0.0, lowest_v + 0.01}, fingers));
+  EXPECT_FALSE(body.location_on_usable_area({0, 0.0, lowest_v - 0.01}, fingers));
+  EXPECT_FALSE(body.unusable_reason(0).has_value());
+  EXPECT_TRUE(body.unusable_reason(4).has_value());
+}
+
+// A frustum standing on its small face: its sides lean out over the floor and carry no finger.
+TEST(PolyhedronFaces, FacesOverTheFloorAreRefused) {
+  const Body body(polyhedron({{-1, -1, 0},
+                              {1, -1, 0},
+                              {1, 1, 0},
+                              {-1, 1, 0},
+                              {-3, -3, 2},
+                              {3, -3, 2},
+                              {3, 3, 2},
+                              {-3, 3, 2}}));
+  ASSERT_EQ(body.face_count(), 6);
+  const FingerSpec fingers;
+  for (int side = 0; side < 4; ++side) {
+    EXPECT_LT(body.face(side).normal.z(), Body::kOverhangNormalZ);
+    ASSERT_TRUE(body.unusable_reason(side).has_value());
+    EXPECT_NE(body.unusable_reason(side)->find("hangs over the floor"), std::string::npos);
+    EXPECT_TRUE(body.usable_box(side, fingers).empty());
+    EXPECT_FALSE(body.location_on_usable_area({side, 0, 0}, fingers));
+  }
+  EXPECT_TRUE(body.location_on_usable_area({body.top_face(), 0, 0}, fingers));
+}
+
 TEST(Halton, FirstPoints) {
   EXPECT_DOUBLE_EQ(halton_point(1).x(), 0.5);
   EXPECT_NEAR(halton_point(1).y(), 1.0 / 3, 1e-15);
@@ -138,6 +227,19 @@ TEST_F(CollisionTest, ObjectAgainstFieldAndObstacle) {
   EXPECT_FALSE(collision.object_inside_field({1, 50, 0}));
   EXPECT_TRUE(collision.object_inside_field({2.5, 50, 0}));
   EXPECT_NEAR(collision.object_obstacle_distance({50, 20, 0}), 10.0, 1e-6);
+}
+
+// The wedge (6 x 4, 3 high at x = -3) against the obstacle whose face is at y = 32.5.
+TEST_F(CollisionTest, PolyhedronAgainstAnObstacle) {
+  scene_.object = wedge();
+  const Body body(scene_.object);
+  const CollisionChecker collision(scene_, body);
+  EXPECT_NEAR(collision.object_obstacle_distance({50, 30, 0}), 0.5, 1e-6);
+  EXPECT_TRUE(collision.object_free({50, 30.4, 0}));
+  EXPECT_FALSE(collision.object_free({50, 30.6, 0}));
+  // Turned a quarter: the 6 long side now spans y, its slope's foot at y + 3.
+  EXPECT_NEAR(collision.object_obstacle_distance({50, 29, kPi / 2}), 0.5, 1e-6);
+  EXPECT_FALSE(collision.object_free({50, 29.6, kPi / 2}));
 }
 
 TEST_F(CollisionTest, FingerSpheres) {

@@ -43,6 +43,7 @@ TEST(Scenes, StepRulesAreOnByDefaultAndEachCanBeSwitchedOff) {
   const StepRules defaults = parse_scene(json::object(), "empty.json").planner.rules;
   EXPECT_TRUE(defaults.pinch_ceilings);
   EXPECT_TRUE(defaults.horizontal_finger_friction);
+  EXPECT_TRUE(defaults.pushers_carry_the_drag);
   EXPECT_TRUE(defaults.determinate_forces);
   EXPECT_TRUE(defaults.determinate_support);
   EXPECT_DOUBLE_EQ(defaults.direction_tolerance_deg, 10.0);
@@ -51,6 +52,7 @@ TEST(Scenes, StepRulesAreOnByDefaultAndEachCanBeSwitchedOff) {
                      {{"step_rules",
                        {{"pinch_ceilings", false},
                         {"horizontal_finger_friction", false},
+                        {"pushers_carry_the_drag", false},
                         {"determinate_forces", false},
                         {"determinate_support", false},
                         {"direction_tolerance_deg", 0.0},
@@ -58,6 +60,7 @@ TEST(Scenes, StepRulesAreOnByDefaultAndEachCanBeSwitchedOff) {
   const Scene scene = parse_scene(off, "off.json");
   EXPECT_FALSE(scene.planner.rules.pinch_ceilings);
   EXPECT_FALSE(scene.planner.rules.horizontal_finger_friction);
+  EXPECT_FALSE(scene.planner.rules.pushers_carry_the_drag);
   EXPECT_FALSE(scene.planner.rules.determinate_forces);
   EXPECT_FALSE(scene.planner.rules.determinate_support);
   EXPECT_DOUBLE_EQ(scene.planner.rules.direction_tolerance_deg, 0.0);
@@ -129,10 +132,32 @@ INSTANTIATE_TEST_SUITE_P(
                  "planner.step_rules.determinate_support"},
         BadScene{R"({"planner": {"step_rules": {"direction_tolerance_deg": 50}}})",
                  "planner.step_rules.direction_tolerance_deg"},
-        BadScene{R"({"planner": {"step_rules": {"min_z": -1}}})",
-                 "planner.step_rules.min_z"},
+        BadScene{R"({"planner": {"step_rules": {"min_z": -1}}})", "planner.step_rules.min_z"},
         BadScene{R"({"planner": {"step_rules": {"tipping": false}}})",
-                 "planner.step_rules.tipping"}));
+                 "planner.step_rules.tipping"},
+        BadScene{R"({"planner": {"step_rules": {"pushers_carry_the_drag": 0}}})",
+                 "planner.step_rules.pushers_carry_the_drag"},
+        // Polyhedra: too few points, a plane, a hull that does not rest in z = 0, one resting on
+        // a vertex, keys of another shape, a point that is not a point.
+        BadScene{R"({"object": {"shape": "polyhedron", "vertices": [[0,0,0],[1,0,0],[0,1,0]]}})",
+                 "object.vertices"},
+        BadScene{R"({"object": {"shape": "polyhedron",
+                 "vertices": [[0,0,0],[4,0,0],[4,4,0],[0,4,0],[2,2,0]]}})",
+                 "object.vertices"},
+        BadScene{R"({"object": {"shape": "polyhedron",
+                 "vertices": [[0,0,1],[4,0,1],[4,4,1],[0,4,1],[2,2,5]]}})",
+                 "z = 0"},
+        BadScene{R"({"object": {"shape": "polyhedron",
+                 "vertices": [[0,0,0],[4,0,3],[0,4,3],[-4,0,3],[0,-4,3]]}})",
+                 "at a vertex or an edge"},
+        BadScene{R"({"object": {"shape": "polyhedron", "size": [1, 1, 1],
+                 "vertices": [[0,0,0],[4,0,0],[0,4,0],[0,0,4]]}})",
+                 "object"},
+        BadScene{
+            R"({"object": {"shape": "polyhedron", "vertices": [[0,0,0],[4,0,0],[0,4,0],[0,0]]}})",
+            "object.vertices[3]"},
+        BadScene{R"({"object": {"shape": "box", "vertices": [[0,0,0],[4,0,0],[0,4,0],[0,0,4]]}})",
+                 "object"}));
 
 TEST(Scenes, NonFiniteNumbersAreRefused) {
   // 1e999 overflows the parser's double.
@@ -165,6 +190,20 @@ TEST(Scenes, ConvexPrismIsAccepted) {
   const Scene scene = parse_scene(document, "prism.json");
   EXPECT_EQ(scene.object.shape, ShapeKind::kPrism);
   EXPECT_EQ(scene.object.polygon.size(), 4u);
+}
+
+// A wedge: the hull of its six corners, resting on its 6 x 4 base, 3 high at x = -3, 0 at x = 3.
+TEST(Scenes, PolyhedronIsReadAndWrittenBack) {
+  const json document = json::parse(R"({"object": {"shape": "polyhedron", "mass": 2,
+      "vertices": [[-3,-2,0],[3,-2,0],[3,2,0],[-3,2,0],[-3,-2,3],[-3,2,3]]}})");
+  const Scene scene = parse_scene(document, "wedge.json");
+  EXPECT_EQ(scene.object.shape, ShapeKind::kPolyhedron);
+  EXPECT_EQ(scene.object.vertices.size(), 6u);
+  EXPECT_DOUBLE_EQ(scene.object.object_height(), 3.0);
+  const json written = scene_to_json(scene);
+  EXPECT_EQ(written["object"]["shape"], "polyhedron");
+  EXPECT_EQ(written["object"]["vertices"], document["object"]["vertices"]);
+  EXPECT_EQ(parse_scene(written, "again.json").object.vertices, scene.object.vertices);
 }
 
 }  // namespace

@@ -175,6 +175,29 @@ TEST(Renderer, DrawsSpheresPolylinesAndPrismsInTheirColours) {
   EXPECT_EQ(at(65.0, 65.0, 0.0), at(50.0, 50.0, 0.0));
 }
 
+// A tetrahedron's faces, each counter-clockwise about its outward normal, seen from above.
+TEST(Renderer, DrawsConvexSolidsFromTheirFaces) {
+  DrawList scene;
+  scene.floor = Floor{.size = {100.0, 100.0}, .grid_spacing = 0.0};
+  const Eigen::Vector3d a(-6, -4, 0), b(6, -4, 0), c(0, 6, 0), top(0, 0, 5);
+  ConvexSolid solid;
+  solid.faces = {{a, b, top}, {b, c, top}, {c, a, top}, {a, c, b}};
+  solid.pose = Eigen::Isometry3d(Eigen::Translation3d(40.0, 40.0, 0.0));
+  solid.color = kRed;
+  scene.solids.push_back(solid);
+  const Camera camera = top_view(100.0, 100.0);
+  const Image image = render_at(scene, camera, 400, 400);
+  const auto at = [&](double x, double y, double z) {
+    return pixel_at(image, camera.project({x, y, z}, 400, 400).pixel);
+  };
+  EXPECT_TRUE(is_reddish(at(40.0, 40.0, 5.0)));
+  EXPECT_TRUE(is_reddish(at(40.0, 37.0, 1.0)));
+  EXPECT_EQ(at(45.0, 45.0, 0.0), at(70.0, 70.0, 0.0));  // outside the base: floor
+  solid.faces.push_back({a, b});
+  scene.solids = {solid};
+  EXPECT_THROW(render_at(scene, camera, 400, 400), std::invalid_argument);
+}
+
 TEST(Renderer, FaceColoursFollowTheSpecFaceOrder) {
   DrawList scene;
   Box box;

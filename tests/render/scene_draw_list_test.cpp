@@ -62,6 +62,23 @@ TEST(SceneDrawList, PrismObjectsBecomePrisms) {
   EXPECT_DOUBLE_EQ(list.prisms[1].height, 4.0);
 }
 
+TEST(SceneDrawList, PolyhedronObjectsBecomeConvexSolids) {
+  Plan plan = two_waypoint_plan();
+  plan.scene.object.shape = ShapeKind::kPolyhedron;
+  plan.scene.object.vertices = {{-3, -2, 0}, {3, -2, 0},  {3, 2, 0},
+                                {-3, 2, 0},  {-3, -2, 3}, {-3, 2, 3}};  // a wedge
+  for (Waypoint& waypoint : plan.path) {
+    waypoint.fingers.clear();
+  }
+  const Body body(plan.scene.object);
+  const DrawList list = plan_waypoint_draw_list(plan, body, 0);
+  EXPECT_TRUE(list.prisms.empty());
+  ASSERT_EQ(list.solids.size(), 2U);  // goal ghost and object
+  ASSERT_EQ(list.solids[1].faces.size(), 5U);
+  EXPECT_EQ(list.solids[1].faces[0].size(), 4U);  // the slope
+  EXPECT_EQ(list.solids[1].faces[1].size(), 3U);  // the +y side
+}
+
 TEST(SceneDrawList, RenderedFingersShowTheirModeColours) {
   const Plan plan = two_waypoint_plan();
   const Body body(plan.scene.object);

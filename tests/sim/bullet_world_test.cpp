@@ -88,6 +88,32 @@ TEST(BulletWorld, PrismStandsOnEveryFootprintVertex) {
               0.0, 1e-4);
 }
 
+// A polyhedron, the 6 x 4 wedge 3 high at x = -3, rests on its base with its frame on the floor;
+// the floor presses where its centre of mass is, a third of the way from the high end (x = -1).
+TEST(BulletWorld, PolyhedronRestsOnItsBaseUnderItsCentreOfMass) {
+  Scene scene = reference_box_scene();
+  scene.object.shape = ShapeKind::kPolyhedron;
+  scene.object.vertices = {{-3, -2, 0}, {3, -2, 0}, {3, 2, 0}, {-3, 2, 0}, {-3, -2, 3}, {-3, 2, 3}};
+  const Body body(scene.object);
+  const Pose pose{40.0, 30.0, 0.4};
+  BulletWorld world(scene, body, pose);
+  for (int i = 0; i < 1000; ++i) world.step();
+  const ObjectState state = world.object_state();
+  EXPECT_NEAR((state.object_to_world.translation() - Eigen::Vector3d(40, 30, 0)).norm(), 0.0, 2e-3);
+  EXPECT_NEAR((state.object_to_world.linear() - pose_transform(pose).linear()).norm(), 0.0, 1e-4);
+  EXPECT_NEAR((state.center_of_mass - world_point(pose, {-1, 0, 1})).norm(), 0.0, 2e-3);
+  const EnvironmentContact floor = world.environment_contact();
+  ASSERT_EQ(floor.vertex_loads.size(), 4u);
+  double total = 0.0;
+  Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < 4; ++i) {
+    total += floor.vertex_loads[i];
+    moment += floor.vertex_loads[i] * body.footprint()[i];
+  }
+  EXPECT_NEAR(total, 9.8, 1e-3);
+  EXPECT_NEAR((moment / total - Eigen::Vector2d(-1, 0)).norm(), 0.0, 1e-2);
+}
+
 // A dynamic finger pushing the box with a constant force beyond mu m g: the floor's friction on the
 // sliding box is exactly mu_floor m g.
 TEST(BulletWorld, FloorFrictionIsTheScenesCoefficient) {

@@ -3,11 +3,14 @@
 #include <Eigen/Core>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "graspless/model/scene.hpp"
 
 namespace graspless {
+
+class ConvexPolyhedron;
 
 // A fingertip location on a face: the point c + u t1 + v t2 of that face, in the object frame.
 struct FingerLocation {
@@ -45,6 +48,7 @@ class Body {
   const std::vector<Face>& faces() const { return faces_; }
   int face_count() const { return static_cast<int>(faces_.size()); }
   const Face& face(int index) const;
+  // The face with normal +z, or -1 when the object has none (a polyhedron may end in an edge).
   int top_face() const { return top_face_; }
   int bottom_face() const { return bottom_face_; }
 
@@ -52,25 +56,38 @@ class Body {
   const std::vector<Eigen::Vector2d>& footprint() const { return footprint_; }
   double height() const { return height_; }
   double mass() const { return mass_; }
-  Eigen::Vector3d center_of_mass() const { return {0.0, 0.0, height_ / 2}; }
-  // Radius of the smallest circle about the centroid holding the footprint.
+  Eigen::Vector3d center_of_mass() const { return center_of_mass_; }
+  // Radius of the smallest circle about the object frame's origin holding the footprint (the
+  // footprint's centroid for a box or prism).
   double footprint_radius() const { return footprint_radius_; }
 
   // Object-frame point of a finger location, and the finger sphere's centre.
   Eigen::Vector3d location_point(const FingerLocation& location) const;
   Eigen::Vector3d sphere_center(const FingerLocation& location, double radius) const;
 
-  // Pose-independent part of usability: a finger may go there (not the bottom, inside the face by
-  // edge_margin, sphere centre at least `radius` above the floor).
+  // Pose-independent part of usability: a finger may go there (not the bottom, not a face that
+  // hangs over the floor, inside the face by edge_margin, sphere centre at least `radius` above
+  // the floor).
   bool location_on_usable_area(const FingerLocation& location, const FingerSpec& fingers) const;
   // Bounding rectangle of a face's usable area; empty when the face can carry no finger.
   UvBox usable_box(int face, const FingerSpec& fingers) const;
+  // Why a face can carry no finger at all, or nothing when it can.
+  std::optional<std::string> unusable_reason(int face) const;
+
+  // A face whose outward normal points this far down (n_z below it) hangs over the floor: a
+  // fingertip under it would have to push up into the object, which the contact model does not
+  // allow for, so no finger goes there.
+  static constexpr double kOverhangNormalZ = -0.2;
 
  private:
+  void build_prism(const ObjectSpec& spec);
+  void build_from_hull(const ConvexPolyhedron& hull);
+
   std::vector<Face> faces_;
   std::vector<Eigen::Vector2d> footprint_;
   double height_ = 0.0;
   double mass_ = 0.0;
+  Eigen::Vector3d center_of_mass_ = Eigen::Vector3d::Zero();
   double footprint_radius_ = 0.0;
   int top_face_ = 0;
   int bottom_face_ = 0;

@@ -4,6 +4,7 @@
 // merged), their frames, and the exact mass properties of the solid at uniform density.
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -43,6 +44,12 @@ class ConvexPolyhedron {
   // upward first), then the face with normal +z if there is one, then the face with normal -z.
   const std::vector<PolyhedronFace>& faces() const { return faces_; }
   const SolidProperties& solid() const { return solid_; }
+  // The face that can rest on the floor of the object frame: outward normal -z, in the plane
+  // z = 0. None when the lowest face is elsewhere or not horizontal.
+  std::optional<int> resting_face() const;
+  // Lowest and highest z of the hull.
+  double lowest_z() const;
+  double highest_z() const;
 
  private:
   std::vector<Eigen::Vector3d> vertices_;

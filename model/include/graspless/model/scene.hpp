@@ -21,17 +21,20 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class ShapeKind { kBox, kPrism };
+enum class ShapeKind { kBox, kPrism, kPolyhedron };
 
 struct ObjectSpec {
   ShapeKind shape = ShapeKind::kBox;
   Eigen::Vector3d size{5.0, 5.0, 10.0};  // box only: full side lengths x, y, z
   std::vector<Eigen::Vector2d> polygon;  // prism only: CCW footprint, centroid at the origin
   double height = 10.0;                  // prism only
+  // Polyhedron only: the object is the convex hull of these points, written in the object frame,
+  // whose lowest face (the one resting on the floor) lies in z = 0.
+  std::vector<Eigen::Vector3d> vertices;
   double mass = 1.0;
 
-  // Height of the object (size.z for a box).
-  double object_height() const { return shape == ShapeKind::kBox ? size.z() : height; }
+  // Height of the object: size.z for a box, the highest vertex of a polyhedron.
+  double object_height() const;
 };
 
 struct FingerSpec {
@@ -61,6 +64,11 @@ struct StepRules {
   bool pinch_ceilings = true;
   // The undisturbed equilibrium exists with only the horizontal part of the finger cones.
   bool horizontal_finger_friction = true;
+  // The undisturbed equilibrium exists, too, when the fingers that press from above (faces with
+  // normal z >= 0.5) exert no friction: the fingers on the other faces, which follow the plan
+  // rigidly, carry the drag. A pressing finger's tangential tracking gives way under load, so the
+  // object would lag behind the fingers it was meant to move with.
+  bool pushers_carry_the_drag = true;
   // Every position finger keeps pushing, and stays within its limit, over every resolution of
   // the forces the rigid model leaves free (see force_spread.hpp).
   bool determinate_forces = true;

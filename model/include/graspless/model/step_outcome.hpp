@@ -16,10 +16,11 @@ enum class StepOutcome {
   kBelowZMin,         // an equilibrium, but z < z_min
   kPinchCeiling,      // z_min is reached only with pinch commands above their ceilings
   kVerticalFriction,  // the balance needs vertical fingertip friction
+  kPressingDrag,      // the balance needs the friction of a finger pressing from above
   kIndeterminate,     // a position finger's force is left free to reach zero or its limit
   kFailedReplay,      // the physics replay of an earlier plan failed on this step (--physics-check)
 };
-inline constexpr int kStepOutcomeCount = 9;
+inline constexpr int kStepOutcomeCount = 10;
 
 // The names used in plan files and bench output ("accepted", "object_collision", ...).
 std::string_view to_string(StepOutcome outcome);

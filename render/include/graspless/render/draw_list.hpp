@@ -45,6 +45,14 @@ struct Prism {
   std::vector<Color> face_colors{};
 };
 
+// A convex solid given by its faces, each a polygon counter-clockwise about its outward normal in
+// the solid's frame, placed in the world by pose and drawn flat-shaded.
+struct ConvexSolid {
+  std::vector<std::vector<Eigen::Vector3d>> faces{};
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Color color;
+};
+
 struct Sphere {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 0.5;
@@ -77,6 +85,7 @@ struct DrawList {
   std::optional<Floor> floor{};
   std::vector<Box> boxes{};
   std::vector<Prism> prisms{};
+  std::vector<ConvexSolid> solids{};
   std::vector<Sphere> spheres{};
   std::vector<Polyline> polylines{};
 };

@@ -1,8 +1,13 @@
-#include "prism_geometry.hpp"
+#include "object_geometry.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#include "graspless/model/convex_polyhedron.hpp"
 
 namespace graspless::sim {
 namespace {
@@ -17,6 +22,64 @@ double hull_margin_for(const std::vector<Eigen::Vector2d>& polygon, double heigh
         std::min(shortest_edge, (polygon[(i + 1) % polygon.size()] - polygon[i]).norm());
   }
   return std::min(0.001, 0.05 * shortest_edge);
+}
+
+// The hull with every face moved inwards by `offset`. Each corner moves to where its faces'
+// planes, moved, meet: exactly where three faces meet, in the least-squares sense where more do
+// (an apex); the faces then stand within a fraction of `offset` of where they belong.
+std::vector<Eigen::Vector3d> shrink_hull(const ConvexPolyhedron& hull, double offset) {
+  std::vector<std::vector<int>> faces_at(hull.vertices().size());
+  for (std::size_t f = 0; f < hull.faces().size(); ++f) {
+    for (const int v : hull.faces()[f].vertices) {
+      faces_at[static_cast<std::size_t>(v)].push_back(static_cast<int>(f));
+    }
+  }
+  std::vector<Eigen::Vector3d> shrunk;
+  shrunk.reserve(hull.vertices().size());
+  for (std::size_t v = 0; v < hull.vertices().size(); ++v) {
+    const std::vector<int>& faces = faces_at[v];
+    Eigen::MatrixXd normals(faces.size(), 3);
+    Eigen::VectorXd offsets(faces.size());
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const PolyhedronFace& face = hull.faces()[static_cast<std::size_t>(faces[i])];
+      normals.row(static_cast<Eigen::Index>(i)) = face.normal.transpose();
+      offsets(static_cast<Eigen::Index>(i)) = face.offset - offset;
+    }
+    shrunk.push_back(normals.colPivHouseholderQr().solve(offsets));
+  }
+  return shrunk;
+}
+
+double shortest_hull_edge(const ConvexPolyhedron& hull) {
+  double shortest = std::numeric_limits<double>::infinity();
+  for (const PolyhedronFace& face : hull.faces()) {
+    for (std::size_t i = 0; i < face.vertices.size(); ++i) {
+      const Eigen::Vector3d& a = hull.vertices()[static_cast<std::size_t>(face.vertices[i])];
+      const Eigen::Vector3d& b =
+          hull.vertices()[static_cast<std::size_t>(face.vertices[(i + 1) % face.vertices.size()])];
+      shortest = std::min(shortest, (b - a).norm());
+    }
+  }
+  return shortest;
+}
+
+// Centre of mass and principal axes from the hull's exact inertia at uniform density.
+ObjectGeometry polyhedron_geometry(const ObjectSpec& spec) {
+  const ConvexPolyhedron hull = ConvexPolyhedron::from_points(spec.vertices, "object.vertices");
+  const SolidProperties& solid = hull.solid();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(spec.mass / solid.volume *
+                                                                 solid.inertia);
+  Eigen::Matrix3d axes = principal.eigenvectors();
+  if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+  ObjectGeometry geometry;
+  geometry.principal_inertia = principal.eigenvalues();
+  geometry.body_in_object = Eigen::Translation3d(solid.centroid) * Eigen::Quaterniond(axes);
+  const Eigen::Isometry3d object_to_body = geometry.body_in_object.inverse();
+  geometry.hull_margin = std::min(0.001, 0.05 * shortest_hull_edge(hull));
+  for (const Eigen::Vector3d& p : shrink_hull(hull, geometry.hull_margin)) {
+    geometry.hull_points_in_body.push_back(object_to_body * p);
+  }
+  return geometry;
 }
 
 }  // namespace
@@ -56,10 +119,11 @@ std::vector<Eigen::Vector2d> shrink_polygon(const std::vector<Eigen::Vector2d>& 
   return shrunk;
 }
 
-PrismGeometry prism_geometry(const ObjectSpec& spec, const Body& body) {
+ObjectGeometry object_geometry(const ObjectSpec& spec, const Body& body) {
+  if (spec.shape == ShapeKind::kPolyhedron) return polyhedron_geometry(spec);
   const double mass = body.mass();
   const double height = body.height();
-  PrismGeometry geometry;
+  ObjectGeometry geometry;
   if (spec.shape == ShapeKind::kBox) {
     const Eigen::Vector3d& s = spec.size;
     geometry.body_in_object.translation() = Eigen::Vector3d(0, 0, height / 2);
