@@ -161,6 +161,15 @@ const Face& Body::face(int index) const {
   return faces_[static_cast<std::size_t>(index)];
 }
 
+std::vector<Eigen::Vector3d> Body::face_corners(int index) const {
+  const Face& f = face(index);
+  std::vector<Eigen::Vector3d> corners;
+  corners.reserve(f.outline.size());
+  for (const Eigen::Vector2d& uv : f.outline)
+    corners.push_back(f.center + uv.x() * f.t1 + uv.y() * f.t2);
+  return corners;
+}
+
 Eigen::Vector3d Body::location_point(const FingerLocation& location) const {
   const Face& f = face(location.face);
   return f.center + location.u * f.t1 + location.v * f.t2;

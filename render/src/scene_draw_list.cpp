@@ -5,7 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "graspless/model/convex_polyhedron.hpp"
 #include "graspless/model/pose.hpp"
 
 namespace graspless::render {
@@ -44,13 +43,14 @@ DrawList scene_backdrop(const Scene& scene, const SceneStyle& style) {
                           .color = style.obstacle});
   }
   if (style.show_goal) {
-    add_object(list, scene.object, pose_transform(scene.goal), style.goal_ghost);
+    add_object(list, scene.object, Body(scene.object), pose_transform(scene.goal),
+               style.goal_ghost);
   }
   return list;
 }
 
-void add_object(DrawList& list, const ObjectSpec& object, const Eigen::Isometry3d& object_to_world,
-                const Color& color) {
+void add_object(DrawList& list, const ObjectSpec& object, const Body& body,
+                const Eigen::Isometry3d& object_to_world, const Color& color) {
   if (object.shape == ShapeKind::kBox) {
     list.boxes.push_back(
         {.pose = object_to_world * Eigen::Translation3d(0.0, 0.0, object.size.z() / 2),
@@ -59,12 +59,9 @@ void add_object(DrawList& list, const ObjectSpec& object, const Eigen::Isometry3
     return;
   }
   if (object.shape == ShapeKind::kPolyhedron) {
-    const ConvexPolyhedron hull = ConvexPolyhedron::from_points(object.vertices, "object.vertices");
     ConvexSolid solid{.pose = object_to_world, .color = color};
-    for (const PolyhedronFace& face : hull.faces()) {
-      std::vector<Eigen::Vector3d>& corners = solid.faces.emplace_back();
-      for (const int v : face.vertices)
-        corners.push_back(hull.vertices()[static_cast<std::size_t>(v)]);
+    for (int face = 0; face < body.face_count(); ++face) {
+      solid.faces.push_back(body.face_corners(face));
     }
     list.solids.push_back(std::move(solid));
     return;
@@ -120,7 +117,7 @@ DrawList plan_waypoint_draw_list(const Plan& plan, const Body& body, std::size_t
   list.polylines.push_back(planned_path(plan, style));
   const Waypoint& waypoint = plan.path[index];
   const Eigen::Isometry3d object_to_world = pose_transform(waypoint.pose);
-  add_object(list, plan.scene.object, object_to_world, style.object);
+  add_object(list, plan.scene.object, body, object_to_world, style.object);
   add_fingers(list, plan.scene, body, object_to_world, waypoint.fingers, style);
   return list;
 }

@@ -182,7 +182,7 @@ render::DrawList FramePainter::scene_at(const MotionState& state) const {
     for (Eigen::Vector3d& point : trail.points) point.z() = lift;
     scene.polylines.push_back(std::move(trail));
   }
-  render::add_object(scene, timeline_.plan().scene.object, pose6_transform(state.object),
+  render::add_object(scene, timeline_.plan().scene.object, body_, pose6_transform(state.object),
                      style_.object);
   const double radius = timeline_.plan().scene.fingers.radius;
   for (const FingerState& finger : state.fingers) {

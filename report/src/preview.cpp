@@ -44,7 +44,7 @@ render::DrawList preview_draw_list(const Scene& scene, const Body& body,
   style.show_goal = true;
   render::DrawList list = render::scene_backdrop(scene, style);
   const Eigen::Isometry3d start = pose_transform(scene.start);
-  render::add_object(list, scene.object, start, style.object);
+  render::add_object(list, scene.object, body, start, style.object);
   const double marker = kMarkerShareOfFingerRadius * scene.fingers.radius;
   for (const FingerLocation& location : candidates.all()) {
     list.spheres.push_back({start * body.sphere_center(location, marker), marker, kCandidateColor});

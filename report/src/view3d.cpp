@@ -82,10 +82,9 @@ json view3d_data(const MotionTimeline& timeline) {
   // Every face as its corners in the object frame, counter-clockwise about its outward normal:
   // one description for boxes, prisms and polyhedra.
   json faces = json::array();
-  for (const Face& face : body.faces()) {
+  for (int face = 0; face < body.face_count(); ++face) {
     json corners = json::array();
-    for (const Eigen::Vector2d& uv : face.outline) {
-      const Eigen::Vector3d corner = face.center + uv.x() * face.t1 + uv.y() * face.t2;
+    for (const Eigen::Vector3d& corner : body.face_corners(face)) {
       corners.push_back(rounded_array({corner.x(), corner.y(), corner.z()}));
     }
     faces.push_back(std::move(corners));

@@ -61,6 +61,9 @@ class Body {
   // footprint's centroid for a box or prism).
   double footprint_radius() const { return footprint_radius_; }
 
+  // The corners of a face in the object frame, counter-clockwise about its outward normal.
+  std::vector<Eigen::Vector3d> face_corners(int face) const;
+
   // Object-frame point of a finger location, and the finger sphere's centre.
   Eigen::Vector3d location_point(const FingerLocation& location) const;
   Eigen::Vector3d sphere_center(const FingerLocation& location, double radius) const;

@@ -34,9 +34,10 @@ struct SceneStyle {
 DrawList scene_backdrop(const Scene& scene, const SceneStyle& style = {});
 
 // The object in the world pose `object_to_world` of its frame (footprint centroid on the floor):
-// a box for box objects (faces in the spec order), a prism otherwise.
-void add_object(DrawList& list, const ObjectSpec& object, const Eigen::Isometry3d& object_to_world,
-                const Color& color);
+// a box for box objects (faces in the spec order), a prism for prisms, and for a polyhedron a
+// convex solid of `body`'s faces (the body of `object`, whose hull is computed once).
+void add_object(DrawList& list, const ObjectSpec& object, const Body& body,
+                const Eigen::Isometry3d& object_to_world, const Color& color);
 
 // Fingertip spheres at the fingers' locations on the object, coloured by control mode.
 void add_fingers(DrawList& list, const Scene& scene, const Body& body,
