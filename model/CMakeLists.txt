@@ -15,6 +15,7 @@ add_library(model
   src/json_reader.cpp
   src/json_text.cpp
   src/mesh_file.cpp
+  src/obstacle.cpp
   src/plan.cpp
   src/pose.cpp
   src/scene.cpp

@@ -151,12 +151,28 @@ std::vector<Eigen::Vector3d> ContactModel::strayed_steps(const Eigen::Vector3d& 
 }
 
 bool ContactModel::on_top_face(const FingerLocation& finger) const {
-  return body_->face(finger.face).normal.z() >= 0.5;
+  return presses_from_above(body_->face(finger.face));
 }
 
 // the model's pinch: inward normals that oppose.
 bool ContactModel::opposed(const FingerLocation& a, const FingerLocation& b) const {
-  return body_->face(a.face).normal.dot(body_->face(b.face).normal) <= -0.5;
+  return faces_pinch(body_->face(a.face), body_->face(b.face));
+}
+
+// Finger j holds the pinch along its face's horizontal normal |h_j|; what it must supply is the
+// command's horizontal part, the floor friction and the disturbance. The floor carries the
+// weight plus the downward parts of both fingers' forces (faces that lean back, n_z > 0, press
+// the object down), so the floor friction grows with the command:
+//   N_j (|h_j| - mu n_zj) <= c (|h_i| + mu n_zi) + mu m g + z_min, with N_j <= Nmax.
+// For vertical faces this is c <= Nmax - (mu m g + z_min).
+double ContactModel::opposed_force_ceiling(const FingerLocation& commanded,
+                                           const FingerLocation& holding) const {
+  const Eigen::Vector3d& n_i = body_->face(commanded.face).normal;
+  const Eigen::Vector3d& n_j = body_->face(holding.face).normal;
+  const double holding_reach = n_j.head<2>().norm() - mu_floor_ * std::max(0.0, n_j.z());
+  const double command_load = n_i.head<2>().norm() + mu_floor_ * std::max(0.0, n_i.z());
+  const double room = max_normal_force_ * holding_reach - (mu_floor_ * weight_ + z_min_);
+  return std::max(0.0, room) / command_load;
 }
 
 std::vector<double> ContactModel::planning_command_ceilings(
@@ -174,7 +190,7 @@ std::vector<double> ContactModel::planning_command_ceilings(
     const double height = body_->location_point(fingers[i]).z();
     for (std::size_t j = 0; j < fingers.size(); ++j) {
       if (j == i || !opposed(fingers[i], fingers[j])) continue;
-      double ceiling = std::max(0.0, max_normal_force_ - pinch_reserve()) / opposed_by[j];
+      double ceiling = opposed_force_ceiling(fingers[i], fingers[j]) / opposed_by[j];
       const double height_difference = std::abs(height - body_->location_point(fingers[j]).z());
       if (height_difference * ceiling > weight_ * footprint_inradius_) {
         ceiling = weight_ * footprint_inradius_ / height_difference;

@@ -72,9 +72,10 @@ class ContactModel {
   // LP may balance a pinch with vertical finger friction, an internal force no controller
   // commands and the replay does not reproduce; a finger in a pinch is therefore held where the
   // grip works without it:
-  // - at most Nmax - pinch_reserve(), so that the opposed position finger, which carries the
+  // - at most opposed_force_ceiling(), so that the opposed position finger, which carries the
   //   command plus the floor friction along the pinch axis plus the disturbance, stays within
-  //   Nmax without fingers pressing the object down;
+  //   Nmax without fingers pressing the object down (Nmax - (mu m g + z_min) on vertical
+  //   faces; less on slanted ones, whose fingers press the object onto the floor);
   // - at most m g r / |dh|, where dh is the height difference of the two contacts and r the
   //   footprint's inradius: the pinch's couple N dh is then one the weight can hold by shifting
   //   the floor's normal forces, not one that needs the fingers to pull up and press down.
@@ -84,9 +85,10 @@ class ContactModel {
   // Whether controls (from an earlier step) obey the rules and those ceilings.
   bool planning_controls_admissible(std::span<const FingerLocation> fingers,
                                     std::span<const FingerControl> controls) const;
-  // What an opposed position finger may have to add to the command: the object's whole floor
-  // friction and a disturbance of z_min.
-  double pinch_reserve() const { return mu_floor_ * weight_ + z_min_; }
+  // The largest command of `commanded` that the opposed finger `holding` balances within Nmax,
+  // with the object's whole floor friction and a disturbance of z_min against it.
+  double opposed_force_ceiling(const FingerLocation& commanded,
+                               const FingerLocation& holding) const;
 
   // A finger on a face whose normal points up (n_z >= 0.5): it presses from above and is
   // force-controlled.

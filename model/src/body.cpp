@@ -8,6 +8,16 @@
 #include "graspless/model/convex_polyhedron.hpp"
 
 namespace graspless {
+
+namespace {
+constexpr double kModeRuleTolerance = 1e-6;
+}  // namespace
+
+bool presses_from_above(const Face& face) { return face.normal.z() >= 0.5 - kModeRuleTolerance; }
+
+bool faces_pinch(const Face& a, const Face& b) {
+  return a.normal.dot(b.normal) <= -0.5 + kModeRuleTolerance;
+}
 namespace {
 
 const Eigen::Vector3d kUp = Eigen::Vector3d::UnitZ();

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "graspless/model/convex_polyhedron.hpp"
+#include "graspless/model/obstacle.hpp"
 
 namespace graspless {
 namespace {
@@ -48,10 +49,9 @@ bool nearest_distance(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* 
   return false;
 }
 
-// The hull's corners and faces, shifted down by half the height like the box (which FCL centres).
-std::shared_ptr<fcl::CollisionGeometryd> make_polyhedron_shape(const ObjectSpec& object) {
-  const ConvexPolyhedron hull = ConvexPolyhedron::from_points(object.vertices, "object.vertices");
-  const Eigen::Vector3d shift(0.0, 0.0, object.object_height() / 2);
+// The hull's corners and faces, shifted by `shift`.
+std::shared_ptr<fcl::CollisionGeometryd> make_hull_shape(const ConvexPolyhedron& hull,
+                                                         const Eigen::Vector3d& shift) {
   auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>();
   for (const Eigen::Vector3d& v : hull.vertices()) vertices->push_back(v - shift);
   auto faces = std::make_shared<std::vector<int>>();
@@ -66,7 +66,11 @@ std::shared_ptr<fcl::CollisionGeometryd> make_object_shape(const Scene& scene, c
   if (scene.object.shape == ShapeKind::kBox) {
     return std::make_shared<fcl::Boxd>(scene.object.size);
   }
-  if (scene.object.shape == ShapeKind::kPolyhedron) return make_polyhedron_shape(scene.object);
+  if (scene.object.shape == ShapeKind::kPolyhedron) {
+    // Shifted down by half the height like the box, which FCL centres.
+    return make_hull_shape(ConvexPolyhedron::from_points(scene.object.vertices, "object.vertices"),
+                           Eigen::Vector3d(0.0, 0.0, scene.object.object_height() / 2));
+  }
   // Vertices: bottom ring then top ring, centred on the centre of mass like the box.
   const auto& footprint = body.footprint();
   const int n = static_cast<int>(footprint.size());
@@ -135,10 +139,15 @@ CollisionChecker::CollisionChecker(const Scene& scene, const Body& body)
   impl_->body = &body;
   std::vector<fcl::CollisionObjectd*> registered;
   for (const auto& obstacle : scene.obstacles) {
-    impl_->obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(
-        std::make_shared<fcl::Boxd>(obstacle.size),
-        planar_transform(obstacle.center.x(), obstacle.center.y(), obstacle.size.z() / 2,
-                         obstacle.yaw)));
+    impl_->obstacles.push_back(
+        obstacle.is_polyhedron()
+            ? std::make_unique<fcl::CollisionObjectd>(
+                  make_hull_shape(obstacle_hull(obstacle), Eigen::Vector3d::Zero()),
+                  planar_transform(obstacle.center.x(), obstacle.center.y(), 0.0, obstacle.yaw))
+            : std::make_unique<fcl::CollisionObjectd>(
+                  std::make_shared<fcl::Boxd>(obstacle.size),
+                  planar_transform(obstacle.center.x(), obstacle.center.y(), obstacle.size.z() / 2,
+                                   obstacle.yaw)));
     registered.push_back(impl_->obstacles.back().get());
   }
   impl_->obstacle_tree.registerObjects(registered);

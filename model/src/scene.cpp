@@ -102,26 +102,22 @@ void require_resting_face(const ConvexPolyhedron& hull, const std::string& key) 
                                            : ""));
 }
 
-// The hull of the vertices must rest on its own face in z = 0: that face is the footprint.
-void read_polyhedron(const JsonNode& node, ObjectSpec& object) {
-  if (node.has("size") || node.has("polygon") || node.has("height")) {
-    refuse_keys_of_other_shapes(node, "polyhedron", "'vertices' [[x, y, z], ...] and 'mass'");
-  }
-  const JsonNode vertices = node.child("vertices");
+// The hull of the points under `vertices` must rest on its own face in z = 0: for the object
+// that face is the footprint, for an obstacle the face it stands on.
+std::vector<Eigen::Vector3d> read_hull_points(const JsonNode& vertices) {
   const std::size_t count = vertices.array_size();
   if (count < 4) vertices.fail("an array of at least 4 [x, y, z] points spanning a volume");
-  for (std::size_t i = 0; i < count; ++i) {
-    object.vertices.push_back(read_vector3(vertices.element(i)));
-  }
+  std::vector<Eigen::Vector3d> points;
+  for (std::size_t i = 0; i < count; ++i) points.push_back(read_vector3(vertices.element(i)));
   const std::string key = vertices.source() + ": key '" + vertices.key() + "'";
-  require_resting_face(ConvexPolyhedron::from_points(object.vertices, key), key);
+  require_resting_face(ConvexPolyhedron::from_points(points, key), key);
+  return points;
 }
 
-// A mesh file becomes the polyhedron of its corners, so that plans carry the object itself and
-// not a path to it. The mesh must be its own hull unless convex_hull asks for the hull.
-void read_mesh(const JsonNode& node, ObjectSpec& object) {
-  node.require_object({"shape", "file", "scale", "convex_hull", "mass"});
-  if (auto mass = node.optional_child("mass")) object.mass = mass->positive();
+// A mesh file (the node's 'file', 'scale' and 'convex_hull') becomes the polyhedron of its
+// corners, so that plans carry the shape itself and not a path to it. The mesh must be its own
+// hull unless convex_hull asks for the hull.
+std::vector<Eigen::Vector3d> read_mesh_hull(const JsonNode& node) {
   const JsonNode file = node.child("file");
   const std::filesystem::path relative = file.string();
   const std::filesystem::path path =
@@ -142,8 +138,21 @@ void read_mesh(const JsonNode& node, ObjectSpec& object) {
                      ", or it is not closed); set \"convex_hull\": true to use the hull");
   }
   require_resting_face(hull, where);
+  return hull.vertices();
+}
+
+void read_polyhedron(const JsonNode& node, ObjectSpec& object) {
+  if (node.has("size") || node.has("polygon") || node.has("height")) {
+    refuse_keys_of_other_shapes(node, "polyhedron", "'vertices' [[x, y, z], ...] and 'mass'");
+  }
+  object.vertices = read_hull_points(node.child("vertices"));
+}
+
+void read_mesh(const JsonNode& node, ObjectSpec& object) {
+  node.require_object({"shape", "file", "scale", "convex_hull", "mass"});
+  if (auto mass = node.optional_child("mass")) object.mass = mass->positive();
   object.shape = ShapeKind::kPolyhedron;
-  object.vertices = hull.vertices();
+  object.vertices = read_mesh_hull(node);
 }
 
 ObjectSpec read_object(const JsonNode& node) {
@@ -206,12 +215,36 @@ FrictionSpec read_friction(const JsonNode& node) {
   return friction;
 }
 
+// A box ('size') by default; "shape": "polyhedron" takes 'vertices' and "shape": "mesh" takes
+// 'file', 'scale' and 'convex_hull', as the object does.
 Obstacle read_obstacle(const JsonNode& node) {
   Obstacle obstacle;
-  node.require_object({"center", "size", "yaw"});
+  node.require_object(
+      {"shape", "center", "size", "yaw", "vertices", "file", "scale", "convex_hull"});
   obstacle.center = read_vector2(node.child("center"));
-  obstacle.size = read_positive_size3(node.child("size"));
   if (auto v = node.optional_child("yaw")) obstacle.yaw = v->number();
+  const std::string shape = node.has("shape")
+                                ? node.child("shape").one_of({"box", "polyhedron", "mesh"})
+                                : std::string("box");
+  const std::vector<std::string_view> keys_of_shape =
+      shape == "box"          ? std::vector<std::string_view>{"size"}
+      : shape == "polyhedron" ? std::vector<std::string_view>{"vertices"}
+                              : std::vector<std::string_view>{"file", "scale", "convex_hull"};
+  for (const std::string_view key : {"size", "vertices", "file", "scale", "convex_hull"}) {
+    if (node.has(key) &&
+        std::find(keys_of_shape.begin(), keys_of_shape.end(), key) == keys_of_shape.end()) {
+      node.child(key).fail("no such key on an obstacle of shape \"" + shape +
+                           "\" (a box takes 'size', a polyhedron 'vertices', a mesh 'file', "
+                           "'scale' and 'convex_hull')");
+    }
+  }
+  if (shape == "box") {
+    obstacle.size = read_positive_size3(node.child("size"));
+  } else if (shape == "polyhedron") {
+    obstacle.vertices = read_hull_points(node.child("vertices"));
+  } else {
+    obstacle.vertices = read_mesh_hull(node);
+  }
   return obstacle;
 }
 
@@ -375,15 +408,23 @@ Scene load_scene(const std::filesystem::path& path) {
   return parse_scene(read_json_file(path), path.string());
 }
 
+namespace {
+
+json points_to_json(const std::vector<Eigen::Vector3d>& points) {
+  json array = json::array();
+  for (const auto& p : points) array.push_back({p.x(), p.y(), p.z()});
+  return array;
+}
+
+}  // namespace
+
 json scene_to_json(const Scene& scene) {
   json object;
   if (scene.object.shape == ShapeKind::kBox) {
     object = {{"shape", "box"},
               {"size", {scene.object.size.x(), scene.object.size.y(), scene.object.size.z()}}};
   } else if (scene.object.shape == ShapeKind::kPolyhedron) {
-    json vertices = json::array();
-    for (const auto& p : scene.object.vertices) vertices.push_back({p.x(), p.y(), p.z()});
-    object = {{"shape", "polyhedron"}, {"vertices", vertices}};
+    object = {{"shape", "polyhedron"}, {"vertices", points_to_json(scene.object.vertices)}};
   } else {
     json polygon = json::array();
     for (const auto& p : scene.object.polygon) polygon.push_back({p.x(), p.y()});
@@ -392,9 +433,14 @@ json scene_to_json(const Scene& scene) {
   object["mass"] = scene.object.mass;
   json obstacles = json::array();
   for (const auto& o : scene.obstacles) {
-    obstacles.push_back({{"center", {o.center.x(), o.center.y()}},
-                         {"size", {o.size.x(), o.size.y(), o.size.z()}},
-                         {"yaw", o.yaw}});
+    json obstacle = {{"center", {o.center.x(), o.center.y()}}, {"yaw", o.yaw}};
+    if (o.is_polyhedron()) {
+      obstacle["shape"] = "polyhedron";
+      obstacle["vertices"] = points_to_json(o.vertices);
+    } else {
+      obstacle["size"] = {o.size.x(), o.size.y(), o.size.z()};
+    }
+    obstacles.push_back(std::move(obstacle));
   }
   const PlannerParams& p = scene.planner;
   return {

@@ -77,12 +77,12 @@ class Gmrrt {
     for (int i = 0; i < body_.face_count(); ++i) {
       int opposite = -1;
       for (int j = 0; j < body_.face_count() && opposite < 0; ++j) {
-        if (body_.face(i).normal.dot(body_.face(j).normal) <= -0.5 && !body_.face(j).is_bottom) {
+        if (faces_pinch(body_.face(i), body_.face(j)) && !body_.face(j).is_bottom) {
           opposite = j;
         }
       }
       opposite_face_.push_back(
-          body_.face(i).is_bottom || body_.face(i).normal.z() >= 0.5 ? -1 : opposite);
+          body_.face(i).is_bottom || presses_from_above(body_.face(i)) ? -1 : opposite);
     }
   }
 

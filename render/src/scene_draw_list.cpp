@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "graspless/model/obstacle.hpp"
 #include "graspless/model/pose.hpp"
 
 namespace graspless::render {
@@ -38,6 +39,10 @@ DrawList scene_backdrop(const Scene& scene, const SceneStyle& style) {
   list.floor = Floor{
       .size = scene.field, .grid_spacing = nice_grid_spacing(span), .border_width = 0.012 * span};
   for (const Obstacle& obstacle : scene.obstacles) {
+    if (obstacle.is_polyhedron()) {
+      list.solids.push_back({.faces = obstacle_world_faces(obstacle), .color = style.obstacle});
+      continue;
+    }
     list.boxes.push_back({.pose = obstacle_pose(obstacle),
                           .half_extents = obstacle.size / 2,
                           .color = style.obstacle});
@@ -134,7 +139,8 @@ std::vector<Eigen::Vector3d> plan_points_of_interest(const Plan& plan, const Bod
     }
   }
   for (const Obstacle& obstacle : plan.scene.obstacles) {
-    points.emplace_back(obstacle.center.x(), obstacle.center.y(), obstacle.size.z());
+    const std::vector<Eigen::Vector3d> corners = obstacle_world_corners(obstacle);
+    points.insert(points.end(), corners.begin(), corners.end());
   }
   return points;
 }

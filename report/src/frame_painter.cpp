@@ -110,19 +110,14 @@ std::string finger_label(std::size_t slot, const FingerState& finger, bool repla
 }
 
 // Straight down on the region the task uses (every pose of the object with its fingers' reach,
-// the obstacles and the goal) with a margin, clipped to the field: the object and the fingers
-// come out larger than in a view of the whole field, which the perspective view shows. Top views
-// are rendered in the shape of this region, so it fills the picture.
+// the obstacles' corners and the goal) with a margin, clipped to the field: the object and the
+// fingers come out larger than in a view of the whole field, which the perspective view shows. Top
+// views are rendered in the shape of this region, so it fills the picture.
 render::Camera task_top_view(const Plan& plan, const Body& body) {
   const double reach = body.footprint_radius() + 2.0 * plan.scene.fingers.radius;
   Eigen::AlignedBox2d region;
   for (const Eigen::Vector3d& point : render::plan_points_of_interest(plan, body)) {
     region.extend(point.head<2>());
-  }
-  for (const Obstacle& obstacle : plan.scene.obstacles) {
-    const double half_diagonal = obstacle.size.head<2>().norm() / 2;
-    region.extend(obstacle.center - Eigen::Vector2d::Constant(half_diagonal));
-    region.extend(obstacle.center + Eigen::Vector2d::Constant(half_diagonal));
   }
   for (const Pose& pose : {plan.scene.start, plan.scene.goal}) {
     region.extend(Eigen::Vector2d(pose.x - reach, pose.y - reach));

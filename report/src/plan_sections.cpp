@@ -145,6 +145,15 @@ std::string vector_text(const Eigen::Vector3d& v) {
          format_number(v.z());
 }
 
+// A box's side lengths; a polyhedron's corner count and the extent of its corners.
+std::string obstacle_size_text(const Obstacle& obstacle) {
+  if (!obstacle.is_polyhedron()) return vector_text(obstacle.size);
+  Eigen::AlignedBox3d extent;
+  for (const Eigen::Vector3d& v : obstacle.vertices) extent.extend(v);
+  return "polyhedron, " + std::to_string(obstacle.vertices.size()) + " points, extent " +
+         vector_text(extent.sizes());
+}
+
 }  // namespace
 
 std::string section(const std::string& id, const std::string& heading, const std::string& body) {
@@ -238,7 +247,7 @@ std::string scene_section(const Scene& scene) {
       const Obstacle& o = scene.obstacles[i];
       obstacles.add_row({std::to_string(i + 1),
                          tuple_text({format_number(o.center.x()), format_number(o.center.y())}),
-                         vector_text(o.size), format_number(o.yaw * kDegrees)});
+                         obstacle_size_text(o), format_number(o.yaw * kDegrees)});
     }
     html += obstacles.html();
   }

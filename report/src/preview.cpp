@@ -5,6 +5,7 @@
 
 #include "graspless/model/body.hpp"
 #include "graspless/model/candidates.hpp"
+#include "graspless/model/obstacle.hpp"
 #include "graspless/model/pose.hpp"
 #include "graspless/render/camera.hpp"
 #include "graspless/render/png_io.hpp"
@@ -33,7 +34,8 @@ std::vector<Eigen::Vector3d> points_of_interest(const Scene& scene, const Body& 
     }
   }
   for (const Obstacle& obstacle : scene.obstacles) {
-    points.emplace_back(obstacle.center.x(), obstacle.center.y(), obstacle.size.z());
+    const std::vector<Eigen::Vector3d> corners = obstacle_world_corners(obstacle);
+    points.insert(points.end(), corners.begin(), corners.end());
   }
   return points;
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "graspless/model/body.hpp"
+#include "graspless/model/obstacle.hpp"
 #include "graspless/model/pose.hpp"
 #include "graspless/render/scene_draw_list.hpp"
 #include "graspless/report/html_writer.hpp"
@@ -59,6 +60,18 @@ std::string read_file(const std::filesystem::path& path) {
   return text.str();
 }
 
+json faces_json(const std::vector<std::vector<Eigen::Vector3d>>& faces) {
+  json array = json::array();
+  for (const std::vector<Eigen::Vector3d>& face : faces) {
+    json corners = json::array();
+    for (const Eigen::Vector3d& corner : face) {
+      corners.push_back(rounded_array({corner.x(), corner.y(), corner.z()}));
+    }
+    array.push_back(std::move(corners));
+  }
+  return array;
+}
+
 // Inline script text must not close its own element.
 std::string script_safe(std::string text) {
   for (std::size_t at = text.find("</script"); at != std::string::npos;
@@ -74,21 +87,16 @@ json view3d_data(const MotionTimeline& timeline) {
   const Plan& plan = timeline.plan();
   const Scene& scene = plan.scene;
   const Body body(scene.object);
+  // Every face as its corners, counter-clockwise about its outward normal: one description for
+  // boxes, prisms and polyhedra. The obstacles' in the world frame, the object's in its own.
   json obstacles = json::array();
-  for (const Obstacle& o : scene.obstacles) {
-    obstacles.push_back(
-        rounded_array({o.center.x(), o.center.y(), o.size.x(), o.size.y(), o.size.z(), o.yaw}));
-  }
-  // Every face as its corners in the object frame, counter-clockwise about its outward normal:
-  // one description for boxes, prisms and polyhedra.
-  json faces = json::array();
+  for (const Obstacle& o : scene.obstacles)
+    obstacles.push_back(faces_json(obstacle_world_faces(o)));
+  std::vector<std::vector<Eigen::Vector3d>> object_faces;
   for (int face = 0; face < body.face_count(); ++face) {
-    json corners = json::array();
-    for (const Eigen::Vector3d& corner : body.face_corners(face)) {
-      corners.push_back(rounded_array({corner.x(), corner.y(), corner.z()}));
-    }
-    faces.push_back(std::move(corners));
+    object_faces.push_back(body.face_corners(face));
   }
+  json faces = faces_json(object_faces);
   json segments = json::array();
   for (const motion::Segment& s : timeline.segments()) {
     segments.push_back({rounded(s.start_time), rounded(s.end_time), motion::to_string(s.kind)});

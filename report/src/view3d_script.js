@@ -47,18 +47,10 @@
   scene.add(new THREE.LineSegments(gridGeometry,
                                    new THREE.LineBasicMaterial({color: 0x9a988f})));
 
-  for (const [cx, cy, sx, sy, sz, yaw] of data.obstacles) {
-    const box = new THREE.Mesh(new THREE.BoxBufferGeometry(sx, sy, sz),
-                               new THREE.MeshLambertMaterial({color: COLORS.obstacle}));
-    box.position.set(cx, cy, sz / 2);
-    box.rotation.z = yaw;
-    scene.add(box);
-  }
-
-  // The object from its faces, each a fan of triangles: flat-shaded, as the snapshots are.
-  function solid(color, opacity) {
+  // A solid from its faces, each a fan of triangles: flat-shaded, as the snapshots are.
+  function solid(faces, color, opacity) {
     const positions = [];
-    for (const corners of data.faces) {
+    for (const corners of faces) {
       for (let i = 1; i + 1 < corners.length; ++i) {
         positions.push(...corners[0], ...corners[i], ...corners[i + 1]);
       }
@@ -73,8 +65,9 @@
     scene.add(mesh);
     return mesh;
   }
-  const object = solid(COLORS.object, 1.0);
-  const ghost = solid(COLORS.ghost, 0.3);
+  for (const faces of data.obstacles) solid(faces, COLORS.obstacle, 1.0);
+  const object = solid(data.faces, COLORS.object, 1.0);
+  const ghost = solid(data.faces, COLORS.ghost, 0.3);
 
   const path = new THREE.BufferGeometry();
   path.setAttribute('position', new THREE.Float32BufferAttribute(

@@ -10,6 +10,7 @@
 
 #include "bullet_world_impl.hpp"
 #include "contact_friction.hpp"
+#include "graspless/model/obstacle.hpp"
 #include "object_geometry.hpp"
 
 namespace graspless::sim {
@@ -75,6 +76,12 @@ btRigidBody& BulletWorld::Impl::add_static_box(const Eigen::Vector3d& half_exten
                                                int user_index) {
   auto shape = std::make_unique<btBoxShape>(to_bt(half_extents));
   shape->initializePolyhedralFeatures();  // see add_object()
+  return add_static_body(std::move(shape), pose, friction, user_index);
+}
+
+btRigidBody& BulletWorld::Impl::add_static_body(std::unique_ptr<btCollisionShape> shape,
+                                                const Eigen::Isometry3d& pose, double friction,
+                                                int user_index) {
   btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get(), btVector3(0, 0, 0));
   info.m_startWorldTransform = to_bt(pose);
   auto body = std::make_unique<btRigidBody>(info);
@@ -98,7 +105,26 @@ void BulletWorld::Impl::add_ground(const Scene& scene) {
   add_static_box(half, pose, 0.0, kGroundIndex);
 }
 
+std::unique_ptr<btConvexHullShape> BulletWorld::Impl::hull_shape(
+    const std::vector<Eigen::Vector3d>& points, double margin) {
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (const Eigen::Vector3d& p : points) hull->addPoint(to_bt(p), false);
+  hull->recalcLocalAabb();
+  // The hull was shrunk by the margin that Bullet adds back around it, so faces are exact.
+  hull->setMargin(margin);
+  // Face clipping against the (equally prepared) ground: the whole bottom face touches at
+  // once, where a distance query would report one point a step.
+  hull->initializePolyhedralFeatures();
+  return hull;
+}
+
 void BulletWorld::Impl::add_obstacle(const Obstacle& obstacle) {
+  if (obstacle.is_polyhedron()) {
+    const ShrunkHull shrunk = shrunk_hull(obstacle_hull(obstacle));
+    add_static_body(hull_shape(shrunk.points, shrunk.margin), obstacle_frame(obstacle),
+                    object_floor_friction, kEnvironmentIndex);
+    return;
+  }
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = Eigen::AngleAxisd(obstacle.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   pose.translation() =
@@ -114,15 +140,7 @@ void BulletWorld::Impl::add_object(const Scene& scene, const Body& body, const P
     // btBoxShape keeps its margin inside the half extents: faces are exact, edges slightly round.
     shape = std::make_unique<btBoxShape>(to_bt(Eigen::Vector3d(scene.object.size / 2)));
   } else {
-    auto hull = std::make_unique<btConvexHullShape>();
-    for (const Eigen::Vector3d& p : geometry.hull_points_in_body) hull->addPoint(to_bt(p), false);
-    hull->recalcLocalAabb();
-    // The hull was shrunk by the margin that Bullet adds back around it, so faces are exact.
-    hull->setMargin(geometry.hull_margin);
-    // Face clipping against the (equally prepared) ground: the whole bottom face touches at
-    // once, where a distance query would report one point a step.
-    hull->initializePolyhedralFeatures();
-    shape = std::move(hull);
+    shape = hull_shape(geometry.hull_points_in_body, geometry.hull_margin);
   }
   btRigidBody::btRigidBodyConstructionInfo info(body.mass(), nullptr, shape.get(),
                                                 to_bt(geometry.principal_inertia));

@@ -115,6 +115,10 @@ struct BulletWorld::Impl {
   void add_object(const Scene& scene, const Body& body, const Pose& pose);
   btRigidBody& add_static_box(const Eigen::Vector3d& half_extents, const Eigen::Isometry3d& pose,
                               double friction, int user_index);
+  btRigidBody& add_static_body(std::unique_ptr<btCollisionShape> shape,
+                               const Eigen::Isometry3d& pose, double friction, int user_index);
+  static std::unique_ptr<btConvexHullShape> hull_shape(const std::vector<Eigen::Vector3d>& points,
+                                                       double margin);
   void add_floor_friction(const Body& body, const WorldSettings& world_settings);
   void place_finger_body(Finger& finger, FingerBodyMode mode);
   Finger& finger_at(int index);

@@ -75,14 +75,22 @@ ObjectGeometry polyhedron_geometry(const ObjectSpec& spec) {
   geometry.principal_inertia = principal.eigenvalues();
   geometry.body_in_object = Eigen::Translation3d(solid.centroid) * Eigen::Quaterniond(axes);
   const Eigen::Isometry3d object_to_body = geometry.body_in_object.inverse();
-  geometry.hull_margin = std::min(0.001, 0.05 * shortest_hull_edge(hull));
-  for (const Eigen::Vector3d& p : shrink_hull(hull, geometry.hull_margin)) {
+  ShrunkHull shrunk = shrunk_hull(hull);
+  geometry.hull_margin = shrunk.margin;
+  for (const Eigen::Vector3d& p : shrunk.points) {
     geometry.hull_points_in_body.push_back(object_to_body * p);
   }
   return geometry;
 }
 
 }  // namespace
+
+ShrunkHull shrunk_hull(const ConvexPolyhedron& hull) {
+  ShrunkHull shrunk;
+  shrunk.margin = std::min(0.001, 0.05 * shortest_hull_edge(hull));
+  shrunk.points = shrink_hull(hull, shrunk.margin);
+  return shrunk;
+}
 
 Eigen::Vector3d polygon_second_moments(const std::vector<Eigen::Vector2d>& polygon) {
   double xx = 0.0;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "graspless/model/body.hpp"
+#include "graspless/model/convex_polyhedron.hpp"
 #include "graspless/model/scene.hpp"
 
 namespace graspless::sim {
@@ -23,6 +24,14 @@ struct ObjectGeometry {
 };
 
 ObjectGeometry object_geometry(const ObjectSpec& spec, const Body& body);
+
+// A hull's corners moved inwards by `margin`, the margin Bullet adds back around a convex hull
+// shape, so that its faces stand where the hull's do.
+struct ShrunkHull {
+  std::vector<Eigen::Vector3d> points;
+  double margin = 0.0;
+};
+ShrunkHull shrunk_hull(const ConvexPolyhedron& hull);
 
 // Second moments of a polygon's area about the origin: (integral x^2, integral y^2, integral xy).
 Eigen::Vector3d polygon_second_moments(const std::vector<Eigen::Vector2d>& polygon);

@@ -250,6 +250,64 @@ TEST_F(Analytic, TwoFingersAgainstOneShareItsCeiling) {
   EXPECT_NEAR(ceilings[2], level / 2, 1e-12);
 }
 
+// A pinch across two faces that lean back (a truncated pyramid, 6 x 6 base, 4 x 4 top, 5 high):
+// each finger's force also presses the object onto the floor, so the floor friction the holding
+// finger must overcome grows with the command, and the ceiling is lower than on vertical faces.
+// The holding finger supplies N_j h for a command c: c h + mu (m g + c s + N_j s) + z_min, with
+// h = 5 / sqrt(26) and s = 1 / sqrt(26) the horizontal and vertical parts of the normals.
+TEST(PinchCeilings, SlantedFacesKeepTheHoldingFingerWithinItsLimit) {
+  Scene scene;
+  scene.object.shape = ShapeKind::kPolyhedron;
+  scene.object.vertices = {{-3, -3, 0}, {3, -3, 0}, {3, 3, 0}, {-3, 3, 0},
+                           {-2, -2, 5}, {2, -2, 5}, {2, 2, 5}, {-2, 2, 5}};
+  const Body body(scene.object);
+  auto face_along = [&](double x) {
+    for (int f = 0; f < body.face_count(); ++f) {
+      if (body.face(f).normal.x() * x > 0.9) return f;
+    }
+    ADD_FAILURE() << "no face leaning along x = " << x;
+    return 0;
+  };
+  const std::vector<FingerLocation> pinch{{face_along(1), 0, 0}, {face_along(-1), 0, 0}};
+  const ContactModel model(scene, body);
+  const double mu = scene.friction.object_floor;
+  const double weight = scene.object.mass * scene.gravity;
+  const double z_min = scene.planner.step_z_min();
+  const double nmax = scene.fingers.max_normal_force;
+  const double h = 5 / std::sqrt(26.0);
+  const double s = 1 / std::sqrt(26.0);
+  const double expected = (nmax * (h - mu * s) - (mu * weight + z_min)) / (h + mu * s);
+  const auto ceilings = model.planning_command_ceilings(pinch);
+  EXPECT_NEAR(ceilings[0], expected, 1e-9);
+  EXPECT_NEAR(ceilings[1], expected, 1e-9);
+  EXPECT_LT(expected, nmax - (mu * weight + z_min) - 5.0);
+}
+
+// A regular triangle written with six digits: its sides' normals meet at n_a . n_b of -0.49999992
+// for one pair and -0.50000004 for the others. Every pair is a pinch, so no pair of side fingers
+// may be both position-controlled (two kinematic fingers wedging the object between them).
+TEST(ModeRules, EveryPairOfARegularTrianglesSidesPinches) {
+  Scene scene;
+  scene.object.shape = ShapeKind::kPrism;
+  scene.object.polygon = {{4.0, 0.0}, {-2.0, 3.464102}, {-2.0, -3.464102}};
+  scene.object.height = 5.0;
+  const Body body(scene.object);
+  const ContactModel model(scene, body);
+  int sides = 0;
+  for (int a = 0; a < body.face_count(); ++a) {
+    if (std::abs(body.face(a).normal.z()) > 0.5) continue;
+    ++sides;
+    for (int b = a + 1; b < body.face_count(); ++b) {
+      if (std::abs(body.face(b).normal.z()) > 0.5) continue;
+      EXPECT_NEAR(body.face(a).normal.dot(body.face(b).normal), -0.5, 1e-6);
+      const std::vector<FingerLocation> pair{{a, 0, 0}, {b, 0, 0}};
+      EXPECT_FALSE(model.modes_admissible(pair, std::vector<ControlMode>{P, P})) << a << " " << b;
+      EXPECT_TRUE(model.modes_admissible(pair, std::vector<ControlMode>{F, P})) << a << " " << b;
+    }
+  }
+  EXPECT_EQ(sides, 3);
+}
+
 // A high pinch dragging a tall box: the LP holds the tipping moment of the floor friction with
 // vertical fingertip friction, which the planner does not rely on.
 TEST_F(Analytic, StepsNeedingVerticalFingerFrictionAreRejected) {

@@ -154,3 +154,65 @@ TEST(Collision, DistanceToTheNearestObstacleIsTheSmallestOverAll) {
 
 }  // namespace
 }  // namespace graspless
+
+namespace graspless {
+namespace {
+
+// Each box obstacle of a cluttered scene given as a polyhedron of its eight corners: FCL's convex
+// query must agree with its box query, for the object and for finger spheres.
+TEST(Collision, ABoxGivenByItsCornersCollidesAsTheBoxDoes) {
+  std::mt19937 random(5);
+  const Scene boxes = cluttered_scene(100, random);
+  Scene corners = boxes;
+  for (Obstacle& obstacle : corners.obstacles) {
+    const Eigen::Vector3d h = obstacle.size / 2;
+    for (const double x : {-h.x(), h.x()}) {
+      for (const double y : {-h.y(), h.y()}) {
+        for (const double z : {0.0, obstacle.size.z()}) obstacle.vertices.emplace_back(x, y, z);
+      }
+    }
+  }
+  const Body body(boxes.object);
+  const CollisionChecker box_check(boxes, body);
+  const CollisionChecker corner_check(corners, body);
+  std::uniform_real_distribution<double> coordinate(0.0, 100.0);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  std::uniform_real_distribution<double> height(1.0, 6.0);
+  int hits = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Pose pose{coordinate(random), coordinate(random), angle(random)};
+    if (std::abs(box_check.object_obstacle_distance(pose)) < 1e-6) continue;
+    hits += box_check.object_clear_of_obstacles(pose) ? 0 : 1;
+    ASSERT_EQ(corner_check.object_clear_of_obstacles(pose),
+              box_check.object_clear_of_obstacles(pose))
+        << "pose (" << pose.x << ", " << pose.y << ", " << pose.theta << ")";
+    const Eigen::Vector3d center(coordinate(random), coordinate(random), height(random));
+    ASSERT_EQ(corner_check.sphere_free(center), box_check.sphere_free(center))
+        << "centre (" << center.transpose() << ")";
+  }
+  EXPECT_GT(hits, 100);
+}
+
+// A ramp rising along x from the floor to 4 over 4: a finger sphere of radius 1 over the slope,
+// inside the ramp's bounding box, is free when it keeps its distance from the slope's plane.
+TEST(Collision, ARampBlocksOnlyUnderItsSlope) {
+  Scene scene;
+  Obstacle ramp;
+  ramp.center = {50.0, 50.0};
+  ramp.vertices = {{0, -2, 0}, {4, -2, 0}, {4, 2, 0}, {0, 2, 0}, {4, -2, 4}, {4, 2, 4}};
+  scene.obstacles.push_back(ramp);
+  const Body body(scene.object);
+  const CollisionChecker collision(scene, body);
+  // Distance to the plane x = z: |x - z| / sqrt(2).
+  EXPECT_TRUE(collision.sphere_free({51.0, 50.0, 3.0}));   // 1.41 above the slope
+  EXPECT_FALSE(collision.sphere_free({52.0, 50.0, 2.5}));  // 0.35 above it
+  EXPECT_FALSE(collision.sphere_free({53.0, 50.0, 1.5}));  // inside
+  EXPECT_TRUE(collision.sphere_free({55.2, 50.0, 2.0}));   // 1.2 beyond the vertical back
+  // The object (5 x 5 x 10 box) next to the ramp's low edge is clear; overlapping the slope it
+  // is not.
+  EXPECT_TRUE(collision.object_clear_of_obstacles({47.4, 50.0, 0.0}));
+  EXPECT_FALSE(collision.object_clear_of_obstacles({48.0, 50.0, 0.0}));
+}
+
+}  // namespace
+}  // namespace graspless

@@ -95,6 +95,47 @@ std::string l_shaped_obj() {
   return text;
 }
 
+// Obstacles from corners and from a mesh file: read as polyhedra in their own frames, written back
+// with their corners, and read again the same.
+TEST(MeshScenes, PolyhedralObstaclesAreReadAndWrittenBack) {
+  const Scene scene = load_scene(kScenes + "polyhedral_obstacles.json");
+  ASSERT_EQ(scene.obstacles.size(), 2u);
+  const Obstacle& pyramid = scene.obstacles[0];
+  ASSERT_TRUE(pyramid.is_polyhedron());
+  const ConvexPolyhedron hull = ConvexPolyhedron::from_points(pyramid.vertices, "pyramid");
+  EXPECT_EQ(hull.vertices().size(), 8u);
+  EXPECT_NEAR(hull.highest_z(), 10.0, 1e-6);  // the mesh is 5 high, scaled by 2
+  // Scaled 2x: 12 x 12 base, 8 x 8 top, 10 high.
+  EXPECT_NEAR(hull.solid().volume, 10.0 / 3 * (144 + 64 + 96), 1e-4);
+  EXPECT_TRUE(scene.obstacles[1].is_polyhedron());
+  EXPECT_EQ(scene.obstacles[1].vertices.size(), 6u);
+  const json written = scene_to_json(scene);
+  EXPECT_EQ(written["obstacles"][0]["shape"], "polyhedron");
+  EXPECT_FALSE(written["obstacles"][0].contains("size"));
+  const Scene again = parse_scene(written, "written");
+  ASSERT_EQ(again.obstacles.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(again.obstacles[i].vertices, scene.obstacles[i].vertices);
+    EXPECT_EQ(again.obstacles[i].center, scene.obstacles[i].center);
+    EXPECT_EQ(again.obstacles[i].yaw, scene.obstacles[i].yaw);
+  }
+}
+
+TEST(MeshScenes, ANonConvexObstacleMeshIsRefusedNamingTheFile) {
+  temp_file("l_obstacle.obj", l_shaped_obj());
+  const json document = {
+      {"obstacles", {{{"shape", "mesh"}, {"file", "l_obstacle.obj"}, {"center", {80, 80}}}}}};
+  try {
+    parse_scene(document, ::testing::TempDir() + "scene.json");
+    FAIL() << "accepted";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("obstacles[0].file"), std::string::npos) << message;
+    EXPECT_NE(message.find("l_obstacle.obj"), std::string::npos) << message;
+    EXPECT_NE(message.find("not convex"), std::string::npos) << message;
+  }
+}
+
 TEST(MeshScenes, ANonConvexMeshIsRefusedUnlessItsHullIsAskedFor) {
   temp_file("l_shape.obj", l_shaped_obj());
   const std::string message = message_of("l_shape.obj");

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "graspless/model/body.hpp"
+#include "graspless/model/obstacle.hpp"
 #include "graspless/model/plan.hpp"
 #include "graspless/model/scene.hpp"
 #include "graspless/render/renderer.hpp"
@@ -77,6 +80,43 @@ TEST(SceneDrawList, PolyhedronObjectsBecomeConvexSolids) {
   ASSERT_EQ(list.solids[1].faces.size(), 5U);
   EXPECT_EQ(list.solids[1].faces[0].size(), 4U);  // the slope
   EXPECT_EQ(list.solids[1].faces[1].size(), 3U);  // the +y side
+}
+
+// A polyhedral obstacle is drawn from its faces in the world frame, where a top view shows it.
+TEST(SceneDrawList, PolyhedralObstaclesBecomeConvexSolidsWhereTheyStand) {
+  Plan plan = two_waypoint_plan();
+  plan.scene.obstacles.clear();
+  Obstacle ramp;
+  ramp.center = {70.0, 30.0};
+  ramp.yaw = 0.3;
+  ramp.vertices = {{0, -4, 0}, {6, -4, 0}, {6, 4, 0}, {0, 4, 0}, {6, -4, 5}, {6, 4, 5}};
+  plan.scene.obstacles.push_back(ramp);
+  const Body body(plan.scene.object);
+  const SceneStyle style;
+  const DrawList list = plan_waypoint_draw_list(plan, body, 0, style);
+  ASSERT_EQ(list.solids.size(), 1U);
+  ASSERT_EQ(list.solids[0].faces.size(), 5U);
+  for (const auto& face : list.solids[0].faces) {
+    for (const Eigen::Vector3d& corner : face) {
+      EXPECT_LT((corner.head<2>() - ramp.center).norm(), std::hypot(6.0, 4.0) + 1e-9);
+      EXPECT_GE(corner.z(), -1e-12);
+      EXPECT_LE(corner.z(), 5.0 + 1e-12);
+    }
+  }
+  const Camera camera = top_view(plan.scene.field.x(), plan.scene.field.y());
+  Renderer renderer(RenderSettings{.width = 400, .height = 400});
+  const Image image = renderer.render(list, camera);
+  const Eigen::Vector3d on_slope = obstacle_frame(ramp) * Eigen::Vector3d(3.0, 0.0, 2.5);
+  const Eigen::Vector2d at = camera.project(on_slope, 400, 400).pixel;
+  const Rgba8 seen = image.pixel(static_cast<int>(at.x()), static_cast<int>(at.y()));
+  const Eigen::Vector3d floor_point(85.0, 85.0, 0.0);
+  const Eigen::Vector2d away = camera.project(floor_point, 400, 400).pixel;
+  const Rgba8 floor = image.pixel(static_cast<int>(away.x()), static_cast<int>(away.y()));
+  // Lit grey-blue (the obstacle colour), not the floor's colour.
+  EXPECT_GT(std::abs(static_cast<int>(seen.r) - static_cast<int>(floor.r)) +
+                std::abs(static_cast<int>(seen.b) - static_cast<int>(floor.b)),
+            40);
+  EXPECT_GT(static_cast<int>(seen.b), static_cast<int>(seen.r));
 }
 
 TEST(SceneDrawList, RenderedFingersShowTheirModeColours) {

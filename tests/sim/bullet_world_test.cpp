@@ -16,6 +16,18 @@ Eigen::Vector3d world_point(const Pose& pose, const Eigen::Vector3d& object_poin
   return to_world(pose, object_point);
 }
 
+// A dynamic finger low on the box's -x face pushing it along +x with a constant force.
+void push_along_x(BulletWorld& world, const Scene& scene, const Body& body, const Pose& pose,
+                  double push) {
+  const FingerLocation low_center{1, 0.0, -3.0};
+  const int finger =
+      world.add_finger(world_point(pose, body.sphere_center(low_center, scene.fingers.radius)),
+                       FingerBodyMode::kDynamic);
+  world.set_pre_tick_hook([finger, push](BulletWorld& w, double) {
+    w.apply_finger_force(finger, Eigen::Vector3d(push, 0, 0) - w.finger_mass() * w.gravity());
+  });
+}
+
 TEST(BulletWorld, BoxRestsOnTheGroundWithItsWeight) {
   const Scene scene = reference_box_scene();
   const Body body(scene.object);
@@ -114,6 +126,26 @@ TEST(BulletWorld, PolyhedronRestsOnItsBaseUnderItsCentreOfMass) {
   EXPECT_NEAR((moment / total - Eigen::Vector2d(-1, 0)).norm(), 0.0, 1e-2);
 }
 
+// A box pushed into a polyhedral obstacle (a ramp whose steep face is vertical) stops where that
+// face stands: the obstacle's hull keeps its faces exact despite Bullet's margin.
+TEST(BulletWorld, APolyhedralObstacleStopsTheObjectAtItsFace) {
+  Scene scene = reference_box_scene();
+  Obstacle ramp;
+  ramp.center = {24.0, 20.0};
+  ramp.vertices = {{0, -10, 0}, {0, 10, 0}, {0, -10, 8}, {0, 10, 8}, {4, -10, 0}, {4, 10, 0}};
+  scene.obstacles.push_back(ramp);
+  const Body body(scene.object);
+  const Pose pose{20.0, 20.0, 0.0};
+  BulletWorld world(scene, body, pose);
+  push_along_x(world, scene, body, pose, 8.0);
+  while (world.time() < 3.0) world.step();
+  const ObjectState state = world.object_state();
+  // The box's face at +2.5 rests against the ramp's face at x = 24.
+  EXPECT_NEAR(state.object_to_world.translation().x(), 21.5, 3e-3);
+  EXPECT_NEAR(state.linear_velocity.norm(), 0.0, 1e-2);
+  EXPECT_LT(std::abs(state.object_to_world.translation().y() - 20.0), 1e-2);
+}
+
 // A dynamic finger pushing the box with a constant force beyond mu m g: the floor's friction on the
 // sliding box is exactly mu_floor m g.
 TEST(BulletWorld, FloorFrictionIsTheScenesCoefficient) {
@@ -121,14 +153,7 @@ TEST(BulletWorld, FloorFrictionIsTheScenesCoefficient) {
   const Body body(scene.object);
   const Pose pose{20.0, 20.0, 0.0};
   BulletWorld world(scene, body, pose);
-  const FingerLocation low_center{1, 0.0, -3.0};
-  const int finger =
-      world.add_finger(world_point(pose, body.sphere_center(low_center, scene.fingers.radius)),
-                       FingerBodyMode::kDynamic);
-  const double push = 8.0;
-  world.set_pre_tick_hook([&](BulletWorld& w, double) {
-    w.apply_finger_force(finger, Eigen::Vector3d(push, 0, 0) - w.finger_mass() * w.gravity());
-  });
+  push_along_x(world, scene, body, pose, 8.0);
   for (int i = 0; i < 300; ++i) world.step();
   double friction = 0.0;
   const int samples = 200;

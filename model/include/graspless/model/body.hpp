@@ -30,6 +30,14 @@ struct Face {
   bool is_bottom = false;
 };
 
+// The mode rules' two tests on faces. A face presses from above when its normal has n_z >= 0.5;
+// two faces pinch when their normals have n_a . n_b <= -0.5. Both hold within 1e-6 of the
+// boundary: normals computed from coordinates written with six digits fall on either side of it
+// (a regular triangle's sides so written give -0.49999992 and -0.50000004), and the rules must
+// treat every such pair alike.
+bool presses_from_above(const Face& face);
+bool faces_pinch(const Face& a, const Face& b);
+
 // Signed area of a polygon (positive when counter-clockwise).
 double polygon_area(std::span<const Eigen::Vector2d> polygon);
 

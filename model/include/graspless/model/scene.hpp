@@ -50,10 +50,17 @@ struct FrictionSpec {
   int cone_edges = 8;
 };
 
+// A static obstacle standing on the floor: a box, or a convex polyhedron. Its frame has its
+// origin on the floor at `center`, turned by `yaw` about z (obstacle.hpp has its geometry).
 struct Obstacle {
   Eigen::Vector2d center{0.0, 0.0};
-  Eigen::Vector3d size{1.0, 1.0, 1.0};  // full side lengths; the box stands on the floor
+  Eigen::Vector3d size{1.0, 1.0, 1.0};  // a box: full side lengths, centred on `center`
   double yaw = 0.0;
+  // A polyhedron when not empty: the convex hull of these points in the obstacle's frame, whose
+  // lowest face lies in z = 0 (`size` is then unused).
+  std::vector<Eigen::Vector3d> vertices{};
+
+  bool is_polyhedron() const { return !vertices.empty(); }
 };
 
 // The planner's step check beyond z. Each rule can be switched off to measure what it buys

@@ -54,7 +54,7 @@ Polyline planned_path(const Plan& plan, const SceneStyle& style = {});
 DrawList plan_waypoint_draw_list(const Plan& plan, const Body& body, std::size_t index,
                                  const SceneStyle& style = {});
 
-// Corners of the object's bounding box at every waypoint and the obstacles' tops: what
+// Corners of the object's bounding box at every waypoint and the obstacles' corners: what
 // frame_task should keep in view.
 std::vector<Eigen::Vector3d> plan_points_of_interest(const Plan& plan, const Body& body);
 
