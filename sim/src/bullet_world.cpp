@@ -40,6 +40,7 @@ BulletWorld::Impl::Impl(const Scene& scene, const Body& body, const Pose& pose,
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
                                                     solver.get(), configuration.get());
   world->setGravity(to_bt(gravity));
+  world->setForceUpdateAllAabbs(false);
   btContactSolverInfo& info = world->getSolverInfo();
   info.m_numIterations = settings.solver_iterations;
   info.m_restitution = 0.0;
@@ -87,6 +88,10 @@ btRigidBody& BulletWorld::Impl::add_static_body(std::unique_ptr<btCollisionShape
   auto body = std::make_unique<btRigidBody>(info);
   // Pair friction is the product of the two coefficients and the object's is 1.
   configure_surface(*body, friction);
+  // Asleep, a static body keeps the bounding box it was added with: the world recomputes only
+  // those of the moving bodies each step (setForceUpdateAllAabbs(false)), which among a
+  // thousand obstacles is most of a step's time. Its contacts with a moving body still count.
+  body->forceActivationState(ISLAND_SLEEPING);
   body->setUserIndex(user_index);
   world->addRigidBody(body.get(), kEnvironmentGroup, kEnvironmentMask);
   shapes.push_back(std::move(shape));

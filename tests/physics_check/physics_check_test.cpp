@@ -63,14 +63,19 @@ TEST(PhysicsCheck, SeededRunsGiveTheSamePlanAndReplays) {
             runs[1].plan.physics_check->repair_iterations);
 }
 
-// A pentagon pushed along a wall, with the paper's threshold alone (min_z 0) and without the
-// determinate support, is among the scenes the step check predicts worst: some of its first
-// plans fail their replay, so the repair and the budget are exercised for real. (With the
-// default rules its first replays pass.)
+// A pentagon pushed along a wall under the paper's step check alone (z >= z_min, every rule
+// beyond it off): some of its first plans fail their replay, so the repair and the budget are
+// exercised for real. (With the default rules, and even with only min_z and the determinate
+// support off, its first replays pass on these seeds.)
 TEST(PhysicsCheck, FailedReplaysAreRepairedOrEndInTheBudgetReason) {
   Scene scene = scene_file("assets/regression/holdout/pentagon_wall.json");
-  scene.planner.rules.min_z = 0.0;
-  scene.planner.rules.determinate_support = false;
+  scene.planner.rules = StepRules{.pinch_ceilings = false,
+                                  .horizontal_finger_friction = false,
+                                  .pushers_carry_the_drag = false,
+                                  .determinate_forces = false,
+                                  .determinate_support = false,
+                                  .direction_tolerance_deg = 0.0,
+                                  .min_z = 0.0};
   constexpr int kMaxReplays = 4;
   PhysicsCheckOptions options;
   options.max_replays = kMaxReplays;
