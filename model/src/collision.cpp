@@ -143,11 +143,9 @@ CollisionChecker::CollisionChecker(const Scene& scene, const Body& body)
         obstacle.is_polyhedron()
             ? std::make_unique<fcl::CollisionObjectd>(
                   make_hull_shape(obstacle_hull(obstacle), Eigen::Vector3d::Zero()),
-                  planar_transform(obstacle.center.x(), obstacle.center.y(), 0.0, obstacle.yaw))
-            : std::make_unique<fcl::CollisionObjectd>(
-                  std::make_shared<fcl::Boxd>(obstacle.size),
-                  planar_transform(obstacle.center.x(), obstacle.center.y(), obstacle.size.z() / 2,
-                                   obstacle.yaw)));
+                  obstacle_frame(obstacle))
+            : std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Boxd>(obstacle.size),
+                                                      box_obstacle_pose(obstacle)));
     registered.push_back(impl_->obstacles.back().get());
   }
   impl_->obstacle_tree.registerObjects(registered);

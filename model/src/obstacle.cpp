@@ -24,6 +24,10 @@ Eigen::Isometry3d obstacle_frame(const Obstacle& obstacle) {
                            Eigen::AngleAxisd(obstacle.yaw, Eigen::Vector3d::UnitZ()));
 }
 
+Eigen::Isometry3d box_obstacle_pose(const Obstacle& obstacle) {
+  return obstacle_frame(obstacle) * Eigen::Translation3d(0.0, 0.0, obstacle.size.z() / 2);
+}
+
 ConvexPolyhedron obstacle_hull(const Obstacle& obstacle) {
   // The scene reader has checked the points, so a failure here is a broken invariant's message.
   return obstacle.is_polyhedron()

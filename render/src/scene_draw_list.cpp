@@ -23,11 +23,6 @@ double nice_grid_spacing(double span) {
   return 10.0 * decade;
 }
 
-Eigen::Isometry3d obstacle_pose(const Obstacle& obstacle) {
-  return Eigen::Translation3d(obstacle.center.x(), obstacle.center.y(), obstacle.size.z() / 2) *
-         Eigen::AngleAxisd(obstacle.yaw, Eigen::Vector3d::UnitZ());
-}
-
 // Paths float this far above the floor (relative to the field) so they never sink into it.
 double path_lift(const Eigen::Vector2d& field) { return 1e-3 * field.maxCoeff(); }
 
@@ -43,7 +38,7 @@ DrawList scene_backdrop(const Scene& scene, const SceneStyle& style) {
       list.solids.push_back({.faces = obstacle_world_faces(obstacle), .color = style.obstacle});
       continue;
     }
-    list.boxes.push_back({.pose = obstacle_pose(obstacle),
+    list.boxes.push_back({.pose = box_obstacle_pose(obstacle),
                           .half_extents = obstacle.size / 2,
                           .color = style.obstacle});
   }

@@ -130,11 +130,8 @@ void BulletWorld::Impl::add_obstacle(const Obstacle& obstacle) {
                     object_floor_friction, kEnvironmentIndex);
     return;
   }
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear() = Eigen::AngleAxisd(obstacle.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  pose.translation() =
-      Eigen::Vector3d(obstacle.center.x(), obstacle.center.y(), obstacle.size.z() / 2);
-  add_static_box(obstacle.size / 2, pose, object_floor_friction, kEnvironmentIndex);
+  add_static_box(obstacle.size / 2, box_obstacle_pose(obstacle), object_floor_friction,
+                 kEnvironmentIndex);
 }
 
 void BulletWorld::Impl::add_object(const Scene& scene, const Body& body, const Pose& pose) {

@@ -15,6 +15,10 @@ namespace graspless {
 // From the obstacle's frame (origin on the floor at its centre, turned by its yaw) to the world.
 Eigen::Isometry3d obstacle_frame(const Obstacle& obstacle);
 
+// Where a box obstacle's centre is, for shapes centred on their origin (FCL's, Bullet's, the
+// renderer's boxes): its frame raised by half its height.
+Eigen::Isometry3d box_obstacle_pose(const Obstacle& obstacle);
+
 // Its hull in its own frame: a box's eight corners, or the polyhedron's points.
 ConvexPolyhedron obstacle_hull(const Obstacle& obstacle);
 
