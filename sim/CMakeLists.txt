@@ -4,6 +4,7 @@ add_library(sim
   src/bullet_contacts.cpp
   src/bullet_world.cpp
   src/contact_friction.cpp
+  src/floor_contact.cpp
   src/force_controller.cpp
   src/object_geometry.cpp
   src/guarded_approach.cpp

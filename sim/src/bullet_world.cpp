@@ -35,6 +35,7 @@ BulletWorld::Impl::Impl(const Scene& scene, const Body& body, const Pose& pose,
   add_floor_friction(body, settings);
   configuration = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(configuration.get());
+  floor_contact = std::make_unique<FloorContact>(*dispatcher, *configuration, kGroundIndex);
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
@@ -100,7 +101,8 @@ btRigidBody& BulletWorld::Impl::add_static_body(std::unique_ptr<btCollisionShape
 }
 
 void BulletWorld::Impl::add_ground(const Scene& scene) {
-  // A box rather than a plane: box-box contact gives all four corner points at once.
+  // A box rather than a plane: box-box contact gives a box object all four corner points at
+  // once, and a hull object's vertices meet its top face in FloorContact.
   const double pad = std::max(scene.field.x(), scene.field.y()) + 10.0;
   const double half_thickness = 5.0;
   const Eigen::Vector3d half(scene.field.x() / 2 + pad, scene.field.y() / 2 + pad, half_thickness);
@@ -117,8 +119,8 @@ std::unique_ptr<btConvexHullShape> BulletWorld::Impl::hull_shape(
   hull->recalcLocalAabb();
   // The hull was shrunk by the margin that Bullet adds back around it, so faces are exact.
   hull->setMargin(margin);
-  // Face clipping against the (equally prepared) ground: the whole bottom face touches at
-  // once, where a distance query would report one point a step.
+  // Face clipping against obstacles once the cores overlap; the floor has its own exact
+  // contact (FloorContact).
   hull->initializePolyhedralFeatures();
   return hull;
 }

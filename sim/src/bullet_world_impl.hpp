@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "contact_friction.hpp"
+#include "floor_contact.hpp"
 #include "graspless/sim/bullet_world.hpp"
 
 namespace graspless::sim {
@@ -96,6 +97,7 @@ struct BulletWorld::Impl {
   // Declaration order is destruction order reversed: the world goes first, then what it used.
   std::unique_ptr<btDefaultCollisionConfiguration> configuration;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<FloorContact> floor_contact;
   std::unique_ptr<btBroadphaseInterface> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;

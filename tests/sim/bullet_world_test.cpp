@@ -59,24 +59,51 @@ TEST(BulletWorld, PrismRestsFlatWithItsFrameOnTheFloor) {
   const Body body(scene.object);
   const Pose pose{50.0, 50.0, -0.7};
   BulletWorld world(scene, body, pose);
-  // Six footprint vertices give more contact points than a manifold keeps (four); now and then
-  // one is swapped for another and the floor's force dips for a few milliseconds. On average it
-  // carries the weight.
-  double floor_force = 0.0;
-  for (int i = 0; i < 1000; ++i) {
+  // Six footprint vertices, more than one Bullet manifold keeps: each still carries its part at
+  // every step, so the floor holds the weight without the dips a swapped point would cause.
+  for (int i = 0; i < 100; ++i) world.step();
+  for (int i = 100; i < 1000; ++i) {
     world.step();
-    if (i >= 500) floor_force += world.environment_contact().normal_force / 500;
+    const EnvironmentContact floor = world.environment_contact();
+    ASSERT_EQ(floor.points, 6) << "at step " << i;
+    ASSERT_NEAR(floor.normal_force, 2.0 * 9.8, 1e-3) << "at step " << i;
   }
   const ObjectState state = world.object_state();
   EXPECT_NEAR((state.object_to_world.translation() - Eigen::Vector3d(50, 50, 0)).norm(), 0.0, 2e-3);
   EXPECT_NEAR(state.center_of_mass.z(), 3.0, 2e-3);
   EXPECT_NEAR((state.object_to_world.linear() - pose_transform(pose).linear()).norm(), 0.0, 1e-4);
-  EXPECT_NEAR(floor_force, 2.0 * 9.8, 0.2);
 }
 
-// A prism's bottom face touches the floor at every footprint vertex at once, as the box's does:
-// the floor's loads and friction act where the model puts them, not at whichever single point a
-// distance query happened to return.
+// The reference box given by its eight corners, pushed low on its -x face by a finger moving at
+// a steady 0.2 per second: once sliding, the pusher reads the floor's friction mu m g at every
+// step. Bullet's own hull-box contact switched between one distance point and face clipping from
+// step to step here, and the pusher's force jumped with it.
+TEST(BulletWorld, AHullBlockPushedSteadilyLoadsItsPusherSteadily) {
+  Scene scene = reference_box_scene();
+  scene.object.shape = ShapeKind::kPolyhedron;
+  for (const double z : {0.0, 10.0}) {
+    for (const double x : {-2.5, 2.5}) {
+      for (const double y : {-2.5, 2.5}) scene.object.vertices.emplace_back(x, y, z);
+    }
+  }
+  const Body body(scene.object);
+  BulletWorld world(scene, body, Pose{20.0, 20.0, 0.0});
+  const double speed = 0.2;
+  const Eigen::Vector3d start(20.0 - 2.5 - scene.fingers.radius - 0.01, 20.0, 2.0);
+  const int finger = world.add_finger(start, FingerBodyMode::kKinematic);
+  world.set_pre_tick_hook([finger, start, speed](BulletWorld& w, double dt) {
+    w.set_finger_center(finger, start + Eigen::Vector3d(speed * (w.time() + dt), 0, 0));
+  });
+  while (world.time() < 1.0) world.step();
+  for (int i = 0; i < 1000; ++i) {
+    world.step();
+    ASSERT_NEAR(world.finger_contact(finger).normal_force, 0.5 * 9.8, 0.05 * 4.9)
+        << "at t = " << world.time();
+    ASSERT_EQ(world.environment_contact().points, 4) << "at t = " << world.time();
+  }
+  EXPECT_NEAR(world.object_state().linear_velocity.x(), speed, 1e-3);
+}
+
 TEST(BulletWorld, PrismStandsOnEveryFootprintVertex) {
   Scene scene = reference_box_scene();
   scene.object.shape = ShapeKind::kPrism;
