@@ -15,17 +15,23 @@ Eigen::Vector3d planned_contact_center(const Body& body, double radius, const Po
   return to_world(planned, body.location_point(location) + radius * face.normal) + height;
 }
 
-void Replayer::stop_guard(int s, double t, const Pose& planned, const Eigen::Vector3d& height,
-                          bool contact) {
+void Replayer::hold_where_it_is(int s, const Pose& planned, const Eigen::Vector3d& height) {
   Slot& slot = slots_[static_cast<std::size_t>(s)];
   slot.guarding = false;
   const FingerLocation& location = slot.target.finger->location;
   const Eigen::Vector3d center = world_.finger_state(s).center;
   const Eigen::Vector3d shift =
       center - planned_contact_center(body_, plan_.scene.fingers.radius, planned, location, height);
+  slot.guard = Slot::Guard{location, center, pose_transform(planned).linear().transpose() * shift};
+}
+
+void Replayer::stop_guard(int s, double t, const Pose& planned, const Eigen::Vector3d& height,
+                          bool contact) {
+  hold_where_it_is(s, planned, height);
+  const Slot::Guard& guard = *slots_[static_cast<std::size_t>(s)].guard;
   const Eigen::Matrix3d rotation = pose_transform(planned).linear();
-  slot.guard = Slot::Guard{location, center, rotation.transpose() * shift};
-  const double remaining = shift.dot(rotation * body_.face(location.face).normal);
+  const Eigen::Vector3d shift = rotation * guard.shift;
+  const double remaining = shift.dot(rotation * body_.face(guard.location.face).normal);
   guarded_stops_.push_back({t, s, schedule_.segment_at(t), remaining, shift.norm(), contact});
 }
 

@@ -68,7 +68,17 @@ void Replayer::prepare_tick(double t_next) {
     const FingerBodyMode mode = body_mode_for(slot.target);
     const FingerBodyMode previous = world_.finger_mode(s);
     if (mode != previous) {
-      if (previous == FingerBodyMode::kDynamic) {
+      if (previous == FingerBodyMode::kDynamic && mode == FingerBodyMode::kKinematic &&
+          slot.target.finger && options_.guarded_approach) {
+        // Leaving force control, to hold a position or to lift off, a robot's finger starts from
+        // where it is. Steered onto its planned path instead, it opened a gap as wide as the
+        // object's drift, and the other fingers' rising press drove the object into it (a
+        // triangular prism's position finger went from 0 to over 50 N in 0.1 s).
+        hold_where_it_is(s, planned, offset);
+        slot.target.center = slot.guard->stop_center;
+        slot.handover_offset.setZero();
+        slot.handover_start = t_next;
+      } else if (previous == FingerBodyMode::kDynamic) {
         slot.handover_offset = world_.finger_state(s).center - slot.target.center;
         slot.handover_start = t_next;
       }

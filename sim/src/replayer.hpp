@@ -95,6 +95,9 @@ class Replayer {
                     const Eigen::Vector3d& height);
   void guarded_approach(int slot, double t, const Pose& planned, const ObjectState& object,
                         const Eigen::Vector3d& height);
+  // Keeps the finger where it is relative to the object for as long as it stays at this
+  // location (the planned contact shifted, as after a guarded stop).
+  void hold_where_it_is(int slot, const Pose& planned, const Eigen::Vector3d& height);
   void stop_guard(int slot, double t, const Pose& planned, const Eigen::Vector3d& height,
                   bool contact);
   void apply_forces();
