@@ -51,8 +51,9 @@ inline bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 // measured since the last trace sample.
 struct Slot {
   motion::FingerTarget target;
-  // A finger that switches from force to position control starts its kinematic path where it
-  // actually is and blends onto the planned path, so the switch gives the object no kick.
+  // Without the guarded approach, a finger that leaves force control starts its kinematic path
+  // where it actually is and blends onto the planned path, so the switch gives the object no
+  // kick. With it, the finger holds where it is (Guard below).
   Eigen::Vector3d handover_offset = Eigen::Vector3d::Zero();
   double handover_start = 0.0;
   // Slip reference: where on the face the finger first touched in the current segment (and at
