@@ -28,9 +28,15 @@ class FloorContactAlgorithm : public btActivatingCollisionAlgorithm {
         body0_(body0->getCollisionObject()),
         body1_(body1->getCollisionObject()),
         ground_index_(ground_index) {
+    const btCollisionObjectWrapper* hull = is_ground(body1, ground_index) ? body0 : body1;
+    const int vertex_count =
+        static_cast<const btConvexHullShape*>(hull->getCollisionShape())->getNumPoints();
+    manifolds_.resize(static_cast<std::size_t>(std::max(
+                          1, (vertex_count + kPointsPerManifold - 1) / kPointsPerManifold)),
+                      nullptr);
     // The dispatcher sets the contact breaking threshold of a pair's manifolds; the first one
     // tells which vertices are near enough to the floor to keep.
-    manifolds_.push_back(m_dispatcher->getNewManifold(body0_, body1_));
+    manifolds_.front() = m_dispatcher->getNewManifold(body0_, body1_);
     threshold_ = manifolds_.front()->getContactBreakingThreshold();
   }
 
@@ -59,10 +65,7 @@ class FloorContactAlgorithm : public btActivatingCollisionAlgorithm {
     const btScalar top = ground_pose.getOrigin().getZ() + ground.getHalfExtentsWithMargin().getZ();
 
     const int vertex_count = hull.getNumPoints();
-    manifolds_.resize(
-        std::max<std::size_t>(1, static_cast<std::size_t>((vertex_count + kPointsPerManifold - 1) /
-                                                          kPointsPerManifold)),
-        nullptr);
+    assert(static_cast<std::size_t>(vertex_count) <= manifolds_.size() * kPointsPerManifold);
     const btTransform& hull_pose = hull_wrap->getWorldTransform();
     // The hull's points were shrunk by the margin Bullet adds around them: the true surface
     // lies one margin below a vertex that faces the floor.
@@ -71,13 +74,16 @@ class FloorContactAlgorithm : public btActivatingCollisionAlgorithm {
     for (int first = 0; first < vertex_count; first += kPointsPerManifold) {
       btPersistentManifold*& manifold =
           manifolds_[static_cast<std::size_t>(first / kPointsPerManifold)];
+      if (manifold != nullptr) result->setPersistentManifold(manifold);
       const int last = std::min(vertex_count, first + kPointsPerManifold);
       for (int i = first; i < last; ++i) {
         const btVector3 vertex = hull_pose * hull.getUnscaledPoints()[i];
         const btScalar distance = vertex.getZ() - margin - top;
         if (distance >= threshold_) continue;
-        if (manifold == nullptr) manifold = m_dispatcher->getNewManifold(body0_, body1_);
-        result->setPersistentManifold(manifold);
+        if (manifold == nullptr) {
+          manifold = m_dispatcher->getNewManifold(body0_, body1_);
+          result->setPersistentManifold(manifold);
+        }
         const btVector3 on_floor(vertex.getX(), vertex.getY(), top);
         // Bullet wants the normal on body 1, pointing towards body 0, and the point on body 1.
         if (ground_is_body1) {
@@ -86,10 +92,7 @@ class FloorContactAlgorithm : public btActivatingCollisionAlgorithm {
           result->addContactPoint(-up, on_floor + up * distance, distance);
         }
       }
-      if (manifold != nullptr) {
-        result->setPersistentManifold(manifold);
-        result->refreshContactPoints();
-      }
+      if (manifold != nullptr) result->refreshContactPoints();
     }
   }
 
