@@ -121,9 +121,12 @@ void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& ste
       continue;
     }
     if (horizontal && !on_top_face(fingers[i])) {
+      const double mu = friction == FingerFriction::kHorizontalWithoutPressingFriction
+                            ? mu_finger_ * rules_.drag_friction_fraction
+                            : mu_finger_;
       // Side faces have t1 horizontal and t2 = +z.
       for (const double sign : {1.0, -1.0}) {
-        const Eigen::Vector3d force = -face.normal + sign * mu_finger_ * face.t1;
+        const Eigen::Vector3d force = -face.normal + sign * mu * face.t1;
         out.push_back({unit_wrench(lever, force), static_cast<int>(i)});
       }
       continue;

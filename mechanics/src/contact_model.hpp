@@ -50,6 +50,10 @@ class ContactModel {
     // kHorizontal, and a finger pressing from above (on_top_face) only presses: no friction.
     kHorizontalWithoutPressingFriction,
   };
+  // The friction of the undisturbed balances: kHorizontal under the vertical-friction rule.
+  FingerFriction balance_friction() const {
+    return rules_.horizontal_finger_friction ? FingerFriction::kHorizontal : FingerFriction::kCone;
+  }
 
   // Floor vertex generators (one per sliding vertex, a cone for a vertex that does not move),
   // then the generators of each finger (cone_edges of them for kCone), in finger order.

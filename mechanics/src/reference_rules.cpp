@@ -23,10 +23,7 @@ ForceRange ReferenceStabilityEvaluator::force_range_at(const Pose& pose,
                                                        const Eigen::Vector3d& step,
                                                        std::span<const FingerLocation> fingers,
                                                        std::span<const FingerControl> controls) {
-  const auto friction = model_.rules().horizontal_finger_friction
-                            ? ContactModel::FingerFriction::kHorizontal
-                            : ContactModel::FingerFriction::kCone;
-  model_.build_generators(pose, step, fingers, generators_, friction);
+  model_.build_generators(pose, step, fingers, generators_, model_.balance_friction());
   const auto& vertices = model_.body().footprint();
   const int vertex_count = static_cast<int>(vertices.size());
   std::vector<int> force_row(controls.size(), -1);

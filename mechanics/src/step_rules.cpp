@@ -11,10 +11,7 @@ namespace graspless::mechanics {
 
 void StabilityEvaluator::Impl::load_planar(const Pose& pose, const Eigen::Vector3d& step,
                                            std::span<const FingerLocation> fingers) {
-  const auto friction = scene.planner.rules.horizontal_finger_friction
-                            ? ContactModel::FingerFriction::kHorizontal
-                            : ContactModel::FingerFriction::kCone;
-  model.build_generators(pose, step, fingers, planar_generators, friction);
+  model.build_generators(pose, step, fingers, planar_generators, model.balance_friction());
   planar_finger_count = static_cast<int>(fingers.size());
 }
 

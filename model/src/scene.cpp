@@ -251,14 +251,17 @@ Obstacle read_obstacle(const JsonNode& node) {
 StepRules read_step_rules(const JsonNode& node) {
   StepRules rules;
   node.require_object({"pinch_ceilings", "horizontal_finger_friction", "pushers_carry_the_drag",
-                       "determinate_forces", "determinate_support", "direction_tolerance_deg",
-                       "min_z"});
+                       "drag_friction_fraction", "determinate_forces", "determinate_support",
+                       "direction_tolerance_deg", "min_z"});
   if (auto v = node.optional_child("pinch_ceilings")) rules.pinch_ceilings = v->boolean();
   if (auto v = node.optional_child("horizontal_finger_friction")) {
     rules.horizontal_finger_friction = v->boolean();
   }
   if (auto v = node.optional_child("pushers_carry_the_drag")) {
     rules.pushers_carry_the_drag = v->boolean();
+  }
+  if (auto v = node.optional_child("drag_friction_fraction")) {
+    rules.drag_friction_fraction = v->in_range(0.0, 1.0);
   }
   if (auto v = node.optional_child("determinate_forces")) rules.determinate_forces = v->boolean();
   if (auto v = node.optional_child("determinate_support")) {
@@ -477,6 +480,7 @@ json scene_to_json(const Scene& scene) {
          {{"pinch_ceilings", p.rules.pinch_ceilings},
           {"horizontal_finger_friction", p.rules.horizontal_finger_friction},
           {"pushers_carry_the_drag", p.rules.pushers_carry_the_drag},
+          {"drag_friction_fraction", p.rules.drag_friction_fraction},
           {"determinate_forces", p.rules.determinate_forces},
           {"determinate_support", p.rules.determinate_support},
           {"direction_tolerance_deg", p.rules.direction_tolerance_deg},

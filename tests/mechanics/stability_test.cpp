@@ -470,6 +470,39 @@ TEST(PushersCarryTheDrag, ADragByAPressingFingerAloneIsRefused) {
 
 // Strayed directions widen the range: the pushers of a straight push must also hold when the
 // box turns or drifts a little.
+// A step the planner took on the bevelled puck (assets/scenes/obj_part.json, fast profile,
+// seed 9): a position finger on a side face and a force finger pressing on the bevel facing it
+// (n_z = 0.68) turn the puck, and only the side finger's friction carries the floor friction
+// along the move. With all of its friction the pushers carry the drag, at the edge of its cone;
+// in the replay it slipped and the puck turned away. Allowed 0.8 of it, they cannot.
+TEST(PushersCarryTheDrag, APusherMayUseOnlyPartOfItsFriction) {
+  const Scene scene =
+      load_scene(std::string(GRASPLESS_SOURCE_DIR) + "/assets/scenes/obj_part.json");
+  const Body body(scene.object);
+  const Pose from{12.816095989211348, 26.677124063278164, 2.247085852700492};
+  const Pose to{12.81308077867719, 26.689043475478385, 2.2533202569688475};
+  const Eigen::Vector3d step = pose_difference(from, to);
+  const std::vector<FingerLocation> fingers{{11, 0.22547298965558937, 0.06790123456790123},
+                                            {0, 0.805260706692934, -0.09029984625513063}};
+  const std::vector<FingerControl> controls{{}, {ControlMode::kForce, 18.89116985371443}};
+  ASSERT_DOUBLE_EQ(scene.planner.rules.drag_friction_fraction, 0.8);
+  ReferenceStabilityEvaluator reference(scene, body);
+  EXPECT_FALSE(reference.holds_without_pressing_friction(from, step, fingers, controls));
+  StabilityEvaluator evaluator(scene, body);
+  std::optional<ForceRange> range;
+  EXPECT_EQ(evaluator.check_rules(from, step, fingers, controls, scene.planner.step_z_min(), range),
+            StepOutcome::kPressingDrag);
+
+  Scene whole_friction = scene;
+  whole_friction.planner.rules.drag_friction_fraction = 1.0;
+  ReferenceStabilityEvaluator reference_whole(whole_friction, body);
+  EXPECT_TRUE(reference_whole.holds_without_pressing_friction(from, step, fingers, controls));
+  StabilityEvaluator evaluator_whole(whole_friction, body);
+  EXPECT_EQ(evaluator_whole.check_rules(from, step, fingers, controls,
+                                        whole_friction.planner.step_z_min(), range),
+            StepOutcome::kAccepted);
+}
+
 TEST_F(Analytic, StrayedDirectionsWidenTheRange) {
   const std::vector<FingerLocation> pushers{{1, -1.5, -3}, {1, 1.5, -3}};
   const std::vector<FingerControl> controls(2, FingerControl{});
@@ -894,10 +927,15 @@ TEST_P(CrossCheck, FastPathMatchesGlpk) {
     // Where the optimum's commands are not unique the two may pick different ones, and the
     // vertical-friction or determinate-forces rule may then hold at one and not the other: that
     // is no disagreement when GLPK confirms the rules at both choices.
+    // The pushers' drag concerns only steps where a finger presses from above.
+    const bool pressing = std::any_of(fingers.begin(), fingers.end(), [&](const FingerLocation& f) {
+      return reference.model().on_top_face(f);
+    });
     const auto rule_holds = [&](const StabilityResult& result) {
       return result.controls.size() == fingers.size() &&
              reference.holds_without_vertical_friction(pose, step, fingers, result.controls) &&
-             reference.holds_without_pressing_friction(pose, step, fingers, result.controls) &&
+             (!pressing ||
+              reference.holds_without_pressing_friction(pose, step, fingers, result.controls)) &&
              reference.force_range(pose, step, fingers, result.controls).margin >= z_min;
     };
     const bool explained_by_rule =

@@ -44,6 +44,7 @@ TEST(Scenes, StepRulesAreOnByDefaultAndEachCanBeSwitchedOff) {
   EXPECT_TRUE(defaults.pinch_ceilings);
   EXPECT_TRUE(defaults.horizontal_finger_friction);
   EXPECT_TRUE(defaults.pushers_carry_the_drag);
+  EXPECT_DOUBLE_EQ(defaults.drag_friction_fraction, 0.8);
   EXPECT_TRUE(defaults.determinate_forces);
   EXPECT_TRUE(defaults.determinate_support);
   EXPECT_DOUBLE_EQ(defaults.direction_tolerance_deg, 10.0);
@@ -53,6 +54,7 @@ TEST(Scenes, StepRulesAreOnByDefaultAndEachCanBeSwitchedOff) {
                        {{"pinch_ceilings", false},
                         {"horizontal_finger_friction", false},
                         {"pushers_carry_the_drag", false},
+                        {"drag_friction_fraction", 1.0},
                         {"determinate_forces", false},
                         {"determinate_support", false},
                         {"direction_tolerance_deg", 0.0},
@@ -61,6 +63,7 @@ TEST(Scenes, StepRulesAreOnByDefaultAndEachCanBeSwitchedOff) {
   EXPECT_FALSE(scene.planner.rules.pinch_ceilings);
   EXPECT_FALSE(scene.planner.rules.horizontal_finger_friction);
   EXPECT_FALSE(scene.planner.rules.pushers_carry_the_drag);
+  EXPECT_DOUBLE_EQ(scene.planner.rules.drag_friction_fraction, 1.0);
   EXPECT_FALSE(scene.planner.rules.determinate_forces);
   EXPECT_FALSE(scene.planner.rules.determinate_support);
   EXPECT_DOUBLE_EQ(scene.planner.rules.direction_tolerance_deg, 0.0);
@@ -157,6 +160,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "planner.step_rules.tipping"},
         BadScene{R"({"planner": {"step_rules": {"pushers_carry_the_drag": 0}}})",
                  "planner.step_rules.pushers_carry_the_drag"},
+        BadScene{R"({"planner": {"step_rules": {"drag_friction_fraction": 1.2}}})",
+                 "planner.step_rules.drag_friction_fraction"},
         // Polyhedra: too few points, a plane, a hull that does not rest in z = 0, one resting on
         // a vertex, keys of another shape, a point that is not a point.
         BadScene{R"({"object": {"shape": "polyhedron", "vertices": [[0,0,0],[1,0,0],[0,1,0]]}})",

@@ -76,6 +76,10 @@ struct StepRules {
   // rigidly, carry the drag. A pressing finger's tangential tracking gives way under load, so the
   // object would lag behind the fingers it was meant to move with.
   bool pushers_carry_the_drag = true;
+  // Under that rule the pushers may use only this fraction of their friction coefficient: a
+  // pusher whose friction carries the drag at the edge of its cone creeps (the pressing fingers'
+  // tracking gives way rather than take the load), and the object turns away from its fingers.
+  double drag_friction_fraction = 0.8;
   // Every position finger keeps pushing, and stays within its limit, over every resolution of
   // the forces the rigid model leaves free (see force_spread.hpp).
   bool determinate_forces = true;
