@@ -468,8 +468,6 @@ TEST(PushersCarryTheDrag, ADragByAPressingFingerAloneIsRefused) {
   EXPECT_GE(reference.evaluate_step(Pose{}, drag, with_pusher, 1.0).z, 1.0);
 }
 
-// Strayed directions widen the range: the pushers of a straight push must also hold when the
-// box turns or drifts a little.
 // A step the planner took on the bevelled puck (assets/scenes/obj_part.json, fast profile,
 // seed 9): a position finger on a side face and a force finger pressing on the bevel facing it
 // (n_z = 0.68) turn the puck, and only the side finger's friction carries the floor friction
@@ -503,6 +501,8 @@ TEST(PushersCarryTheDrag, APusherMayUseOnlyPartOfItsFriction) {
             StepOutcome::kAccepted);
 }
 
+// Strayed directions widen the range: the pushers of a straight push must also hold when the
+// box turns or drifts a little.
 TEST_F(Analytic, StrayedDirectionsWidenTheRange) {
   const std::vector<FingerLocation> pushers{{1, -1.5, -3}, {1, 1.5, -3}};
   const std::vector<FingerControl> controls(2, FingerControl{});
@@ -926,8 +926,8 @@ TEST_P(CrossCheck, FastPathMatchesGlpk) {
     const bool reference_accepted = step_reference.z >= z_min;
     // Where the optimum's commands are not unique the two may pick different ones, and the
     // vertical-friction or determinate-forces rule may then hold at one and not the other: that
-    // is no disagreement when GLPK confirms the rules at both choices.
-    // The pushers' drag concerns only steps where a finger presses from above.
+    // is no disagreement when GLPK confirms the rules at both choices (the pushers' drag only
+    // where a finger presses from above, as the step check has it).
     const bool pressing = std::any_of(fingers.begin(), fingers.end(), [&](const FingerLocation& f) {
       return reference.model().on_top_face(f);
     });
