@@ -97,7 +97,6 @@ const CornerEvaluation& CornerSolver::evaluate(double stop_below,
   // Phase 1 with r held at 0: the undisturbed equilibrium, common to every corner.
   e.outcome = undisturbed();
   if (e.outcome != CornerEvaluation::Outcome::kSolved) return e;
-  simplex_.set_bounds(r_column(), 0.0, kZCap);
   simplex_.save(feasible_at_zero_);
 
   e.z = kZCap;
@@ -112,11 +111,15 @@ const CornerEvaluation& CornerSolver::evaluate(double stop_below,
       continue;
     }
     double z = 0.0;
-    const bool solved = solve_corner(corner, at_phase_one_basis, z);
+    const CornerSolve solve = solve_corner(corner, at_phase_one_basis, e.z, z);
     at_phase_one_basis = false;
-    if (!solved) {
+    if (solve == CornerSolve::kFailed) {
       e.outcome = CornerEvaluation::Outcome::kFailed;
       return e;
+    }
+    if (solve == CornerSolve::kAtLeastCap) {
+      ++skipped;
+      continue;
     }
     if (z < e.z) {
       e.z = z;
@@ -147,21 +150,31 @@ CornerEvaluation::Outcome CornerSolver::undisturbed() {
 
 // Every corner starts from the phase-1 basis, which is feasible for all of them (r = 0): a
 // corner's own optimum is no better a start for the next (measured: as many pivots).
-bool CornerSolver::solve_corner(int corner, bool at_phase_one_basis, double& z) {
+//
+// Only the smallest corner matters, so r is capped at the smallest z so far: a corner that
+// reaches the cap cannot lower it, and its solve ends there, often with r's first bound flip
+// and no pivot at all. A corner that stays below the cap never meets it, so its optimum, path of
+// pivots and duals are those of the uncapped LP.
+CornerSolver::CornerSolve CornerSolver::solve_corner(int corner, bool at_phase_one_basis,
+                                                     double cap, double& z) {
+  if (cap <= 0.0) return CornerSolve::kAtLeastCap;  // r >= 0: nothing is smaller
   if (!at_phase_one_basis) simplex_.restore(feasible_at_zero_);
   const Wrench& d = model_->corners()[static_cast<std::size_t>(corner)];
   for (int row = 0; row < kWrenchRows; ++row)
     corner_column_[static_cast<std::size_t>(row)] = d[row];
   simplex_.replace_column(r_column(), corner_column_);  // r is nonbasic there: cannot fail
+  simplex_.set_bounds(r_column(), 0.0, cap);
   ++solves_;
-  if (simplex_.maximize() != DenseSimplex::Status::kOptimal) return false;
+  if (simplex_.maximize() != DenseSimplex::Status::kOptimal) return CornerSolve::kFailed;
+  // At kZCap itself the corner is solved: z is capped there for every corner.
+  if (cap < kZCap && simplex_.nonbasic_at_upper(r_column())) return CornerSolve::kAtLeastCap;
   // r >= 0 is a bound; the basic value may round to -1e-17.
   z = std::max(0.0, simplex_.value(r_column()));
   CornerEvaluation& e = evaluation_;
   e.corners.push_back(corner);
   e.corner_z.push_back(z);
   for (int i = 0; i < finger_count_; ++i) e.slopes.push_back(simplex_.row_dual(kWrenchRows + i));
-  return true;
+  return CornerSolve::kSolved;
 }
 
 // Phase 1 maximised -w, so its row duals y satisfy -w(N') <= -w(N) + y . (N' - N).

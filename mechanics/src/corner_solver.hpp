@@ -75,7 +75,12 @@ class CornerSolver {
  private:
   int r_column() const { return 0; }
   int slack_column(int finger) const { return 1 + generator_count_ + finger; }
-  bool solve_corner(int corner, bool at_phase_one_basis, double& z);
+  enum class CornerSolve {
+    kSolved,      // z is the corner's largest r
+    kAtLeastCap,  // the corner's largest r is at least the cap
+    kFailed,
+  };
+  CornerSolve solve_corner(int corner, bool at_phase_one_basis, double cap, double& z);
   void record_infeasibility();
   void set_command_column(int finger_row, double value);
 

@@ -439,6 +439,11 @@ double DenseSimplex::value(int column) const {
   return r >= 0 ? basic_values_[static_cast<std::size_t>(r)] : nonbasic_value(column);
 }
 
+bool DenseSimplex::nonbasic_at_upper(int column) const {
+  const auto j = static_cast<std::size_t>(column);
+  return row_of_[j] < 0 && at_upper_[j] != 0 && upper_[j] > lower_[j];
+}
+
 double DenseSimplex::row_dual(int row_index) const {
   const auto i = static_cast<std::size_t>(row_index);
   const auto artificial = static_cast<std::size_t>(columns_ + row_index);

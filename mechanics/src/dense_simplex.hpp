@@ -70,6 +70,8 @@ class DenseSimplex {
 
   double objective_value() const;
   double value(int column) const;
+  // Whether the column is nonbasic and at its upper bound (a bound that holds it back).
+  bool nonbasic_at_upper(int column) const;
   // Dual of a row, y = c_B^T B^-1: the derivative of the current phase's objective with
   // respect to that row's right-hand side (a supergradient of the optimal value of a maximum).
   double row_dual(int row) const;

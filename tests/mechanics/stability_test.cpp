@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "contact_model.hpp"
+#include "corner_solver.hpp"
 #include "dense_simplex.hpp"
 #include "graspless/model/body.hpp"
 #include "graspless/model/scene.hpp"
@@ -1163,6 +1164,82 @@ TEST(DenseSimplex, ReplacesAColumnAndRestoresASnapshot) {
   ASSERT_TRUE(lp.replace_column(0, third));
   ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
   EXPECT_NEAR(lp.value(0), 2.0, 1e-12);
+}
+
+TEST(DenseSimplex, TellsAColumnHeldBackByItsUpperBound) {
+  // max x  s.t.  x + s = 4, x in [0, bound]: at bound 3 x stops there, nonbasic; at 5 the row
+  // stops it at 4 and x is basic.
+  const auto solve = [](double bound) {
+    DenseSimplex lp;
+    lp.reset(1, 2);
+    lp.set_coefficient(0, 0, 1);
+    lp.set_coefficient(0, 1, 1);
+    lp.set_rhs(0, 4);
+    lp.set_bounds(0, 0, bound);
+    lp.set_bounds(1, 0, 10);
+    lp.set_objective(0, 1);
+    EXPECT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+    return lp;
+  };
+  const DenseSimplex held = solve(3.0);
+  EXPECT_NEAR(held.value(0), 3.0, 1e-12);
+  EXPECT_TRUE(held.nonbasic_at_upper(0));
+  EXPECT_FALSE(held.nonbasic_at_upper(1));  // basic
+  const DenseSimplex free = solve(5.0);
+  EXPECT_NEAR(free.value(0), 4.0, 1e-12);
+  EXPECT_FALSE(free.nonbasic_at_upper(0));
+  EXPECT_FALSE(free.nonbasic_at_upper(1));  // nonbasic at its lower bound
+}
+
+// The corners are solved with r capped at the smallest z so far. Over random placements and
+// steps: z is the GLPK reference's, every corner that reached its cap is left out of the record,
+// and every corner recorded has the z and supergradient of that corner solved on its own.
+TEST(CornerSolver, CornersThatCannotLowerTheSmallestStopAtItExactly) {
+  const Scene scene;
+  const Body body(scene.object);
+  const ContactModel model(scene, body);
+  CornerSolver capped(model);
+  CornerSolver alone(model);
+  ReferenceStabilityEvaluator reference(scene, body);
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> face(0, 3);  // the side faces
+  int left_out = 0;
+  int solved = 0;
+  for (int n = 0; n < 200; ++n) {
+    const std::vector<FingerLocation> fingers{{face(random), 2.0 * unit(random), -3.0},
+                                              {face(random), 2.0 * unit(random), -3.0}};
+    const Eigen::Vector3d step(unit(random), unit(random), 0.05 * unit(random));
+    std::vector<Generator> generators;
+    model.build_generators(Pose{}, step, fingers, generators);
+    const std::vector<FingerControl> controls(2, FingerControl{});
+    capped.load_step(generators, 2);
+    capped.set_controls(controls);
+    const CornerEvaluation e = capped.evaluate(-1.0);
+    const double expected = reference.evaluate_fixed(Pose{}, step, fingers, controls);
+    if (e.outcome != CornerEvaluation::Outcome::kSolved) {
+      EXPECT_EQ(expected, kInfeasibleZ) << "case " << n;
+      continue;
+    }
+    ++solved;
+    ASSERT_TRUE(e.complete);
+    EXPECT_NEAR(e.z, expected, 1e-7 * std::max(1.0, expected)) << "case " << n;
+    left_out += kCorners - static_cast<int>(e.corners.size());
+    alone.load_step(generators, 2);
+    alone.set_controls(controls);
+    for (std::size_t k = 0; k < e.corners.size(); ++k) {
+      std::vector<double> only(kCorners, DenseSimplex::kInfinity);
+      only[static_cast<std::size_t>(e.corners[k])] = -DenseSimplex::kInfinity;
+      const CornerEvaluation& single = alone.evaluate(-1.0, only);
+      ASSERT_EQ(single.corners.size(), 1u);
+      EXPECT_NEAR(e.corner_z[k], single.corner_z[0], 1e-9) << "case " << n;
+      for (std::size_t i = 0; i < 2; ++i) {
+        EXPECT_NEAR(e.slopes[k * 2 + i], single.slopes[i], 1e-9) << "case " << n;
+      }
+    }
+  }
+  EXPECT_GT(solved, 20);
+  EXPECT_GT(left_out, solved);  // the cap ends most corners' solves
 }
 
 // A mirror column (the negation of another, as the force spread's sliding loads use) installed
