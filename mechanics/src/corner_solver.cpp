@@ -6,24 +6,12 @@
 namespace graspless::mechanics {
 
 void CornerSolver::load_step(std::span<const Generator> generators, int finger_count) {
+  generators_.assign(generators.begin(), generators.end());
   generator_count_ = static_cast<int>(generators.size());
   finger_count_ = finger_count;
-  const int rows = kWrenchRows + finger_count;
-  simplex_.reset(rows, 1 + generator_count_ + finger_count);
-  for (int g = 0; g < generator_count_; ++g) {
-    const Generator& generator = generators[static_cast<std::size_t>(g)];
-    for (int row = 0; row < kWrenchRows; ++row) {
-      if (generator.wrench[row] != 0.0) simplex_.set_coefficient(row, 1 + g, generator.wrench[row]);
-    }
-    if (generator.finger >= 0) simplex_.set_coefficient(kWrenchRows + generator.finger, 1 + g, 1.0);
-  }
-  for (int i = 0; i < finger_count; ++i)
-    simplex_.set_coefficient(kWrenchRows + i, slack_column(i), -1.0);
-  const Wrench load = model_->load();
-  for (int row = 0; row < kWrenchRows; ++row) simplex_.set_rhs(row, load[row]);
-  simplex_.set_objective(r_column(), 1.0);
-  corner_column_.assign(static_cast<std::size_t>(rows), 0.0);
+  corner_column_.assign(static_cast<std::size_t>(kWrenchRows + finger_count), 0.0);
   finger_rhs_.assign(static_cast<std::size_t>(finger_count), 0.0);
+  slack_upper_.assign(static_cast<std::size_t>(finger_count), model_->max_normal_force());
 }
 
 void CornerSolver::set_controls(std::span<const ControlMode> modes,
@@ -31,15 +19,80 @@ void CornerSolver::set_controls(std::span<const ControlMode> modes,
   assert(static_cast<int>(modes.size()) == finger_count_ && commands.size() == modes.size());
   for (int i = 0; i < finger_count_; ++i) {
     const auto f = static_cast<std::size_t>(i);
-    finger_rhs_[f] = modes[f] == ControlMode::kForce ? commands[f] : 0.0;
-    if (modes[f] == ControlMode::kForce) {
-      simplex_.set_rhs(kWrenchRows + i, commands[f]);
-      simplex_.set_bounds(slack_column(i), 0.0, 0.0);
-    } else {
-      simplex_.set_rhs(kWrenchRows + i, 0.0);
-      simplex_.set_bounds(slack_column(i), 0.0, model_->max_normal_force());
+    const bool force = modes[f] == ControlMode::kForce;
+    finger_rhs_[f] = force ? commands[f] : 0.0;
+    slack_upper_[f] = force ? 0.0 : model_->max_normal_force();
+  }
+}
+
+// The simplex holding the loaded step at the controls set, without a basis.
+void CornerSolver::build() {
+  const int rows = kWrenchRows + finger_count_;
+  simplex_.reset(rows, 1 + generator_count_ + finger_count_);
+  for (int g = 0; g < generator_count_; ++g) {
+    generator_column(g, column_);
+    for (int row = 0; row < rows; ++row) {
+      const double value = column_[static_cast<std::size_t>(row)];
+      if (value != 0.0) simplex_.set_coefficient(row, 1 + g, value);
     }
   }
+  const Wrench load = model_->load();
+  for (int row = 0; row < kWrenchRows; ++row) simplex_.set_rhs(row, load[row]);
+  for (int i = 0; i < finger_count_; ++i) {
+    const auto f = static_cast<std::size_t>(i);
+    simplex_.set_coefficient(kWrenchRows + i, slack_column(i), -1.0);
+    simplex_.set_rhs(kWrenchRows + i, finger_rhs_[f]);
+    simplex_.set_bounds(slack_column(i), 0.0, slack_upper_[f]);
+  }
+  simplex_.set_objective(r_column(), 1.0);
+}
+
+void CornerSolver::generator_column(int g, std::vector<double>& values) const {
+  const Generator& generator = generators_[static_cast<std::size_t>(g)];
+  values.assign(static_cast<std::size_t>(kWrenchRows + finger_count_), 0.0);
+  for (int row = 0; row < kWrenchRows; ++row)
+    values[static_cast<std::size_t>(row)] = generator.wrench[row];
+  if (generator.finger >= 0) values[static_cast<std::size_t>(kWrenchRows + generator.finger)] = 1.0;
+}
+
+// Consecutive steps of a move, and the rules' balances within one step, differ from the last
+// feasible basis in a few floor generators' friction and in the controls: those are swapped into
+// it (columns, right-hand sides, bounds). The basis stays if it is still feasible; the LPs'
+// optima do not depend on the basis they start from, only the pivots do.
+bool CornerSolver::warm_start() {
+  if (!warm_ || warm_generators_.size() != generators_.size() ||
+      warm_finger_count_ != finger_count_) {
+    return false;
+  }
+  int changed = 0;
+  for (std::size_t g = 0; g < generators_.size(); ++g) {
+    const Generator& now = generators_[g];
+    const Generator& then = warm_generators_[g];
+    if (now.finger != then.finger || now.vertex != then.vertex) return false;
+    if (now.wrench != then.wrench) ++changed;
+  }
+  // Each swap of a basic column is a pivot: past this many a fresh phase 1 is cheaper.
+  if (2 * changed > kWrenchRows + finger_count_) return false;
+  simplex_.restore(feasible_at_zero_);
+  for (int g = 0; g < generator_count_; ++g) {
+    const auto at = static_cast<std::size_t>(g);
+    if (generators_[at].wrench == warm_generators_[at].wrench) continue;
+    generator_column(g, column_);
+    if (!simplex_.replace_column(1 + g, column_)) return false;
+  }
+  for (int i = 0; i < finger_count_; ++i) {
+    const auto f = static_cast<std::size_t>(i);
+    simplex_.shift_rhs(kWrenchRows + i, finger_rhs_[f]);
+    simplex_.set_bounds(slack_column(i), 0.0, slack_upper_[f]);
+  }
+  return simplex_.primal_feasible();
+}
+
+void CornerSolver::remember_feasible_basis() {
+  simplex_.save(feasible_at_zero_);
+  warm_generators_ = generators_;
+  warm_finger_count_ = finger_count_;
+  warm_ = true;
 }
 
 void CornerSolver::set_controls(std::span<const FingerControl> controls) {
@@ -57,6 +110,7 @@ void CornerSolver::set_controls(std::span<const FingerControl> controls) {
 CornerSolver::CommandRange CornerSolver::command_range(int finger) {
   using Status = DenseSimplex::Status;
   const int row = kWrenchRows + finger;
+  build();
   set_command_column(row, -1.0);
   simplex_.set_rhs(row, 0.0);
   simplex_.set_bounds(r_column(), 0.0, model_->max_normal_force());
@@ -97,7 +151,6 @@ const CornerEvaluation& CornerSolver::evaluate(double stop_below,
   // Phase 1 with r held at 0: the undisturbed equilibrium, common to every corner.
   e.outcome = undisturbed();
   if (e.outcome != CornerEvaluation::Outcome::kSolved) return e;
-  simplex_.save(feasible_at_zero_);
 
   e.z = kZCap;
   int binding = first_corner_;
@@ -133,10 +186,17 @@ const CornerEvaluation& CornerSolver::evaluate(double stop_below,
 }
 
 CornerEvaluation::Outcome CornerSolver::undisturbed() {
-  simplex_.set_bounds(r_column(), 0.0, 0.0);
   ++solves_;
+  if (warm_start()) {
+    ++warm_starts_;
+    remember_feasible_basis();
+    return CornerEvaluation::Outcome::kSolved;
+  }
+  build();
+  simplex_.set_bounds(r_column(), 0.0, 0.0);
   switch (simplex_.find_feasible_basis()) {
     case DenseSimplex::Status::kOptimal:
+      remember_feasible_basis();
       return CornerEvaluation::Outcome::kSolved;
     case DenseSimplex::Status::kInfeasible:
       record_infeasibility();

@@ -70,6 +70,8 @@ class CornerSolver {
 
   int finger_count() const { return finger_count_; }
   std::int64_t solves() const { return solves_; }
+  // Phase 1s answered from the last feasible basis, without a phase 1 of their own.
+  std::int64_t warm_starts() const { return warm_starts_; }
   std::int64_t pivots() const { return simplex_.pivots(); }
 
  private:
@@ -83,19 +85,30 @@ class CornerSolver {
   CornerSolve solve_corner(int corner, bool at_phase_one_basis, double cap, double& z);
   void record_infeasibility();
   void set_command_column(int finger_row, double value);
+  void build();
+  void generator_column(int g, std::vector<double>& values) const;
+  bool warm_start();
+  void remember_feasible_basis();
 
   const ContactModel* model_;
   DenseSimplex simplex_;
-  DenseSimplex::Snapshot feasible_at_zero_;  // the phase-1 basis, r = 0
+  DenseSimplex::Snapshot feasible_at_zero_;  // the last feasible basis, r = 0
+  std::vector<Generator> warm_generators_;   // the generators feasible_at_zero_ holds
+  int warm_finger_count_ = 0;
+  bool warm_ = false;                  // feasible_at_zero_ holds a feasible basis
+  std::vector<Generator> generators_;  // as loaded
   int generator_count_ = 0;
   int finger_count_ = 0;
   std::vector<double> corner_column_;  // scratch: the r column of one corner
   std::vector<ControlMode> modes_;     // scratch for set_controls(FingerControl)
   std::vector<double> commands_;
-  std::vector<double> finger_rhs_;  // the finger rows' right-hand sides as set
-  int first_corner_ = 0;            // the corner that bound last time
+  std::vector<double> finger_rhs_;   // the finger rows' right-hand sides as set
+  std::vector<double> slack_upper_;  // the finger slacks' upper bounds as set
+  std::vector<double> column_;       // scratch: one generator's column
+  int first_corner_ = 0;             // the corner that bound last time
   CornerEvaluation evaluation_;
   std::int64_t solves_ = 0;
+  std::int64_t warm_starts_ = 0;
 };
 
 }  // namespace graspless::mechanics

@@ -387,6 +387,19 @@ bool DenseSimplex::install_column(int column, const std::vector<double>& entry) 
   return true;
 }
 
+void DenseSimplex::shift_rhs(int row_index, double value) {
+  assert(phase_ != kNoBasis);
+  const auto i = static_cast<std::size_t>(row_index);
+  const double delta = value - rhs_[i];
+  if (delta == 0.0) return;
+  rhs_[i] = value;
+  // B^-1 e_i is artificial column i times its sign.
+  const double scaled = delta * artificial_sign_[i];
+  const int artificial = columns_ + row_index;
+  for (int r = 0; r < rows_; ++r)
+    basic_values_[static_cast<std::size_t>(r)] += scaled * row(r)[artificial];
+}
+
 bool DenseSimplex::primal_feasible() const {
   for (int r = 0; r < rows_; ++r) {
     const auto b = static_cast<std::size_t>(basis_[static_cast<std::size_t>(r)]);
@@ -397,7 +410,12 @@ bool DenseSimplex::primal_feasible() const {
 }
 
 void DenseSimplex::save(Snapshot& snapshot) const {
+  snapshot.rows = rows_;
+  snapshot.columns = columns_;
+  snapshot.artificial_sign = artificial_sign_;
+  snapshot.cost = cost_;
   snapshot.matrix = matrix_;
+  snapshot.rhs = rhs_;
   snapshot.tableau = tableau_;
   snapshot.basic_values = basic_values_;
   snapshot.reduced_costs = reduced_costs_;
@@ -411,8 +429,18 @@ void DenseSimplex::save(Snapshot& snapshot) const {
 }
 
 void DenseSimplex::restore(const Snapshot& snapshot) {
-  assert(snapshot.tableau.size() == tableau_.size());
+  if (snapshot.rows != rows_ || snapshot.columns != columns_) {
+    rows_ = snapshot.rows;
+    columns_ = snapshot.columns;
+    width_ = rows_ + columns_;
+    start_values_.assign(static_cast<std::size_t>(columns_), 0.0);
+    gaps_.assign(static_cast<std::size_t>(rows_), 0.0);
+    speeds_.assign(static_cast<std::size_t>(rows_), 0.0);
+  }
+  artificial_sign_ = snapshot.artificial_sign;
+  cost_ = snapshot.cost;
   matrix_ = snapshot.matrix;
+  rhs_ = snapshot.rhs;
   tableau_ = snapshot.tableau;
   basic_values_ = snapshot.basic_values;
   reduced_costs_ = snapshot.reduced_costs;

@@ -24,9 +24,15 @@ class DenseSimplex {
   static constexpr double kInfinity = std::numeric_limits<double>::infinity();
   enum class Status { kOptimal, kInfeasible, kUnbounded, kIterationLimit };
 
-  // A saved basis and tableau: restore() returns to it in one copy.
+  // A saved problem, basis and tableau: restore() returns to it in one copy, whatever the
+  // simplex solved in between.
   struct Snapshot {
+    int rows = 0;
+    int columns = 0;
+    std::vector<double> artificial_sign;
+    std::vector<double> cost;
     std::vector<double> matrix;
+    std::vector<double> rhs;
     std::vector<double> tableau;
     std::vector<double> basic_values;
     std::vector<double> reduced_costs;
@@ -64,6 +70,9 @@ class DenseSimplex {
   // The same, with the negation of another column's current coefficients (a mirror column).
   bool replace_column_with_negation(int column, int source);
   bool primal_feasible() const;
+  // A new right-hand side for one row, keeping the basis (the basic values follow); it may leave
+  // the basis primal infeasible.
+  void shift_rhs(int row, double value);
 
   void save(Snapshot& snapshot) const;
   void restore(const Snapshot& snapshot);

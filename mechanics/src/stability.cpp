@@ -162,8 +162,8 @@ StabilityEvaluator::StabilityEvaluator(StabilityEvaluator&&) noexcept = default;
 StabilityEvaluator& StabilityEvaluator::operator=(StabilityEvaluator&&) noexcept = default;
 
 std::int64_t StabilityEvaluator::lp_solves() const {
-  return impl_->corners.solves() + impl_->planar_corners.solves() + impl_->search.master_solves() +
-         impl_->spread_solver.solves() + impl_->reference_solves;
+  return impl_->corners.solves() + impl_->planar_corners.solves() + impl_->drag_corners.solves() +
+         impl_->search.master_solves() + impl_->spread_solver.solves() + impl_->reference_solves;
 }
 
 std::int64_t StabilityEvaluator::reference_fallbacks() const { return impl_->fallbacks; }

@@ -33,6 +33,7 @@ struct StabilityEvaluator::Impl {
         model(s, b),
         corners(model),
         planar_corners(model),
+        drag_corners(model),
         spread_solver(model),
         search(s.fingers.max_normal_force) {}
 
@@ -137,7 +138,9 @@ struct StabilityEvaluator::Impl {
   const Body* body;
   ContactModel model;
   CornerSolver corners;
+  // Their own solvers, so that each keeps its last feasible basis for the next step.
   CornerSolver planar_corners;  // for planar_equilibrium()
+  CornerSolver drag_corners;    // for drag_carried_by_pushers()
   ForceSpreadSolver spread_solver;
   CommandSearch search;
   std::vector<Generator> generators;

@@ -78,9 +78,9 @@ bool StabilityEvaluator::Impl::drag_carried_by_pushers(const Pose& pose,
                                                        std::span<const FingerControl> controls) {
   model.build_generators(pose, step, fingers, drag_generators,
                          ContactModel::FingerFriction::kHorizontalWithoutPressingFriction);
-  planar_corners.load_step(drag_generators, static_cast<int>(fingers.size()));
-  planar_corners.set_controls(controls);
-  const CornerEvaluation::Outcome outcome = planar_corners.undisturbed();
+  drag_corners.load_step(drag_generators, static_cast<int>(fingers.size()));
+  drag_corners.set_controls(controls);
+  const CornerEvaluation::Outcome outcome = drag_corners.undisturbed();
   if (outcome != CornerEvaluation::Outcome::kFailed) {
     return outcome == CornerEvaluation::Outcome::kSolved;
   }

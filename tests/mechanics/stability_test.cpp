@@ -1166,6 +1166,47 @@ TEST(DenseSimplex, ReplacesAColumnAndRestoresASnapshot) {
   EXPECT_NEAR(lp.value(0), 2.0, 1e-12);
 }
 
+// A right-hand side changed in a solved basis moves the basic values as a fresh load would; a
+// snapshot restores its own problem even after the simplex was reset to another shape.
+TEST(DenseSimplex, ShiftsARightHandSideAndRestoresAcrossShapes) {
+  // max x + y  s.t.  x + 2y + s1 = b0,  3x + y + s2 = 6, all in [0, 10].
+  const auto load = [](DenseSimplex& lp, double b0) {
+    lp.reset(2, 4);
+    lp.set_coefficient(0, 0, 1);
+    lp.set_coefficient(0, 1, 2);
+    lp.set_coefficient(0, 2, 1);
+    lp.set_coefficient(1, 0, 3);
+    lp.set_coefficient(1, 1, 1);
+    lp.set_coefficient(1, 3, 1);
+    lp.set_rhs(0, b0);
+    lp.set_rhs(1, 6);
+    for (int j = 0; j < 4; ++j) lp.set_bounds(j, 0, 10);
+    lp.set_objective(0, 1);
+    lp.set_objective(1, 1);
+  };
+  DenseSimplex lp;
+  load(lp, 4);
+  ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+  DenseSimplex::Snapshot solved;
+  lp.save(solved);
+  lp.shift_rhs(0, 5);
+  ASSERT_TRUE(lp.primal_feasible());
+  ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+  DenseSimplex fresh;
+  load(fresh, 5);
+  ASSERT_EQ(fresh.maximize(), DenseSimplex::Status::kOptimal);
+  EXPECT_NEAR(lp.objective_value(), fresh.objective_value(), 1e-12);
+  EXPECT_NEAR(lp.value(0), fresh.value(0), 1e-12);
+  EXPECT_NEAR(lp.value(1), fresh.value(1), 1e-12);
+  lp.reset(3, 5);
+  lp.restore(solved);
+  EXPECT_NEAR(lp.objective_value(), 2.8, 1e-12);
+  EXPECT_NEAR(lp.row_dual(0), 0.4, 1e-12);
+  lp.shift_rhs(0, 5);
+  ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+  EXPECT_NEAR(lp.objective_value(), fresh.objective_value(), 1e-12);
+}
+
 TEST(DenseSimplex, TellsAColumnHeldBackByItsUpperBound) {
   // max x  s.t.  x + s = 4, x in [0, bound]: at bound 3 x stops there, nonbasic; at 5 the row
   // stops it at 4 and x is basic.
@@ -1240,6 +1281,51 @@ TEST(CornerSolver, CornersThatCannotLowerTheSmallestStopAtItExactly) {
   }
   EXPECT_GT(solved, 20);
   EXPECT_GT(left_out, solved);  // the cap ends most corners' solves
+}
+
+// Along a move the corner solver starts each phase 1 from the last feasible basis. With the
+// commands and modes changing on the way (some steps without an equilibrium), every step's
+// outcome and z are those of a solver built for that step alone.
+TEST(CornerSolver, WarmStartsAlongAMoveMatchColdSolves) {
+  const Scene scene;
+  const Body body(scene.object);
+  const ContactModel model(scene, body);
+  CornerSolver warm(model);
+  const std::vector<FingerLocation> fingers{{4, 0, 0}, {1, 1.0, -3}, {3, -1.0, -3}};
+  const std::array<std::vector<FingerControl>, 4> controls{{
+      {{F, 10.0}, {}, {}},
+      {{F, 12.0}, {}, {}},
+      {{F, 45.0}, {}, {}},
+      {{F, 6.0}, {F, 30.0}, {}},
+  }};
+  const Eigen::Vector3d step{0.1, 0.02, 0.004};
+  Pose pose{10, 10, 0.3};
+  std::vector<Generator> generators;
+  int feasible = 0;
+  int infeasible = 0;
+  for (int i = 0; i < 40; ++i) {
+    model.build_generators(pose, step, fingers, generators);
+    const auto& at = controls[static_cast<std::size_t>(i / 3) % controls.size()];
+    CornerSolver cold(model);
+    for (CornerSolver* solver : {&warm, &cold}) {
+      solver->load_step(generators, 3);
+      solver->set_controls(at);
+    }
+    const CornerEvaluation w = warm.evaluate(-1.0);
+    const CornerEvaluation c = cold.evaluate(-1.0);
+    ASSERT_EQ(w.outcome, c.outcome) << "step " << i;
+    if (c.outcome == CornerEvaluation::Outcome::kSolved) {
+      ++feasible;
+      EXPECT_TRUE(w.complete);
+      EXPECT_NEAR(w.z, c.z, 1e-9 * std::max(1.0, c.z)) << "step " << i;
+    } else {
+      ++infeasible;
+    }
+    pose = pose_plus(pose, step);
+  }
+  EXPECT_GT(feasible, 10);
+  EXPECT_GT(infeasible, 0);
+  EXPECT_GT(warm.warm_starts(), feasible / 2);
 }
 
 // A mirror column (the negation of another, as the force spread's sliding loads use) installed
