@@ -17,6 +17,18 @@ constexpr double kDegenerateStep = 1e-12;
 
 }  // namespace
 
+// The tableau's row updates are short loops over every column: wider vectors where the CPU has
+// them, chosen at load time. Without FMA, so each element gets the same rounding as in the
+// default build and plans do not depend on the machine.
+#if defined(__x86_64__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define GRASPLESS_WIDE_VECTORS __attribute__((target_clones("avx2", "default")))
+#endif
+#endif
+#ifndef GRASPLESS_WIDE_VECTORS
+#define GRASPLESS_WIDE_VECTORS
+#endif
+
 void DenseSimplex::reset(int rows, int columns) {
   rows_ = rows;
   columns_ = columns;
@@ -293,7 +305,7 @@ DenseSimplex::StepResult DenseSimplex::step(int entering, bool bland) {
   return length <= kDegenerateStep ? StepResult::kDegenerate : StepResult::kMoved;
 }
 
-void DenseSimplex::pivot(int pivot_row, int entering) {
+GRASPLESS_WIDE_VECTORS void DenseSimplex::pivot(int pivot_row, int entering) {
   const auto q = static_cast<std::size_t>(entering);
   double* p = row(pivot_row);
   const double scale = 1.0 / p[q];
