@@ -218,7 +218,7 @@ CornerEvaluation::Outcome CornerSolver::undisturbed() {
 CornerSolver::CornerSolve CornerSolver::solve_corner(int corner, bool at_phase_one_basis,
                                                      double cap, double& z) {
   if (cap <= 0.0) return CornerSolve::kAtLeastCap;  // r >= 0: nothing is smaller
-  if (!at_phase_one_basis) simplex_.restore(feasible_at_zero_);
+  if (!at_phase_one_basis) simplex_.restore_basis(feasible_at_zero_);
   const Wrench& d = model_->corners()[static_cast<std::size_t>(corner)];
   for (int row = 0; row < kWrenchRows; ++row)
     corner_column_[static_cast<std::size_t>(row)] = d[row];

@@ -453,6 +453,11 @@ void DenseSimplex::restore(const Snapshot& snapshot) {
   cost_ = snapshot.cost;
   matrix_ = snapshot.matrix;
   rhs_ = snapshot.rhs;
+  restore_basis(snapshot);
+}
+
+void DenseSimplex::restore_basis(const Snapshot& snapshot) {
+  assert(snapshot.rows == rows_ && snapshot.columns == columns_);
   tableau_ = snapshot.tableau;
   basic_values_ = snapshot.basic_values;
   reduced_costs_ = snapshot.reduced_costs;

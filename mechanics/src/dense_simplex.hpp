@@ -76,6 +76,10 @@ class DenseSimplex {
 
   void save(Snapshot& snapshot) const;
   void restore(const Snapshot& snapshot);
+  // restore() of the basis alone, for a snapshot of the problem loaded now whose columns and
+  // right-hand sides changed since only through replace_column(): the constraint matrix is not
+  // copied back (the next replace_column() rewrites the column that differs).
+  void restore_basis(const Snapshot& snapshot);
 
   double objective_value() const;
   double value(int column) const;
