@@ -1,0 +1,92 @@
+// The fast step check against the GLPK reference on the steps a planner actually takes: the plan's
+// moves in order, with one evaluator for all of them as in the search, so each LP starts from the
+// bases the previous steps left behind.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "graspless/mechanics/stability.hpp"
+#include "graspless/model/body.hpp"
+#include "graspless/planner/gmrrt.hpp"
+#include "reference_stability.hpp"
+#include "test_scenes.hpp"
+
+namespace graspless {
+namespace {
+
+struct MoveStepCase {
+  Pose from;
+  Eigen::Vector3d step;
+  std::vector<FingerLocation> fingers;
+  std::vector<FingerControl> controls;
+  double z = 0.0;
+  std::vector<FingerControl> previous;  // the controls in force before: none after a regrasp
+};
+
+std::vector<MoveStepCase> move_steps(const Plan& plan) {
+  std::vector<MoveStepCase> steps;
+  for (std::size_t i = 1; i < plan.path.size(); ++i) {
+    const Waypoint& to = plan.path[i];
+    if (to.action != WaypointAction::kMove || !to.z) continue;
+    const Waypoint& from = plan.path[i - 1];
+    MoveStepCase c{from.pose, pose_difference(from.pose, to.pose), {}, {}, *to.z, {}};
+    for (const PlannedFinger& finger : to.fingers) {
+      c.fingers.push_back(finger.location);
+      c.controls.push_back(finger.control);
+    }
+    if (from.action == WaypointAction::kMove) {
+      for (const PlannedFinger& finger : from.fingers) c.previous.push_back(finger.control);
+    }
+    steps.push_back(std::move(c));
+  }
+  return steps;
+}
+
+double relative(double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); }
+
+class RecordedSteps : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RecordedSteps, FastStepCheckMatchesGlpkAlongThePlan) {
+  Scene scene = testing::short_problem();
+  scene.planner.profile = GetParam();
+  int steps_checked = 0;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    planner::PlannerOptions options;
+    options.seed = seed;
+    const Plan plan = planner::plan_manipulation(scene, options);
+    ASSERT_TRUE(plan.reached) << "seed " << seed;
+    const Body body(scene.object);
+    mechanics::StabilityEvaluator fast(scene, body);
+    mechanics::ReferenceStabilityEvaluator reference(scene, body);
+    for (const MoveStepCase& c : move_steps(plan)) {
+      // The whole step check again, from other bases than the search's: the plan's controls.
+      const mechanics::StabilityResult again =
+          fast.evaluate_step(c.from, c.step, c.fingers, scene.planner.step_z_min(), c.previous);
+      EXPECT_EQ(again.outcome, StepOutcome::kAccepted) << "seed " << seed;
+      ASSERT_EQ(again.controls.size(), c.controls.size());
+      for (std::size_t f = 0; f < c.controls.size(); ++f) {
+        EXPECT_EQ(again.controls[f].mode, c.controls[f].mode) << "seed " << seed;
+        EXPECT_LT(relative(again.controls[f].normal_force, c.controls[f].normal_force), 1e-6)
+            << "seed " << seed;
+      }
+      const double z_fast = fast.evaluate_fixed(c.from, c.step, c.fingers, c.controls);
+      const double z_glpk = reference.evaluate_fixed(c.from, c.step, c.fingers, c.controls);
+      EXPECT_LT(relative(z_fast, z_glpk), 1e-6)
+          << "seed " << seed << ": " << z_fast << " vs " << z_glpk;
+      EXPECT_LT(relative(z_fast, c.z), 1e-6) << "seed " << seed << ": the plan says " << c.z;
+      const ForceRange range_fast = fast.force_range(c.from, c.step, c.fingers, c.controls);
+      const ForceRange range_glpk = reference.force_range(c.from, c.step, c.fingers, c.controls);
+      ASSERT_EQ(range_fast.equilibrium, range_glpk.equilibrium) << "seed " << seed;
+      EXPECT_LT(relative(range_fast.margin, range_glpk.margin), 1e-6) << "seed " << seed;
+      ++steps_checked;
+    }
+  }
+  EXPECT_GT(steps_checked, 30);
+}
+
+INSTANTIATE_TEST_SUITE_P(Profiles, RecordedSteps, ::testing::Values("fast", "paper"));
+
+}  // namespace
+}  // namespace graspless
