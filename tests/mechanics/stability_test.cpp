@@ -1076,10 +1076,8 @@ TEST(ThreadSafety, AnEvaluatorMayBeBuiltInOneThreadAndUsedInAnother) {
   evaluator.reset();
 }
 
-// The dense simplex on small LPs whose answers are known by hand.
-TEST(DenseSimplex, SolvesAProductionProblemWithDuals) {
-  // max x + y  s.t.  x + 2y + s1 = 4,  3x + y + s2 = 6: optimum (1.6, 1.2), duals (0.4, 0.2).
-  DenseSimplex lp;
+// max x + y  s.t.  x + 2y + s1 = b0,  3x + y + s2 = 6, every variable in [0, upper].
+void load_production_problem(DenseSimplex& lp, double b0, double upper = DenseSimplex::kInfinity) {
   lp.reset(2, 4);
   lp.set_coefficient(0, 0, 1);
   lp.set_coefficient(0, 1, 2);
@@ -1087,10 +1085,18 @@ TEST(DenseSimplex, SolvesAProductionProblemWithDuals) {
   lp.set_coefficient(1, 0, 3);
   lp.set_coefficient(1, 1, 1);
   lp.set_coefficient(1, 3, 1);
-  lp.set_rhs(0, 4);
+  lp.set_rhs(0, b0);
   lp.set_rhs(1, 6);
+  for (int j = 0; j < 4; ++j) lp.set_bounds(j, 0, upper);
   lp.set_objective(0, 1);
   lp.set_objective(1, 1);
+}
+
+// The dense simplex on small LPs whose answers are known by hand.
+TEST(DenseSimplex, SolvesAProductionProblemWithDuals) {
+  // b0 = 4: optimum (1.6, 1.2), duals (0.4, 0.2).
+  DenseSimplex lp;
+  load_production_problem(lp, 4);
   ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
   EXPECT_NEAR(lp.objective_value(), 2.8, 1e-12);
   EXPECT_NEAR(lp.value(0), 1.6, 1e-12);
@@ -1169,21 +1175,7 @@ TEST(DenseSimplex, ReplacesAColumnAndRestoresASnapshot) {
 // A right-hand side changed in a solved basis moves the basic values as a fresh load would; a
 // snapshot restores its own problem even after the simplex was reset to another shape.
 TEST(DenseSimplex, ShiftsARightHandSideAndRestoresAcrossShapes) {
-  // max x + y  s.t.  x + 2y + s1 = b0,  3x + y + s2 = 6, all in [0, 10].
-  const auto load = [](DenseSimplex& lp, double b0) {
-    lp.reset(2, 4);
-    lp.set_coefficient(0, 0, 1);
-    lp.set_coefficient(0, 1, 2);
-    lp.set_coefficient(0, 2, 1);
-    lp.set_coefficient(1, 0, 3);
-    lp.set_coefficient(1, 1, 1);
-    lp.set_coefficient(1, 3, 1);
-    lp.set_rhs(0, b0);
-    lp.set_rhs(1, 6);
-    for (int j = 0; j < 4; ++j) lp.set_bounds(j, 0, 10);
-    lp.set_objective(0, 1);
-    lp.set_objective(1, 1);
-  };
+  const auto load = [](DenseSimplex& lp, double b0) { load_production_problem(lp, b0, 10.0); };
   DenseSimplex lp;
   load(lp, 4);
   ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
