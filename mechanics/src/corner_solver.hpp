@@ -20,10 +20,11 @@ struct CornerEvaluation {
   };
   Outcome outcome = Outcome::kFailed;
   double z = kInfeasibleZ;  // min over the corners solved: the stability when `complete`
-  bool complete = false;    // all corners solved, so z is exact (it may still be below the
-                            // threshold, when the last corner was the one to fall below)
-  // Per corner solved, in solve order: the corner's largest r, and its supergradient with
-  // respect to each finger's command (the dual of the finger's normal-force row).
+  bool complete = false;    // every corner solved or shown not to lower z, so z is exact (it may
+                            // still be below the threshold, when the last corner fell below)
+  // Per corner solved to its optimum, in solve order: the corner's largest r, and its
+  // supergradient with respect to each finger's command (the dual of the finger's normal-force
+  // row).
   std::vector<int> corners;
   std::vector<double> corner_z;
   std::vector<double> slopes;  // [solved position * finger count + finger]
@@ -38,7 +39,8 @@ struct CornerEvaluation {
 //   0 <= r <= kZCap, x >= 0, with s_i in [0, Nmax] and rhs_i = 0 for a position finger and
 //   s_i = 0, rhs_i = N_i for a force finger.
 // The corners differ only in the r column and r = 0 is common to all, so phase 1 runs once with r
-// fixed at 0 and every corner starts from that basis with its own r column swapped in.
+// fixed at 0 (from the last feasible basis when the step and controls changed little since) and
+// every corner starts from that basis with its own r column swapped in.
 class CornerSolver {
  public:
   explicit CornerSolver(const ContactModel& model) : model_(&model) {}
@@ -62,7 +64,8 @@ class CornerSolver {
   // Solves the corners, the binding corner of the previous call first, stopping as soon as one
   // is below `stop_below` (pass -1 for the exact z). `lower_bounds`, when given, holds a proven
   // lower bound on each corner's z: a corner whose bound exceeds the smallest z so far cannot be
-  // the smallest and is skipped (z stays exact).
+  // the smallest and is skipped (z stays exact). A corner that reaches the smallest z so far is
+  // not recorded either, so every recorded corner value and slope is exact.
   const CornerEvaluation& evaluate(double stop_below, std::span<const double> lower_bounds = {});
   // Whether the equilibrium without disturbance exists (kSolved), by phase 1 alone: no corner
   // is solved. kInfeasible records the infeasibility certificate as evaluate() does.
