@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 
 namespace graspless::mechanics {
 namespace {
@@ -25,6 +26,48 @@ Eigen::MatrixXd non_linear_load_patterns(const std::vector<Eigen::Vector2d>& ver
   }
   Eigen::FullPivLU<Eigen::MatrixXd> lu(linear);
   return lu.kernel();  // n x (n - rank); a zero column when the kernel is trivial
+}
+
+// A balance this well conditioned is solved to far below the tolerances the spread is held to;
+// a worse one is left to the LPs.
+constexpr double kPointConditioning = 1e-7;
+// A multiplier this close outside its bound is accepted, as the simplex accepts it.
+constexpr double kBoundTolerance = 1e-9;
+// Past this far outside (relative to the loads), the one solution surely breaks the bound.
+constexpr double kSurelyOutside = 1e-6;
+
+// Gauss-Jordan with partial pivoting: `inverse` gets the inverse of the n x n matrix `a` (both
+// row-major with row stride `stride`; `a` is overwritten). False when a pivot vanishes.
+bool invert(int n, double* a, double* inverse, int stride) {
+  for (int row = 0; row < n; ++row) {
+    for (int c = 0; c < n; ++c) inverse[row * stride + c] = row == c ? 1.0 : 0.0;
+  }
+  for (int k = 0; k < n; ++k) {
+    int pivot = k;
+    for (int row = k + 1; row < n; ++row) {
+      if (std::abs(a[row * stride + k]) > std::abs(a[pivot * stride + k])) pivot = row;
+    }
+    if (a[pivot * stride + k] == 0.0) return false;
+    if (pivot != k) {
+      std::swap_ranges(a + pivot * stride, a + pivot * stride + n, a + k * stride);
+      std::swap_ranges(inverse + pivot * stride, inverse + pivot * stride + n,
+                       inverse + k * stride);
+    }
+    const double scale = 1.0 / a[k * stride + k];
+    for (int c = 0; c < n; ++c) {
+      a[k * stride + c] *= scale;
+      inverse[k * stride + c] *= scale;
+    }
+    for (int row = 0; row < n; ++row) {
+      const double factor = a[row * stride + k];
+      if (row == k || factor == 0.0) continue;
+      for (int c = 0; c < n; ++c) {
+        a[row * stride + c] -= factor * a[k * stride + c];
+        inverse[row * stride + c] -= factor * inverse[k * stride + c];
+      }
+    }
+  }
+  return true;
 }
 
 // The sliding vertices: those with a single floor generator (a vertex at the rotation centre has
@@ -215,6 +258,105 @@ bool ForceSpreadSolver::solve_support(const Eigen::MatrixXd& weights, Eigen::Ind
   return true;
 }
 
+// Rows as load() lays them out: the six equilibrium rows, one per force finger (its command),
+// then the floor-compliance rows. Columns: the generators only, a sliding load being one unknown
+// of either sign (the LPs' mirror columns only split it into two bounded parts).
+ForceSpreadSolver::PointSolve ForceSpreadSolver::solve_point(
+    std::span<const Generator> generators, std::span<const FingerControl> controls,
+    const SpreadModel& spread) {
+  const Eigen::MatrixXd& patterns = load_patterns(spread);
+  const auto force_fingers = std::count_if(controls.begin(), controls.end(), [](const auto& c) {
+    return c.mode == ControlMode::kForce;
+  });
+  const auto n = kWrenchRows + static_cast<int>(force_fingers + patterns.cols());
+  if (static_cast<int>(generators.size()) != n || n > kMaxPointRows ||
+      static_cast<int>(controls.size()) > kMaxPointRows) {
+    return PointSolve::kNotDeterminate;
+  }
+  double* m = point_matrix_.data();
+  std::fill(m, m + n * kMaxPointRows, 0.0);
+  const Wrench load = model_->load();
+  for (int row = 0; row < kWrenchRows; ++row) point_rhs_[static_cast<std::size_t>(row)] = load[row];
+  int next_row = kWrenchRows;
+  for (std::size_t i = 0; i < controls.size(); ++i) {
+    const bool force = controls[i].mode == ControlMode::kForce;
+    command_row_[i] = force ? next_row : -1;
+    if (force) point_rhs_[static_cast<std::size_t>(next_row++)] = controls[i].normal_force;
+  }
+  for (int row = next_row; row < n; ++row) point_rhs_[static_cast<std::size_t>(row)] = 0.0;
+  vertex_generators_.assign(model_->body().footprint().size(), 0);
+  for (int c = 0; c < n; ++c) {
+    const Generator& g = generators[static_cast<std::size_t>(c)];
+    for (int row = 0; row < kWrenchRows; ++row) m[row * kMaxPointRows + c] = g.wrench[row];
+    if (g.finger >= 0 && command_row_[static_cast<std::size_t>(g.finger)] >= 0) {
+      m[command_row_[static_cast<std::size_t>(g.finger)] * kMaxPointRows + c] = 1.0;
+    }
+    if (g.vertex < 0) continue;
+    ++vertex_generators_[static_cast<std::size_t>(g.vertex)];
+    for (Eigen::Index p = 0; p < patterns.cols(); ++p) {
+      m[(next_row + static_cast<int>(p)) * kMaxPointRows + c] = patterns(g.vertex, p);
+    }
+  }
+  double norm = 0.0;  // the matrix's 1-norm, before invert() overwrites it
+  for (int c = 0; c < n; ++c) {
+    double column = 0.0;
+    for (int row = 0; row < n; ++row) column += std::abs(m[row * kMaxPointRows + c]);
+    norm = std::max(norm, column);
+  }
+  double* inverse = point_inverse_.data();
+  if (!invert(n, m, inverse, kMaxPointRows)) return PointSolve::kNotDeterminate;
+  double inverse_norm = 0.0;
+  for (int c = 0; c < n; ++c) {
+    double column = 0.0;
+    for (int row = 0; row < n; ++row) column += std::abs(inverse[row * kMaxPointRows + c]);
+    inverse_norm = std::max(inverse_norm, column);
+  }
+  if (!(norm * inverse_norm * kPointConditioning < 1.0)) return PointSolve::kNotDeterminate;
+  double scale = 1.0;
+  for (int row = 0; row < n; ++row) {
+    double value = 0.0;
+    for (int k = 0; k < n; ++k) {
+      value += inverse[row * kMaxPointRows + k] * point_rhs_[static_cast<std::size_t>(k)];
+    }
+    point_[static_cast<std::size_t>(row)] = value;
+    scale = std::max(scale, std::abs(point_rhs_[static_cast<std::size_t>(row)]));
+  }
+  const double bound = multiplier_bound(*model_);
+  const double outside = kSurelyOutside * scale;
+  bool unclear = false;
+  for (int c = 0; c < n; ++c) {
+    const Generator& g = generators[static_cast<std::size_t>(c)];
+    // A sliding vertex (its vertex has this generator alone) may pull, with free sliding loads.
+    const bool free = spread.free_sliding_loads && g.vertex >= 0 &&
+                      vertex_generators_[static_cast<std::size_t>(g.vertex)] == 1;
+    const double lower = free ? -bound : 0.0;
+    const double value = point_[static_cast<std::size_t>(c)];
+    if (!std::isfinite(value)) return PointSolve::kNotDeterminate;
+    if (value < lower - outside || value > bound + outside) return PointSolve::kNoEquilibrium;
+    unclear = unclear || value < lower - kBoundTolerance || value > bound + kBoundTolerance;
+  }
+  return unclear ? PointSolve::kNotDeterminate : PointSolve::kPoint;
+}
+
+double ForceSpreadSolver::point_finger_force(std::span<const Generator> generators,
+                                             int finger) const {
+  double force = 0.0;
+  for (std::size_t c = 0; c < generators.size(); ++c) {
+    if (generators[c].finger == finger) force += point_[c];
+  }
+  return force;
+}
+
+double ForceSpreadSolver::point_support(std::span<const Generator> generators,
+                                        const Eigen::MatrixXd& weights, Eigen::Index edge) const {
+  double support = 0.0;
+  for (std::size_t c = 0; c < generators.size(); ++c) {
+    const int vertex = generators[c].vertex;
+    if (vertex >= 0) support += weights(edge, vertex) * point_[c];
+  }
+  return support;
+}
+
 const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generators,
                                             std::span<const FingerControl> controls,
                                             const SpreadModel& spread, double stop_below) {
@@ -225,7 +367,18 @@ const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generator
   s.margin = kZCap;
   s.binding_finger = -1;
   s.lowest_support.reset();
-  if (!reload_columns(generators, controls, spread)) {
+  const PointSolve point =
+      solve_points_ ? solve_point(generators, controls, spread) : PointSolve::kNotDeterminate;
+  if (point == PointSolve::kNoEquilibrium) {
+    ++point_solves_;
+    s.outcome = ForceSpread::Outcome::kNoEquilibrium;
+    s.margin = kInfeasibleZ;
+    return s;
+  }
+  const bool at_point = point == PointSolve::kPoint;
+  if (at_point) {
+    ++point_solves_;
+  } else if (!reload_columns(generators, controls, spread)) {
     load(generators, controls, spread);
     ++solves_;
     const DenseSimplex::Status status = simplex_.find_feasible_basis();
@@ -256,7 +409,9 @@ const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generator
     double support = kZCap;
     for (Eigen::Index edge = 0; edge < weights.rows(); ++edge) {
       double lowest = 0.0;
-      if (!solve_support(weights, edge, lowest)) {
+      if (at_point) {
+        lowest = point_support(generators, weights, edge);
+      } else if (!solve_support(weights, edge, lowest)) {
         s.outcome = ForceSpread::Outcome::kFailed;
         feasible_basis_ = false;
         return s;
@@ -274,7 +429,9 @@ const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generator
   for (std::size_t i = 0; i < n; ++i) {
     if (controls[i].mode == ControlMode::kForce) continue;
     const int finger = static_cast<int>(i);
-    if (!solve_bound(finger, -1.0, s.lowest[i]) || !solve_bound(finger, 1.0, s.highest[i])) {
+    if (at_point) {
+      s.lowest[i] = s.highest[i] = point_finger_force(generators, finger);
+    } else if (!solve_bound(finger, -1.0, s.lowest[i]) || !solve_bound(finger, 1.0, s.highest[i])) {
       s.outcome = ForceSpread::Outcome::kFailed;
       feasible_basis_ = false;
       return s;

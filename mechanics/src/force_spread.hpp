@@ -13,6 +13,7 @@
 // the free forces are resolved.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -53,7 +54,10 @@ struct ForceSpread {
 
 class ForceSpreadSolver {
  public:
-  explicit ForceSpreadSolver(const ContactModel& model) : model_(&model) {}
+  // `solve_points`: answer a determinate balance (see solve_point) by one linear solve. Off,
+  // every spread is found by its LPs (the tests compare the two).
+  explicit ForceSpreadSolver(const ContactModel& model, bool solve_points = true)
+      : model_(&model), solve_points_(solve_points) {}
 
   // `generators`: the step's, as ContactModel::build_generators makes them (with the
   // fingertip friction the planner allows). Stops as soon as the margin is below `stop_below`
@@ -63,8 +67,26 @@ class ForceSpreadSolver {
                            double stop_below);
 
   std::int64_t solves() const { return solves_; }
+  // Spreads answered by one linear solve, without an LP.
+  std::int64_t point_solves() const { return point_solves_; }
 
  private:
+  enum class PointSolve {
+    kPoint,           // the balance has one solution, within the bounds: point_ holds it
+    kNoEquilibrium,   // its one solution breaks a bound
+    kNotDeterminate,  // not square, near singular, or too close to a bound to tell: use the LPs
+  };
+  // A balance with as many unknowns as equations (each sliding load counted once, whatever
+  // its sign may be) and a well-conditioned matrix has one solution: the equilibria are that
+  // point or none, and every range of the spread is its value there.
+  PointSolve solve_point(std::span<const Generator> generators,
+                         std::span<const FingerControl> controls, const SpreadModel& spread);
+  // Over point_, the normal force finger `finger` exerts and the load the footprint carries
+  // away from `edge`.
+  double point_finger_force(std::span<const Generator> generators, int finger) const;
+  double point_support(std::span<const Generator> generators, const Eigen::MatrixXd& weights,
+                       Eigen::Index edge) const;
+
   void load(std::span<const Generator> generators, std::span<const FingerControl> controls,
             const SpreadModel& spread);
   // Swaps changed generator columns into the last feasible basis; false when the problem's
@@ -106,7 +128,17 @@ class ForceSpreadSolver {
   Eigen::MatrixXd support_weights_;
   Eigen::MatrixXd no_patterns_;
   ForceSpread spread_;
+  bool solve_points_ = true;
+  // solve_point's scratch: the balance (one column per generator), row-major, and its inverse.
+  static constexpr int kMaxPointRows = 16;
+  std::array<double, kMaxPointRows * kMaxPointRows> point_matrix_{};
+  std::array<double, kMaxPointRows * kMaxPointRows> point_inverse_{};
+  std::array<double, kMaxPointRows> point_rhs_{};
+  std::array<int, kMaxPointRows> command_row_{};  // per finger, its command's row or -1
+  std::vector<int> vertex_generators_;            // per footprint vertex, its generators
+  std::array<double, kMaxPointRows> point_{};     // solve_point's solution, per generator
   std::int64_t solves_ = 0;
+  std::int64_t point_solves_ = 0;
 };
 
 }  // namespace graspless::mechanics

@@ -18,6 +18,7 @@
 #include "contact_model.hpp"
 #include "corner_solver.hpp"
 #include "dense_simplex.hpp"
+#include "force_spread.hpp"
 #include "graspless/model/body.hpp"
 #include "graspless/model/scene.hpp"
 #include "reference_stability.hpp"
@@ -1318,6 +1319,57 @@ TEST(CornerSolver, WarmStartsAlongAMoveMatchColdSolves) {
   EXPECT_GT(feasible, 10);
   EXPECT_GT(infeasible, 0);
   EXPECT_GT(warm.warm_starts(), feasible / 2);
+}
+
+// Two side fingers with horizontal friction, one of them force-controlled, make a balance with as
+// many unknowns as equations: the spread is answered by one linear solve. Over random placements
+// and steps (with and without free sliding loads, some without an equilibrium), that answer is
+// the LPs' in every field, and most spreads were answered that way.
+TEST(ForceSpreadSolver, ADeterminateBalanceSolvedDirectlyMatchesItsLps) {
+  const Scene scene;
+  const Body body(scene.object);
+  const ContactModel model(scene, body);
+  ForceSpreadSolver direct(model);
+  ForceSpreadSolver lps(model, /*solve_points=*/false);
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> face(0, 3);  // the side faces
+  std::vector<Generator> generators;
+  int solved = 0;
+  int without_equilibrium = 0;
+  for (int n = 0; n < 900; ++n) {
+    const std::vector<FingerLocation> fingers{{face(random), 2.0 * unit(random), -3.0},
+                                              {face(random), 2.0 * unit(random), -3.0}};
+    const std::vector<FingerControl> controls{{F, 25.0 + 20.0 * unit(random)}, {}};
+    const Eigen::Vector3d step(unit(random), unit(random), 0.05 * unit(random));
+    model.build_generators(Pose{}, step, fingers, generators,
+                           ContactModel::FingerFriction::kHorizontal);
+    SpreadModel spread;
+    spread.free_sliding_loads = n % 3 != 0;
+    const ForceSpread a = direct.solve(generators, controls, spread, -kZCap);
+    const ForceSpread b = lps.solve(generators, controls, spread, -kZCap);
+    ASSERT_EQ(a.outcome, b.outcome) << "case " << n;
+    if (b.outcome != ForceSpread::Outcome::kSolved) {
+      ++without_equilibrium;
+      continue;
+    }
+    ++solved;
+    EXPECT_NEAR(a.margin, b.margin, 1e-9 * std::max(1.0, std::abs(b.margin))) << "case " << n;
+    EXPECT_EQ(a.binding_finger, b.binding_finger) << "case " << n;
+    ASSERT_EQ(a.lowest_support.has_value(), b.lowest_support.has_value()) << "case " << n;
+    if (b.lowest_support) {
+      EXPECT_NEAR(*a.lowest_support, *b.lowest_support, 1e-9) << "case " << n;
+    }
+    for (std::size_t i = 0; i < fingers.size(); ++i) {
+      EXPECT_NEAR(a.lowest[i], b.lowest[i], 1e-9) << "case " << n;
+      EXPECT_NEAR(a.highest[i], b.highest[i], 1e-9) << "case " << n;
+    }
+  }
+  EXPECT_GT(solved, 150);
+  EXPECT_GT(without_equilibrium, 150);
+  EXPECT_EQ(lps.point_solves(), 0);
+  EXPECT_GT(direct.point_solves(), 600);
+  EXPECT_LT(direct.solves(), lps.solves() / 4);
 }
 
 // A mirror column (the negation of another, as the force spread's sliding loads use) installed
