@@ -53,18 +53,15 @@ bool invert(int n, double* a, double* inverse, int stride) {
       std::swap_ranges(inverse + pivot * stride, inverse + pivot * stride + n,
                        inverse + k * stride);
     }
+    // Columns left of k are already eliminated in every row: the updates of `a` start at k.
     const double scale = 1.0 / a[k * stride + k];
-    for (int c = 0; c < n; ++c) {
-      a[k * stride + c] *= scale;
-      inverse[k * stride + c] *= scale;
-    }
+    for (int c = k; c < n; ++c) a[k * stride + c] *= scale;
+    for (int c = 0; c < n; ++c) inverse[k * stride + c] *= scale;
     for (int row = 0; row < n; ++row) {
       const double factor = a[row * stride + k];
       if (row == k || factor == 0.0) continue;
-      for (int c = 0; c < n; ++c) {
-        a[row * stride + c] -= factor * a[k * stride + c];
-        inverse[row * stride + c] -= factor * inverse[k * stride + c];
-      }
+      for (int c = k; c < n; ++c) a[row * stride + c] -= factor * a[k * stride + c];
+      for (int c = 0; c < n; ++c) inverse[row * stride + c] -= factor * inverse[k * stride + c];
     }
   }
   return true;
