@@ -4,6 +4,13 @@
 #include <cassert>
 
 namespace graspless::mechanics {
+namespace {
+
+// Pivots and bound flips a search for a point with r at the cap may take before the corner is
+// solved instead.
+constexpr int kCertificateSteps = 6;
+
+}  // namespace
 
 void CornerSolver::load_step(std::span<const Generator> generators, int finger_count) {
   generators_.assign(generators.begin(), generators.end());
@@ -157,9 +164,15 @@ const CornerEvaluation& CornerSolver::evaluate(double stop_below,
   int skipped = 0;
   bool at_phase_one_basis = true;
   for (int t = 0; t < kCorners; ++t) {
-    // The corner that bound last time first: the likeliest to bind (or fail) again.
-    const int corner = t == 0 ? first_corner_ : (t <= first_corner_ ? t - 1 : t);
+    // The corner that bound last time first: the likeliest to bind (or fail) again. Then in
+    // Gray order, each corner one sign apart from the one before, so that where a solve ended is
+    // most often a point that shows the next corner reaches the cap.
+    const int corner = first_corner_ ^ (t ^ (t >> 1));
     if (!lower_bounds.empty() && lower_bounds[static_cast<std::size_t>(corner)] > e.z) {
+      ++skipped;
+      continue;
+    }
+    if (!at_phase_one_basis && reaches_cap_where_the_last_ended(corner, e.z)) {
       ++skipped;
       continue;
     }
@@ -235,6 +248,29 @@ CornerSolver::CornerSolve CornerSolver::solve_corner(int corner, bool at_phase_o
   e.corner_z.push_back(z);
   for (int i = 0; i < finger_count_; ++i) e.slopes.push_back(simplex_.row_dual(kWrenchRows + i));
   return CornerSolve::kSolved;
+}
+
+// The last solve ended at a feasible point of its corner's LP. With this corner's disturbance
+// in r's column and r held at the cap, that basis is a start for a search for a feasible point
+// of this corner's LP with r = cap: a few pivots that bring rows back inside their bounds, the
+// objective not considered. Such a point and the phase-1 point (r = 0, feasible for every
+// corner) bound a segment of feasible points with r from 0 to the cap: this corner's largest r
+// is at least the cap, as its capped solve would have found, and nothing of it is recorded
+// either way. The search ends at such a point, the start for the next corner's.
+bool CornerSolver::reaches_cap_where_the_last_ended(int corner, double cap) {
+  if (cap <= 0.0) return true;  // r >= 0: nothing is smaller
+  const Wrench& d = model_->corners()[static_cast<std::size_t>(corner)];
+  for (int row = 0; row < kWrenchRows; ++row)
+    corner_column_[static_cast<std::size_t>(row)] = d[row];
+  ++solves_;
+  if (!simplex_.replace_column(r_column(), corner_column_)) return false;
+  simplex_.set_bounds(r_column(), cap, cap);
+  if (simplex_.restore_feasibility(r_column(), kCertificateSteps) !=
+      DenseSimplex::Status::kOptimal) {
+    return false;
+  }
+  ++certified_at_cap_;
+  return true;
 }
 
 // Phase 1 maximised -w, so its row duals y satisfy -w(N') <= -w(N) + y . (N' - N).

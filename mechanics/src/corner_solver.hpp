@@ -62,10 +62,11 @@ class CornerSolver {
   CommandRange command_range(int finger);
 
   // Solves the corners, the binding corner of the previous call first, stopping as soon as one
-  // is below `stop_below` (pass -1 for the exact z). `lower_bounds`, when given, holds a proven
-  // lower bound on each corner's z: a corner whose bound exceeds the smallest z so far cannot be
-  // the smallest and is skipped (z stays exact). A corner that reaches the smallest z so far is
-  // not recorded either, so every recorded corner value and slope is exact.
+  // is below `stop_below` (pass -1 for the exact z). A corner is not solved when the point the
+  // last solve ended at shows that it reaches the smallest z so far. `lower_bounds`, when given,
+  // holds a proven lower bound on each corner's z: a corner whose bound exceeds the smallest z so
+  // far cannot be the smallest and is skipped (z stays exact). A corner that reaches the smallest z
+  // so far is not recorded either, so every recorded corner value and slope is exact.
   const CornerEvaluation& evaluate(double stop_below, std::span<const double> lower_bounds = {});
   // Whether the equilibrium without disturbance exists (kSolved), by phase 1 alone: no corner
   // is solved. kInfeasible records the infeasibility certificate as evaluate() does.
@@ -75,6 +76,9 @@ class CornerSolver {
   std::int64_t solves() const { return solves_; }
   // Phase 1s answered from the last feasible basis, without a phase 1 of their own.
   std::int64_t warm_starts() const { return warm_starts_; }
+  // Corners shown to reach the cap where the last corner's solve ended, without a solve of
+  // their own.
+  std::int64_t certified_at_cap() const { return certified_at_cap_; }
   std::int64_t pivots() const { return simplex_.pivots(); }
 
  private:
@@ -86,6 +90,11 @@ class CornerSolver {
     kFailed,
   };
   CornerSolve solve_corner(int corner, bool at_phase_one_basis, double cap, double& z);
+  // Whether a few pivots from where the last corner's search or solve ended, with this
+  // corner's disturbance in r's column, find a feasible point with r at the cap: then this
+  // corner's largest r is at least the cap. Leaves the simplex at that point, or anywhere when
+  // false (the next solve restores the phase-1 basis).
+  bool reaches_cap_where_the_last_ended(int corner, double cap);
   void record_infeasibility();
   void set_command_column(int finger_row, double value);
   void build();
@@ -112,6 +121,7 @@ class CornerSolver {
   CornerEvaluation evaluation_;
   std::int64_t solves_ = 0;
   std::int64_t warm_starts_ = 0;
+  std::int64_t certified_at_cap_ = 0;
 };
 
 }  // namespace graspless::mechanics

@@ -178,6 +178,71 @@ DenseSimplex::Status DenseSimplex::maximize() {
   return iterate();
 }
 
+// A dual simplex without costs: the leaving row is the one furthest outside its bounds and it
+// leaves at the bound it broke; the entering column is the one that moves it fastest towards
+// that bound (the largest pivot). A column whose range is shorter than the move flips instead.
+DenseSimplex::Status DenseSimplex::restore_feasibility(int held, int step_limit) {
+  assert(phase_ == kPhaseTwo);
+  for (int steps = 0;; ++steps) {
+    int worst = -1;
+    double violation = kPrimalTolerance;
+    double target = 0.0;
+    for (int r = 0; r < rows_; ++r) {
+      const auto i = static_cast<std::size_t>(r);
+      const auto b = static_cast<std::size_t>(basis_[i]);
+      const double x = basic_values_[i];
+      if (lower_[b] - x > violation) {
+        worst = r;
+        violation = lower_[b] - x;
+        target = lower_[b];
+      } else if (x - upper_[b] > violation) {
+        worst = r;
+        violation = x - upper_[b];
+        target = upper_[b];
+      }
+    }
+    if (worst < 0) return Status::kOptimal;
+    if (steps == step_limit) return Status::kIterationLimit;
+    const auto w = static_cast<std::size_t>(worst);
+    const double towards = target > basic_values_[w] ? 1.0 : -1.0;
+    // Moving nonbasic column j by +1 in its free direction changes the row's value by
+    // -t[j] * direction.
+    const double* t = row(worst);
+    int entering = -1;
+    double best = kPivotTolerance;
+    for (int j = 0; j < width_; ++j) {
+      const auto c = static_cast<std::size_t>(j);
+      if (row_of_[c] >= 0 || j == held || !(upper_[c] > lower_[c])) continue;
+      const double direction = at_upper_[c] ? -1.0 : 1.0;
+      const double rate = -t[j] * direction * towards;
+      if (rate > best) {
+        best = rate;
+        entering = j;
+      }
+    }
+    if (entering < 0) return Status::kInfeasible;
+    const auto q = static_cast<std::size_t>(entering);
+    const double direction = at_upper_[q] ? -1.0 : 1.0;
+    double length = violation / best;
+    const double range = upper_[q] - lower_[q];
+    const bool flip = length >= range;
+    if (flip) length = range;
+    for (int r = 0; r < rows_; ++r) {
+      basic_values_[static_cast<std::size_t>(r)] -= length * direction * row(r)[q];
+    }
+    if (flip) {
+      at_upper_[q] = at_upper_[q] ? 0 : 1;
+      continue;
+    }
+    const double entering_value = nonbasic_value(entering) + direction * length;
+    const auto out = static_cast<std::size_t>(basis_[w]);
+    at_upper_[out] = target == upper_[out] && target != lower_[out] ? 1 : 0;
+    row_of_[out] = -1;
+    pivot(worst, entering);
+    basic_values_[w] = entering_value;
+  }
+}
+
 DenseSimplex::Status DenseSimplex::iterate() {
   const int limit = 50 * (rows_ + width_);
   int degenerate_pivots = 0;

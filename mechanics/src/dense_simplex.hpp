@@ -61,6 +61,12 @@ class DenseSimplex {
   Status find_feasible_basis();
   // Phase 2 from the current feasible basis.
   Status maximize();
+  // From a basis whose basic values may break their bounds (after replace_column(), set_bounds()
+  // or shift_rhs()), pivots the furthest-out row to its bound until every row keeps its bounds
+  // (kOptimal: a feasible basis, the objective not considered), in at most `step_limit` pivots
+  // and bound flips. Column `held` keeps its value. kInfeasible: a row that no column can bring
+  // inside proves there is no feasible point.
+  Status restore_feasibility(int held, int step_limit);
 
   // Replaces a column's coefficients (one per row), keeping the basis: the new tableau column
   // is B^-1 times the new one, read off the artificial columns, and a basic column is pivoted

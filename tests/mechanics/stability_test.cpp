@@ -1226,8 +1226,9 @@ TEST(DenseSimplex, TellsAColumnHeldBackByItsUpperBound) {
 }
 
 // The corners are solved with r capped at the smallest z so far. Over random placements and
-// steps: z is the GLPK reference's, every corner that reached its cap is left out of the record,
-// and every corner recorded has the z and supergradient of that corner solved on its own.
+// steps: z is the GLPK reference's, every corner that reached its cap (in its own solve, or
+// shown where the previous solve ended) is left out of the record, and every corner recorded
+// has the z and supergradient of that corner solved on its own.
 TEST(CornerSolver, CornersThatCannotLowerTheSmallestStopAtItExactly) {
   const Scene scene;
   const Body body(scene.object);
@@ -1274,6 +1275,9 @@ TEST(CornerSolver, CornersThatCannotLowerTheSmallestStopAtItExactly) {
   }
   EXPECT_GT(solved, 20);
   EXPECT_GT(left_out, solved);  // the cap ends most corners' solves
+  // Some corners were shown to reach the cap where the previous solve ended, without a solve:
+  // z above matches GLPK, so none of them was below it.
+  EXPECT_GT(capped.certified_at_cap(), solved);
 }
 
 // Along a move the corner solver starts each phase 1 from the last feasible basis. With the
@@ -1372,6 +1376,29 @@ TEST(ForceSpreadSolver, ADeterminateBalanceSolvedDirectlyMatchesItsLps) {
   EXPECT_LT(direct.solves(), lps.solves() / 4);
 }
 
+// n values drawn uniformly from [-1, 1].
+std::vector<double> random_values(std::size_t n, std::mt19937& generator) {
+  std::uniform_real_distribution<double> coefficient(-1.0, 1.0);
+  std::vector<double> values(n);
+  for (double& v : values) v = coefficient(generator);
+  return values;
+}
+
+// max cost^T x s.t. matrix x = rhs (row-major, `columns` wide), 0 <= x <= upper.
+void load_boxed_lp(DenseSimplex& lp, int columns, const std::vector<double>& matrix,
+                   const std::vector<double>& rhs, const std::vector<double>& cost, double upper) {
+  const auto rows = static_cast<int>(rhs.size());
+  lp.reset(rows, columns);
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < columns; ++j) {
+      lp.set_coefficient(i, j, matrix[static_cast<std::size_t>(i * columns + j)]);
+    }
+    lp.set_rhs(i, rhs[static_cast<std::size_t>(i)]);
+  }
+  for (int j = 0; j < columns; ++j) lp.set_bounds(j, 0.0, upper);
+  lp.set_objective(cost);
+}
+
 // A mirror column (the negation of another, as the force spread's sliding loads use) installed
 // into a solved basis gives the optimum of the same LP loaded and solved from scratch, whether
 // the mirror was basic or not.
@@ -1381,23 +1408,11 @@ TEST(DenseSimplex, ReplacesAColumnWithTheNegationOfAnother) {
   std::mt19937 generator(7);
   std::uniform_real_distribution<double> coefficient(-1.0, 1.0);
   std::uniform_real_distribution<double> start(0.0, 5.0);
-  const auto load = [&](DenseSimplex& lp, const std::vector<double>& matrix,
-                        const std::vector<double>& rhs, const std::vector<double>& cost) {
-    lp.reset(kRows, kColumns);
-    for (int i = 0; i < kRows; ++i) {
-      for (int j = 0; j < kColumns; ++j) lp.set_coefficient(i, j, matrix[i * kColumns + j]);
-      lp.set_rhs(i, rhs[static_cast<std::size_t>(i)]);
-    }
-    for (int j = 0; j < kColumns; ++j) lp.set_bounds(j, 0.0, 5.0);
-    lp.set_objective(cost);
-  };
   int compared = 0;
   int basic_mirrors = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    std::vector<double> matrix(kRows * kColumns);
-    for (double& a : matrix) a = coefficient(generator);
-    std::vector<double> cost(kColumns);
-    for (double& c : cost) c = coefficient(generator);
+    std::vector<double> matrix = random_values(kRows * kColumns, generator);
+    const std::vector<double> cost = random_values(kColumns, generator);
     // Feasible for any columns 0 and 1: a point with both at zero.
     std::vector<double> rhs(kRows, 0.0);
     for (int j = 2; j < kColumns; ++j) {
@@ -1406,7 +1421,7 @@ TEST(DenseSimplex, ReplacesAColumnWithTheNegationOfAnother) {
         rhs[static_cast<std::size_t>(i)] += matrix[i * kColumns + j] * x;
     }
     DenseSimplex lp;
-    load(lp, matrix, rhs, cost);
+    load_boxed_lp(lp, kColumns, matrix, rhs, cost, 5.0);
     ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
     std::vector<double> replacement(kRows);
     for (double& a : replacement) a = coefficient(generator);
@@ -1419,7 +1434,7 @@ TEST(DenseSimplex, ReplacesAColumnWithTheNegationOfAnother) {
     if (!lp.replace_column_with_negation(1, 0) || !lp.primal_feasible()) continue;
     ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
     DenseSimplex fresh;
-    load(fresh, matrix, rhs, cost);
+    load_boxed_lp(fresh, kColumns, matrix, rhs, cost, 5.0);
     ASSERT_EQ(fresh.maximize(), DenseSimplex::Status::kOptimal);
     EXPECT_NEAR(lp.objective_value(), fresh.objective_value(), 1e-9) << "trial " << trial;
     ++compared;
@@ -1427,6 +1442,64 @@ TEST(DenseSimplex, ReplacesAColumnWithTheNegationOfAnother) {
   }
   EXPECT_GE(compared, 10);
   EXPECT_GE(basic_mirrors, 1);
+}
+
+// restore_feasibility() from a basis that a right-hand side change left outside its bounds:
+// when it reports a feasible basis, the basis keeps every bound and its point satisfies the
+// equations (the objective then finds the optimum a fresh solve finds); when it reports none, a
+// fresh phase 1 finds none either. Over random LPs each answer occurs; the search, without costs
+// to steer it, may also cycle, which its step limit ends without an answer.
+TEST(DenseSimplex, RestoresFeasibilityFromABasisOutsideItsBounds) {
+  constexpr int kRows = 4;
+  constexpr int kColumns = 8;
+  std::mt19937 generator(13);
+  std::uniform_real_distribution<double> coefficient(-1.0, 1.0);
+  int restored = 0;
+  int infeasible = 0;
+  int undecided = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<double> matrix = random_values(kRows * kColumns, generator);
+    const std::vector<double> cost = random_values(kColumns, generator);
+    std::vector<double> rhs(kRows, 0.0);  // feasible: every column at 1
+    for (int i = 0; i < kRows; ++i) {
+      for (int j = 0; j < kColumns; ++j)
+        rhs[static_cast<std::size_t>(i)] += matrix[i * kColumns + j];
+    }
+    DenseSimplex lp;
+    load_boxed_lp(lp, kColumns, matrix, rhs, cost, 2.0);
+    ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+    const int row = trial % kRows;
+    rhs[static_cast<std::size_t>(row)] += 3.0 * coefficient(generator);
+    lp.shift_rhs(row, rhs[static_cast<std::size_t>(row)]);
+    DenseSimplex fresh;
+    load_boxed_lp(fresh, kColumns, matrix, rhs, cost, 2.0);
+    const DenseSimplex::Status expected = fresh.maximize();
+    const DenseSimplex::Status status = lp.restore_feasibility(-1, 50);
+    if (status == DenseSimplex::Status::kIterationLimit) {  // the search can cycle: no answer
+      ++undecided;
+      continue;
+    }
+    if (status == DenseSimplex::Status::kInfeasible) {
+      EXPECT_EQ(expected, DenseSimplex::Status::kInfeasible) << "trial " << trial;
+      ++infeasible;
+      continue;
+    }
+    ASSERT_EQ(status, DenseSimplex::Status::kOptimal) << "trial " << trial;
+    ASSERT_TRUE(lp.primal_feasible()) << "trial " << trial;
+    for (int i = 0; i < kRows; ++i) {
+      double lhs = 0.0;
+      for (int j = 0; j < kColumns; ++j) lhs += matrix[i * kColumns + j] * lp.value(j);
+      EXPECT_NEAR(lhs, rhs[static_cast<std::size_t>(i)], 1e-9) << "trial " << trial;
+    }
+    ASSERT_EQ(expected, DenseSimplex::Status::kOptimal) << "trial " << trial;
+    lp.set_objective(cost);
+    ASSERT_EQ(lp.maximize(), DenseSimplex::Status::kOptimal);
+    EXPECT_NEAR(lp.objective_value(), fresh.objective_value(), 1e-9) << "trial " << trial;
+    ++restored;
+  }
+  EXPECT_GT(restored, 200);
+  EXPECT_GT(infeasible, 20);
+  EXPECT_LT(undecided, 30);
 }
 
 }  // namespace
