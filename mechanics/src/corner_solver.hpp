@@ -40,7 +40,8 @@ struct CornerEvaluation {
 //   s_i = 0, rhs_i = N_i for a force finger.
 // The corners differ only in the r column and r = 0 is common to all, so phase 1 runs once with r
 // fixed at 0 (from the last feasible basis when the step and controls changed little since) and
-// every corner starts from that basis with its own r column swapped in.
+// every corner solved starts from that basis with its own r column swapped in. Most corners are
+// not solved: a short search shows they cannot lower the smallest z so far (see evaluate()).
 class CornerSolver {
  public:
   explicit CornerSolver(const ContactModel& model) : model_(&model) {}
