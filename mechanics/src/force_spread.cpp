@@ -67,18 +67,18 @@ bool invert(int n, double* a, double* inverse, int stride) {
   return true;
 }
 
-// The sliding vertices: those with a single floor generator (a vertex at the rotation centre has
-// one per cone edge).
-std::vector<std::size_t> sliding_vertex_generators(std::span<const Generator> generators) {
-  std::vector<std::size_t> sliding;
-  for (std::size_t c = 0; c < generators.size(); ++c) {
-    const int vertex = generators[c].vertex;
-    if (vertex < 0) continue;
-    const auto same_vertex = std::count_if(generators.begin(), generators.end(),
-                                           [&](const Generator& g) { return g.vertex == vertex; });
-    if (same_vertex == 1) sliding.push_back(c);
+// Per footprint vertex, how many floor generators it has: a sliding vertex has one, a vertex at
+// the rotation centre one per cone edge.
+void count_vertex_generators(std::span<const Generator> generators, std::size_t vertices,
+                             std::vector<int>& counts) {
+  counts.assign(vertices, 0);
+  for (const Generator& g : generators) {
+    if (g.vertex >= 0) ++counts[static_cast<std::size_t>(g.vertex)];
   }
-  return sliding;
+}
+
+bool is_sliding(const Generator& g, const std::vector<int>& counts) {
+  return g.vertex >= 0 && counts[static_cast<std::size_t>(g.vertex)] == 1;
 }
 
 }  // namespace
@@ -94,21 +94,20 @@ void ForceSpreadSolver::load(std::span<const Generator> generators,
   compliant_floor_ = spread.compliant_floor;
   free_sliding_loads_ = spread.free_sliding_loads;
   mirrored_.clear();
-  if (spread.free_sliding_loads) mirrored_ = sliding_vertex_generators(generators);
+  if (spread.free_sliding_loads) {
+    count_vertex_generators(generators, model_->body().footprint().size(), vertex_generators_);
+    for (std::size_t c = 0; c < generators.size(); ++c) {
+      if (is_sliding(generators[c], vertex_generators_)) mirrored_.push_back(c);
+    }
+  }
   const Eigen::MatrixXd& patterns = load_patterns(spread);
-  force_row_.assign(controls.size(), -1);
-  int row_count = kWrenchRows;
-  for (std::size_t i = 0; i < controls.size(); ++i) {
-    if (controls[i].mode == ControlMode::kForce) force_row_[i] = row_count++;
-  }
-  pattern_row_ = row_count;
+  lay_out_rows(controls, patterns.cols(), layout_);
   const int column_count = static_cast<int>(columns_.size() + mirrored_.size());
-  simplex_.reset(pattern_row_ + static_cast<int>(patterns.cols()), column_count);
-  for (std::size_t i = 0; i < controls.size(); ++i) {
-    if (force_row_[i] >= 0) simplex_.set_rhs(force_row_[i], controls[i].normal_force);
+  simplex_.reset(layout_.rows, column_count);
+  row_rhs(controls, layout_, column_);
+  for (int row = 0; row < layout_.rows; ++row) {
+    simplex_.set_rhs(row, column_[static_cast<std::size_t>(row)]);
   }
-  const Wrench load = model_->load();
-  for (int row = 0; row < kWrenchRows; ++row) simplex_.set_rhs(row, load[row]);
   const double bound = multiplier_bound(*model_);
   for (int c = 0; c < column_count; ++c) {
     structural_column(static_cast<std::size_t>(c), patterns, column_);
@@ -122,23 +121,46 @@ void ForceSpreadSolver::load(std::span<const Generator> generators,
 void ForceSpreadSolver::structural_column(std::size_t c, const Eigen::MatrixXd& patterns,
                                           std::vector<double>& values) const {
   if (c < columns_.size()) {
-    column_values(columns_[c], patterns, values);
+    column_values(columns_[c], patterns, layout_, values);
     return;
   }
-  column_values(columns_[mirrored_[c - columns_.size()]], patterns, values);
+  column_values(columns_[mirrored_[c - columns_.size()]], patterns, layout_, values);
   for (double& v : values) v = -v;
 }
 
+void ForceSpreadSolver::lay_out_rows(std::span<const FingerControl> controls, Eigen::Index patterns,
+                                     RowLayout& layout) {
+  layout.force_row.assign(controls.size(), -1);
+  int row = kWrenchRows;
+  for (std::size_t i = 0; i < controls.size(); ++i) {
+    if (controls[i].mode == ControlMode::kForce) layout.force_row[i] = row++;
+  }
+  layout.pattern_row = row;
+  layout.rows = row + static_cast<int>(patterns);
+}
+
+void ForceSpreadSolver::row_rhs(std::span<const FingerControl> controls, const RowLayout& layout,
+                                std::vector<double>& rhs) const {
+  rhs.assign(static_cast<std::size_t>(layout.rows), 0.0);
+  const Wrench load = model_->load();
+  for (int row = 0; row < kWrenchRows; ++row) rhs[static_cast<std::size_t>(row)] = load[row];
+  for (std::size_t i = 0; i < controls.size(); ++i) {
+    const int row = layout.force_row[i];
+    if (row >= 0) rhs[static_cast<std::size_t>(row)] = controls[i].normal_force;
+  }
+}
+
 void ForceSpreadSolver::column_values(const Generator& g, const Eigen::MatrixXd& patterns,
-                                      std::vector<double>& values) const {
-  values.assign(static_cast<std::size_t>(pattern_row_ + patterns.cols()), 0.0);
+                                      const RowLayout& layout, std::vector<double>& values) {
+  values.assign(static_cast<std::size_t>(layout.rows), 0.0);
   for (int row = 0; row < kWrenchRows; ++row) values[static_cast<std::size_t>(row)] = g.wrench[row];
-  if (g.finger >= 0 && force_row_[static_cast<std::size_t>(g.finger)] >= 0) {
-    values[static_cast<std::size_t>(force_row_[static_cast<std::size_t>(g.finger)])] = 1.0;
+  if (g.finger >= 0) {
+    const int row = layout.force_row[static_cast<std::size_t>(g.finger)];
+    if (row >= 0) values[static_cast<std::size_t>(row)] = 1.0;
   }
   // A floor generator's multiplier is its vertex's share of the normal load.
   for (Eigen::Index p = 0; p < patterns.cols() && g.vertex >= 0; ++p) {
-    values[static_cast<std::size_t>(pattern_row_ + p)] = patterns(g.vertex, p);
+    values[static_cast<std::size_t>(layout.pattern_row + p)] = patterns(g.vertex, p);
   }
 }
 
@@ -262,38 +284,19 @@ ForceSpreadSolver::PointSolve ForceSpreadSolver::solve_point(
     std::span<const Generator> generators, std::span<const FingerControl> controls,
     const SpreadModel& spread) {
   const Eigen::MatrixXd& patterns = load_patterns(spread);
-  const auto force_fingers = std::count_if(controls.begin(), controls.end(), [](const auto& c) {
-    return c.mode == ControlMode::kForce;
-  });
-  const auto n = kWrenchRows + static_cast<int>(force_fingers + patterns.cols());
-  if (static_cast<int>(generators.size()) != n || n > kMaxPointRows ||
-      static_cast<int>(controls.size()) > kMaxPointRows) {
+  lay_out_rows(controls, patterns.cols(), point_layout_);
+  const int n = point_layout_.rows;
+  if (static_cast<int>(generators.size()) != n || n > kMaxPointRows) {
     return PointSolve::kNotDeterminate;
   }
+  row_rhs(controls, point_layout_, point_rhs_);
   double* m = point_matrix_.data();
-  std::fill(m, m + n * kMaxPointRows, 0.0);
-  const Wrench load = model_->load();
-  for (int row = 0; row < kWrenchRows; ++row) point_rhs_[static_cast<std::size_t>(row)] = load[row];
-  int next_row = kWrenchRows;
-  for (std::size_t i = 0; i < controls.size(); ++i) {
-    const bool force = controls[i].mode == ControlMode::kForce;
-    command_row_[i] = force ? next_row : -1;
-    if (force) point_rhs_[static_cast<std::size_t>(next_row++)] = controls[i].normal_force;
-  }
-  for (int row = next_row; row < n; ++row) point_rhs_[static_cast<std::size_t>(row)] = 0.0;
-  vertex_generators_.assign(model_->body().footprint().size(), 0);
   for (int c = 0; c < n; ++c) {
-    const Generator& g = generators[static_cast<std::size_t>(c)];
-    for (int row = 0; row < kWrenchRows; ++row) m[row * kMaxPointRows + c] = g.wrench[row];
-    if (g.finger >= 0 && command_row_[static_cast<std::size_t>(g.finger)] >= 0) {
-      m[command_row_[static_cast<std::size_t>(g.finger)] * kMaxPointRows + c] = 1.0;
-    }
-    if (g.vertex < 0) continue;
-    ++vertex_generators_[static_cast<std::size_t>(g.vertex)];
-    for (Eigen::Index p = 0; p < patterns.cols(); ++p) {
-      m[(next_row + static_cast<int>(p)) * kMaxPointRows + c] = patterns(g.vertex, p);
-    }
+    column_values(generators[static_cast<std::size_t>(c)], patterns, point_layout_, column_);
+    for (int row = 0; row < n; ++row)
+      m[row * kMaxPointRows + c] = column_[static_cast<std::size_t>(row)];
   }
+  count_vertex_generators(generators, model_->body().footprint().size(), vertex_generators_);
   double norm = 0.0;  // the matrix's 1-norm, before invert() overwrites it
   for (int c = 0; c < n; ++c) {
     double column = 0.0;
@@ -323,9 +326,8 @@ ForceSpreadSolver::PointSolve ForceSpreadSolver::solve_point(
   bool unclear = false;
   for (int c = 0; c < n; ++c) {
     const Generator& g = generators[static_cast<std::size_t>(c)];
-    // A sliding vertex (its vertex has this generator alone) may pull, with free sliding loads.
-    const bool free = spread.free_sliding_loads && g.vertex >= 0 &&
-                      vertex_generators_[static_cast<std::size_t>(g.vertex)] == 1;
+    // With free sliding loads a sliding vertex may pull.
+    const bool free = spread.free_sliding_loads && is_sliding(g, vertex_generators_);
     const double lower = free ? -bound : 0.0;
     const double value = point_[static_cast<std::size_t>(c)];
     if (!std::isfinite(value)) return PointSolve::kNotDeterminate;

@@ -93,9 +93,21 @@ class ForceSpreadSolver {
   // shape differs or the basis is not feasible afterwards (then load() and a phase 1).
   bool reload_columns(std::span<const Generator> generators,
                       std::span<const FingerControl> controls, const SpreadModel& spread);
-  // One generator's coefficients in every row of the loaded shape.
-  void column_values(const Generator& g, const Eigen::MatrixXd& patterns,
-                     std::vector<double>& values) const;
+  // Where the rows of a balance are: the six equilibrium rows, one per force finger (its
+  // command), then the floor-compliance rows.
+  struct RowLayout {
+    std::vector<int> force_row;  // per finger, its command's row or -1
+    int pattern_row = 0;         // the first floor-compliance row
+    int rows = 0;
+  };
+  static void lay_out_rows(std::span<const FingerControl> controls, Eigen::Index patterns,
+                           RowLayout& layout);
+  // The right-hand side of every row: the load, the commands, zero compliance.
+  void row_rhs(std::span<const FingerControl> controls, const RowLayout& layout,
+               std::vector<double>& rhs) const;
+  // One generator's coefficients in every row of `layout`.
+  static void column_values(const Generator& g, const Eigen::MatrixXd& patterns,
+                            const RowLayout& layout, std::vector<double>& values);
   // Structural column c: a generator, or a mirror (the negated generator of a sliding vertex).
   void structural_column(std::size_t c, const Eigen::MatrixXd& patterns,
                          std::vector<double>& values) const;
@@ -116,8 +128,7 @@ class ForceSpreadSolver {
   std::vector<FingerControl> controls_;  // the controls as loaded
   bool compliant_floor_ = true;          // the spread model as loaded
   bool free_sliding_loads_ = false;
-  std::vector<int> force_row_;         // per finger, its command's row or -1
-  int pattern_row_ = 0;                // the first floor-compliance row
+  RowLayout layout_;                   // the rows of the loaded LP
   bool feasible_basis_ = false;        // the simplex holds a feasible basis of the loaded LP
   std::vector<double> column_;         // scratch
   std::vector<std::uint8_t> changed_;  // scratch: reload_columns' replaced generators
@@ -133,10 +144,10 @@ class ForceSpreadSolver {
   static constexpr int kMaxPointRows = 16;
   std::array<double, kMaxPointRows * kMaxPointRows> point_matrix_{};
   std::array<double, kMaxPointRows * kMaxPointRows> point_inverse_{};
-  std::array<double, kMaxPointRows> point_rhs_{};
-  std::array<int, kMaxPointRows> command_row_{};  // per finger, its command's row or -1
-  std::vector<int> vertex_generators_;            // per footprint vertex, its generators
-  std::array<double, kMaxPointRows> point_{};     // solve_point's solution, per generator
+  RowLayout point_layout_;
+  std::vector<double> point_rhs_;
+  std::vector<int> vertex_generators_;         // per footprint vertex, its floor generators
+  std::array<double, kMaxPointRows> point_{};  // solve_point's solution, per generator
   std::int64_t solves_ = 0;
   std::int64_t point_solves_ = 0;
 };
