@@ -4,9 +4,19 @@
 
 namespace graspless {
 
+// std::remainder is exact but slow, and the nearest-neighbour scan wraps an angle per tree node.
+// Within a quarter turn past one full turn the quotient rounds to +-1, and the subtraction is then
+// exact (Sterbenz), so the fast path gives remainder's result to the bit.
 double wrap_angle(double angle) {
-  double wrapped = std::remainder(angle, 2 * kPi);  // [-pi, pi]
-  if (wrapped <= -kPi) wrapped += 2 * kPi;
+  constexpr double kTurn = 2 * kPi;
+  const double magnitude = std::abs(angle);
+  double wrapped = angle;  // [-pi, pi]
+  if (magnitude > kPi) {
+    wrapped = magnitude < 1.25 * kTurn ? angle - std::copysign(kTurn, angle)
+                                       : std::remainder(angle, kTurn);
+    if (wrapped == 0.0) wrapped = std::copysign(0.0, angle);  // remainder's zero has x's sign
+  }
+  if (wrapped <= -kPi) wrapped += kTurn;
   return wrapped;
 }
 

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 #include <set>
+#include <vector>
 
 #include "graspless/model/body.hpp"
 #include "graspless/model/candidates.hpp"
@@ -208,6 +211,31 @@ TEST(Pose, WrapAndDifference) {
   EXPECT_NEAR(pose_difference({0, 0, 3.0}, {0, 0, -3.0}).z(), 2 * kPi - 6.0, 1e-12);
   const Eigen::Vector3d world = to_world({10, 20, kPi / 2}, {1, 0, 3});
   EXPECT_NEAR((world - Eigen::Vector3d(10, 21, 3)).norm(), 0.0, 1e-12);
+}
+
+TEST(Pose, WrapAngleIsTheExactRemainderToTheBit) {
+  const auto reference = [](double angle) {
+    double wrapped = std::remainder(angle, 2 * kPi);
+    if (wrapped <= -kPi) wrapped += 2 * kPi;
+    return wrapped;
+  };
+  std::vector<double> angles{0.0,        -0.0,    kPi,      -kPi,   2 * kPi, -2 * kPi, 2.5 * kPi,
+                             -2.5 * kPi, 3 * kPi, -3 * kPi, 1e-300, 1e6,     -1e6};
+  for (const double edge : {kPi, 2 * kPi, 2.5 * kPi, 3 * kPi}) {
+    angles.push_back(std::nextafter(edge, 0.0));
+    angles.push_back(std::nextafter(edge, 10.0));
+    angles.push_back(-std::nextafter(edge, 0.0));
+    angles.push_back(-std::nextafter(edge, 10.0));
+  }
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> within(-4 * kPi, 4 * kPi);
+  for (int i = 0; i < 100000; ++i) angles.push_back(within(random));
+  for (const double angle : angles) {
+    const double expected = reference(angle);
+    const double actual = wrap_angle(angle);
+    EXPECT_EQ(std::memcmp(&expected, &actual, sizeof(double)), 0)
+        << std::hexfloat << angle << " -> " << actual << ", remainder gives " << expected;
+  }
 }
 
 class CollisionTest : public ::testing::Test {
