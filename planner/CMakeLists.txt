@@ -5,6 +5,7 @@ add_library(planner
   src/gmrrt.cpp
   src/gmrrt_sampling.cpp
   src/move_checker.cpp
+  src/nearest_poses.cpp
   src/packed_steps.cpp
   src/path_simplifier.cpp
   src/plan_checker.cpp

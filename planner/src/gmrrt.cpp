@@ -25,21 +25,12 @@ Scene effective_scene(const Scene& scene, const PlannerOptions& options) {
 }  // namespace
 
 int Gmrrt::nearest_neighbor(const Pose& target) {
-  double best = std::numeric_limits<double>::infinity();
-  std::vector<int> ties;
-  for (int i = 0; i < static_cast<int>(tree_.size()); ++i) {
-    if (!tree_[static_cast<std::size_t>(i)].alive) continue;
-    const double d =
-        pose_distance(params_.weights, tree_[static_cast<std::size_t>(i)].pose, target);
-    if (d < best - 1e-12) {
-      best = d;
-      ties.assign(1, i);
-    } else if (d <= best + 1e-12) {
-      ties.push_back(i);
-    }
-  }
-  if (ties.size() == 1) return ties.front();
-  return ties[random_.below(ties.size())];
+  for (std::size_t i = tree_poses_.size(); i < tree_.size(); ++i) tree_poses_.add(tree_[i].pose);
+  tree_poses_.nearest(
+      target, [&](int i) { return tree_[static_cast<std::size_t>(i)].alive; }, ties_);
+  assert(!ties_.empty());  // the root is never removed
+  if (ties_.size() == 1) return ties_.front();
+  return ties_[random_.below(ties_.size())];
 }
 
 int Gmrrt::add_move_node(int parent, MoveResult move) {

@@ -16,6 +16,7 @@
 #include "graspless/planner/move_checker.hpp"
 #include "graspless/planner/path_simplifier.hpp"
 #include "graspless/planner/random.hpp"
+#include "nearest_poses.hpp"
 #include "packed_steps.hpp"
 
 namespace graspless::planner::gmrrt {
@@ -73,6 +74,7 @@ class Gmrrt {
         mover_(scene_, body_, collision_, stability_),
         candidates_(body_, scene_.fingers, params_.initial_candidates),
         random_(params_.seed),
+        tree_poses_(params_.weights),
         fast_(params_.profile == "fast") {
     for (int i = 0; i < body_.face_count(); ++i) {
       int opposite = -1;
@@ -124,6 +126,8 @@ class Gmrrt {
   CandidateSet candidates_;
   Random random_;
   std::vector<Node> tree_;
+  NearestPoses tree_poses_;  // tree_'s poses, in the same order (kept up by nearest_neighbor)
+  std::vector<int> ties_;    // nearest_neighbor's scratch
   FailureAverage average_;
   std::int64_t samples_ = 0;
   std::int64_t iterations_ = 0;

@@ -1,6 +1,6 @@
 graspless_add_test(planner_tests
   SOURCES planner_test.cpp plan_checker_test.cpp path_simplifier_test.cpp plan_search_test.cpp
-    packed_steps_test.cpp
+    packed_steps_test.cpp nearest_poses_test.cpp
   LIBS planner
   INCLUDES ${PROJECT_SOURCE_DIR}/planner/src)
 

@@ -1,0 +1,81 @@
+// The tree's nearest-neighbour query gives the full scan's answer, ties and unusable poses
+// included.
+#include "nearest_poses.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+namespace graspless::planner {
+namespace {
+
+// The scan the query stands for: every usable pose's full distance, in index order.
+std::vector<int> full_scan(const Eigen::Vector3d& weights, const std::vector<Pose>& poses,
+                           const std::vector<bool>& usable, const Pose& target) {
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<int> ties;
+  for (int i = 0; i < static_cast<int>(poses.size()); ++i) {
+    if (!usable[static_cast<std::size_t>(i)]) continue;
+    const double d = pose_distance(weights, poses[static_cast<std::size_t>(i)], target);
+    if (d < best - 1e-12) {
+      best = d;
+      ties.assign(1, i);
+    } else if (d <= best + 1e-12) {
+      ties.push_back(i);
+    }
+  }
+  return ties;
+}
+
+TEST(NearestPoses, GivesTheFullScansNearestAndTies) {
+  const Eigen::Vector3d weights(1.0, 1.0, (50.0 / kPi) * (50.0 / kPi));
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> field(0.0, 100.0);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int queries_with_ties = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    NearestPoses index(weights);
+    std::vector<Pose> poses;
+    std::vector<bool> usable;
+    const Pose target{field(random), field(random), angle(random)};
+    const int count = 1 + trial * 3;
+    for (int i = 0; i < count; ++i) {
+      Pose pose{field(random), field(random), angle(random)};
+      const double kind = unit(random);
+      if (kind < 0.15 && !poses.empty()) {
+        pose = poses[static_cast<std::size_t>(i) % poses.size()];  // a regrasp: the same pose
+      } else if (kind < 0.3) {
+        // Around the target at its heading, a fraction of 1e-12 apart in distance: near-ties
+        // decided by the planar part alone.
+        pose = {target.x + 1.0 + 4e-13 * std::floor(4 * unit(random)), target.y, target.theta};
+      } else if (kind < 0.4) {
+        pose.theta = unit(random) < 0.5 ? kPi : -kPi;  // the wrap at +-pi
+      }
+      poses.push_back(pose);
+      usable.push_back(unit(random) > 0.2);
+      index.add(pose);
+    }
+    usable[0] = true;
+    std::vector<int> ties;
+    index.nearest(
+        target, [&](int i) { return usable[static_cast<std::size_t>(i)]; }, ties);
+    const std::vector<int> expected = full_scan(weights, poses, usable, target);
+    EXPECT_EQ(ties, expected) << "trial " << trial;
+    if (expected.size() > 1) ++queries_with_ties;
+  }
+  EXPECT_GT(queries_with_ties, 20);  // the near-ties are exercised
+}
+
+TEST(NearestPoses, NoneWhenNoPoseIsUsable) {
+  NearestPoses index({1.0, 1.0, 1.0});
+  index.add({1.0, 2.0, 0.5});
+  std::vector<int> ties{7};
+  index.nearest(
+      {0.0, 0.0, 0.0}, [](int) { return false; }, ties);
+  EXPECT_TRUE(ties.empty());
+}
+
+}  // namespace
+}  // namespace graspless::planner
