@@ -341,8 +341,7 @@ ForceSpreadSolver::PointSolve ForceSpreadSolver::solve_point(
   if (!factor_lu(n, m, kMaxPointRows, point_order_.data(), inverse_pivots)) {
     return PointSolve::kNotDeterminate;
   }
-  // A bound on the condition number: it passes fewer balances than the exact one would, and
-  // none that the exact one rejects.
+  // A bound on the condition number: no balance passes that the exact number would fail.
   if (!(norm * inverse_norm_bound<kMaxPointRows>(n, m, inverse_pivots) * kPointConditioning <
         1.0)) {
     return PointSolve::kNotDeterminate;

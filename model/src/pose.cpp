@@ -4,9 +4,10 @@
 
 namespace graspless {
 
-// std::remainder is exact but slow, and the nearest-neighbour scan wraps an angle per tree node.
-// Within a quarter turn past one full turn the quotient rounds to +-1, and the subtraction is then
-// exact (Sterbenz), so the fast path gives remainder's result to the bit.
+// std::remainder is exact but slow, and every pose distance wraps an angle (the nearest-neighbour
+// scan computes one per tree node). Up to a quarter turn past a full turn the quotient rounds to
+// +-1 and the subtraction is exact (Sterbenz), so the fast path gives remainder's result to the
+// bit.
 double wrap_angle(double angle) {
   constexpr double kTurn = 2 * kPi;
   const double magnitude = std::abs(angle);

@@ -13,7 +13,8 @@ namespace graspless::planner {
 //
 // A linear scan: the tie rule (every pose within 1e-12 of the nearest, for a random pick among
 // them) needs every pose looked at. Most are ruled out by their planar distance alone, read from
-// a contiguous array, before the full distance with its wrapped angle is computed. The margin on
+// a contiguous copy of the poses (the tree's nodes are large), before the full distance with its
+// wrapped angle is computed. The margin on
 // that test (relative 1e-9, far above rounding) keeps the answer that of the full scan, which a
 // test checks.
 class NearestPoses {
@@ -33,7 +34,6 @@ class NearestPoses {
   Eigen::Vector3d weights_;
   double root_wx_;
   double root_wy_;
-  std::vector<Eigen::Vector2d> positions_;
   std::vector<Pose> poses_;
 };
 
@@ -44,8 +44,8 @@ void NearestPoses::nearest(const Pose& target, Usable usable, std::vector<int>& 
   double planar_cutoff = best;  // squared planar distance past which a pose cannot tie the best
   for (int i = 0; i < static_cast<int>(poses_.size()); ++i) {
     const auto at = static_cast<std::size_t>(i);
-    const double ex = (target.x - positions_[at].x()) * root_wx_;
-    const double ey = (target.y - positions_[at].y()) * root_wy_;
+    const double ex = (target.x - poses_[at].x) * root_wx_;
+    const double ey = (target.y - poses_[at].y) * root_wy_;
     if (ex * ex + ey * ey > planar_cutoff || !usable(i)) continue;
     const double d = pose_distance(weights_, poses_[at], target);
     if (d < best - 1e-12) {
