@@ -36,71 +36,6 @@ constexpr double kBoundTolerance = 1e-9;
 // Past this far outside (relative to the loads), the one solution surely breaks the bound.
 constexpr double kSurelyOutside = 1e-6;
 
-// LU with partial pivoting, in place (row-major, row stride `stride`): the rows reordered by
-// `order` (order[k] is the original row now at k) equal L U, L unit lower triangular below the
-// diagonal, U on and above it; `inverse_pivots` gets 1 / U's diagonal (the solves multiply: a
-// chain of divisions was most of their time). False when a pivot vanishes.
-bool factor_lu(int n, double* a, int stride, int* order, double* inverse_pivots) {
-  for (int k = 0; k < n; ++k) order[k] = k;
-  for (int k = 0; k < n; ++k) {
-    int pivot = k;
-    for (int row = k + 1; row < n; ++row) {
-      if (std::abs(a[row * stride + k]) > std::abs(a[pivot * stride + k])) pivot = row;
-    }
-    if (a[pivot * stride + k] == 0.0) return false;
-    if (pivot != k) {
-      std::swap_ranges(a + pivot * stride, a + pivot * stride + n, a + k * stride);
-      std::swap(order[pivot], order[k]);
-    }
-    const double inverse_pivot = inverse_pivots[k] = 1.0 / a[k * stride + k];
-    for (int row = k + 1; row < n; ++row) {
-      const double factor = a[row * stride + k] *= inverse_pivot;
-      if (factor == 0.0) continue;
-      for (int c = k + 1; c < n; ++c) a[row * stride + c] -= factor * a[k * stride + c];
-    }
-  }
-  return true;
-}
-
-// x with L U x = (b reordered by `order`).
-void solve_lu(int n, const double* lu, int stride, const int* order, const double* inverse_pivots,
-              const double* b, double* x) {
-  for (int row = 0; row < n; ++row) {
-    double value = b[order[row]];
-    for (int c = 0; c < row; ++c) value -= lu[row * stride + c] * x[c];
-    x[row] = value;
-  }
-  for (int row = n - 1; row >= 0; --row) {
-    double value = x[row];
-    for (int c = row + 1; c < n; ++c) value -= lu[row * stride + c] * x[c];
-    x[row] = value * inverse_pivots[row];
-  }
-}
-
-// An upper bound on the 1-norm of the factored matrix's inverse, in O(n^2). That inverse is
-// U^-1 L^-1 times a permutation, and a triangular T's inverse is bounded entrywise by the
-// inverse of its comparison matrix (|t_ii| on the diagonal, -|t_ij| off it). That inverse is
-// non-negative, so its largest column sum is one triangular solve with a vector of ones.
-template <int kStride>
-double inverse_norm_bound(int n, const double* lu, const double* inverse_pivots) {
-  std::array<double, kStride> sums{};
-  double upper = 0.0;  // |U^-1|'s largest column sum at most: M(U)^T y = 1, forward
-  for (int j = 0; j < n; ++j) {
-    double value = 1.0;
-    for (int i = 0; i < j; ++i) value += std::abs(lu[i * kStride + j]) * sums[i];
-    sums[j] = value * std::abs(inverse_pivots[j]);
-    upper = std::max(upper, sums[j]);
-  }
-  double lower = 0.0;  // |L^-1|'s: M(L)^T z = 1, backward (L's diagonal is 1)
-  for (int j = n - 1; j >= 0; --j) {
-    double value = 1.0;
-    for (int i = j + 1; i < n; ++i) value += std::abs(lu[i * kStride + j]) * sums[i];
-    sums[j] = value;
-    lower = std::max(lower, value);
-  }
-  return upper * lower;
-}
-
 // Per footprint vertex, how many floor generators it has: a sliding vertex has one, a vertex at
 // the rotation centre one per cone edge.
 void count_vertex_generators(std::span<const Generator> generators, std::size_t vertices,
@@ -324,30 +259,23 @@ ForceSpreadSolver::PointSolve ForceSpreadSolver::solve_point(
     return PointSolve::kNotDeterminate;
   }
   row_rhs(controls, point_layout_, point_rhs_);
-  double* m = point_matrix_.data();
   for (int c = 0; c < n; ++c) {
     column_values(generators[static_cast<std::size_t>(c)], patterns, point_layout_, column_);
-    for (int row = 0; row < n; ++row)
-      m[row * kMaxPointRows + c] = column_[static_cast<std::size_t>(row)];
+    for (int row = 0; row < n; ++row) point_lu_.at(row, c) = column_[static_cast<std::size_t>(row)];
   }
   count_vertex_generators(generators, model_->body().footprint().size(), vertex_generators_);
-  double norm = 0.0;  // the matrix's 1-norm, before factor_lu() overwrites it
+  double norm = 0.0;  // the matrix's 1-norm, before factor() overwrites it
   for (int c = 0; c < n; ++c) {
     double column = 0.0;
-    for (int row = 0; row < n; ++row) column += std::abs(m[row * kMaxPointRows + c]);
+    for (int row = 0; row < n; ++row) column += std::abs(point_lu_.at(row, c));
     norm = std::max(norm, column);
   }
-  double* inverse_pivots = point_inverse_pivots_.data();
-  if (!factor_lu(n, m, kMaxPointRows, point_order_.data(), inverse_pivots)) {
-    return PointSolve::kNotDeterminate;
-  }
+  if (!point_lu_.factor(n)) return PointSolve::kNotDeterminate;
   // A bound on the condition number: no balance passes that the exact number would fail.
-  if (!(norm * inverse_norm_bound<kMaxPointRows>(n, m, inverse_pivots) * kPointConditioning <
-        1.0)) {
+  if (!(norm * point_lu_.inverse_norm_bound() * kPointConditioning < 1.0)) {
     return PointSolve::kNotDeterminate;
   }
-  solve_lu(n, m, kMaxPointRows, point_order_.data(), inverse_pivots, point_rhs_.data(),
-           point_.data());
+  point_lu_.solve(point_rhs_.data(), point_.data());
   double scale = 1.0;
   for (int row = 0; row < n; ++row) {
     scale = std::max(scale, std::abs(point_rhs_[static_cast<std::size_t>(row)]));

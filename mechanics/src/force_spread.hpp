@@ -21,6 +21,7 @@
 
 #include "contact_model.hpp"
 #include "dense_simplex.hpp"
+#include "small_lu.hpp"
 
 namespace graspless::mechanics {
 
@@ -140,12 +141,9 @@ class ForceSpreadSolver {
   Eigen::MatrixXd no_patterns_;
   ForceSpread spread_;
   bool solve_points_ = true;
-  // solve_point's scratch: the balance (one column per generator), row-major, then its LU
-  // factors, their row order and the reciprocals of U's diagonal.
+  // solve_point's scratch: the balance (one column per generator), then its factors.
   static constexpr int kMaxPointRows = 16;
-  std::array<double, kMaxPointRows * kMaxPointRows> point_matrix_{};
-  std::array<int, kMaxPointRows> point_order_{};
-  std::array<double, kMaxPointRows> point_inverse_pivots_{};
+  SmallLu<kMaxPointRows> point_lu_;
   RowLayout point_layout_;
   std::vector<double> point_rhs_;
   std::vector<int> vertex_generators_;         // per footprint vertex, its floor generators
