@@ -42,22 +42,26 @@ double inradius(const std::vector<Eigen::Vector2d>& polygon) {
 
 }  // namespace
 
+void merge_force_ranges(ForceRange& into, const ForceRange& range) {
+  into.equilibrium = into.equilibrium && range.equilibrium;
+  into.margin = std::min(into.margin, range.margin);
+  if (range.support) into.support = std::min(into.support.value_or(kZCap), *range.support);
+  if (!into.equilibrium) {
+    into.lowest.clear();
+    into.highest.clear();
+    return;
+  }
+  for (std::size_t i = 0; i < into.lowest.size(); ++i) {
+    into.lowest[i] = std::min(into.lowest[i], range.lowest[i]);
+    into.highest[i] = std::max(into.highest[i], range.highest[i]);
+  }
+}
+
 void merge_force_ranges(std::optional<ForceRange>& into, const ForceRange& range) {
-  if (!into) {
+  if (into) {
+    merge_force_ranges(*into, range);
+  } else {
     into = range;
-    return;
-  }
-  into->equilibrium = into->equilibrium && range.equilibrium;
-  into->margin = std::min(into->margin, range.margin);
-  if (range.support) into->support = std::min(into->support.value_or(kZCap), *range.support);
-  if (!into->equilibrium) {
-    into->lowest.clear();
-    into->highest.clear();
-    return;
-  }
-  for (std::size_t i = 0; i < into->lowest.size(); ++i) {
-    into->lowest[i] = std::min(into->lowest[i], range.lowest[i]);
-    into->highest[i] = std::max(into->highest[i], range.highest[i]);
   }
 }
 
@@ -139,16 +143,19 @@ void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& ste
   }
 }
 
-std::vector<Eigen::Vector3d> ContactModel::strayed_steps(const Eigen::Vector3d& step) const {
-  std::vector<Eigen::Vector3d> steps;
+ContactModel::StrayedSteps ContactModel::strayed_steps(const Eigen::Vector3d& step) const {
+  StrayedSteps steps;
   const double tolerance = rules_.direction_tolerance_deg * kPi / 180.0;
   if (tolerance <= 0.0) return steps;
   const double m = std::tan(tolerance) * (step.head<2>().norm() + std::abs(step.z()) * ell_);
   if (m <= 0.0) return steps;
+  const auto add = [&](const Eigen::Vector3d& strayed) {
+    steps.steps[static_cast<std::size_t>(steps.count++)] = strayed;
+  };
   for (const double sign : {1.0, -1.0}) {
-    steps.push_back(step + Eigen::Vector3d(sign * m, 0.0, 0.0));
-    steps.push_back(step + Eigen::Vector3d(0.0, sign * m, 0.0));
-    steps.push_back(step + Eigen::Vector3d(0.0, 0.0, sign * m / ell_));
+    add(step + Eigen::Vector3d(sign * m, 0.0, 0.0));
+    add(step + Eigen::Vector3d(0.0, sign * m, 0.0));
+    add(step + Eigen::Vector3d(0.0, 0.0, sign * m / ell_));
   }
   return steps;
 }

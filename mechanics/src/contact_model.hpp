@@ -29,6 +29,7 @@ struct Generator {
 
 // Widens `into` by `range`: the smaller margin, each finger's lower lowest and higher highest
 // (no ranges once either has no equilibrium). An empty `into` becomes `range`.
+void merge_force_ranges(ForceRange& into, const ForceRange& range);
 void merge_force_ranges(std::optional<ForceRange>& into, const ForceRange& range);
 
 class ContactModel {
@@ -64,8 +65,15 @@ class ContactModel {
 
   // Step directions within the rules' direction tolerance of `step` (world frame): `step` plus
   // m e for e = +-x, +-y and +-1/ell in the rotation, where m = tan(tolerance) times the step's
-  // speed at the footprint rim (|translation| + |rotation| ell). Empty when the tolerance is 0.
-  std::vector<Eigen::Vector3d> strayed_steps(const Eigen::Vector3d& step) const;
+  // speed at the footprint rim (|translation| + |rotation| ell). None when the tolerance is 0.
+  // (Held in place: the step check asks for them at every step.)
+  struct StrayedSteps {
+    std::array<Eigen::Vector3d, 6> steps;
+    int count = 0;
+    const Eigen::Vector3d* begin() const { return steps.data(); }
+    const Eigen::Vector3d* end() const { return steps.data() + count; }
+  };
+  StrayedSteps strayed_steps(const Eigen::Vector3d& step) const;
 
   std::vector<std::vector<ControlMode>> admissible_modes(
       std::span<const FingerLocation> fingers) const;

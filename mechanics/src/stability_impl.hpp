@@ -69,9 +69,9 @@ struct StabilityEvaluator::Impl {
                               std::span<const FingerLocation> fingers,
                               std::span<const FingerControl> controls);
 
-  // The force range over the undisturbed equilibria of load_planar()'s generators; stops once
-  // the margin is below `stop_below`.
-  ForceRange force_range(std::span<const FingerControl> controls, double stop_below);
+  // The force range over the undisturbed equilibria of load_planar()'s generators, into `range`
+  // (its storage reused); stops once the margin is below `stop_below`.
+  void force_range(std::span<const FingerControl> controls, double stop_below, ForceRange& range);
 
   // The force range over the planned step and every strayed one (ContactModel::strayed_steps):
   // the smallest margin, the lowest and the highest force of each finger. Leaves the planned
@@ -145,6 +145,8 @@ struct StabilityEvaluator::Impl {
   CommandSearch search;
   std::vector<Generator> generators;
   std::vector<Generator> planar_generators;
+  ForceRange force_range_scratch;          // step_force_range's, per direction
+  ForceRange combined_range_scratch;       // and over the directions so far
   std::vector<Generator> drag_generators;  // for drag_carried_by_pushers()
   int planar_finger_count = 0;
   std::int64_t reference_solves = 0;

@@ -24,37 +24,50 @@ std::optional<bool> StabilityEvaluator::Impl::planar_equilibrium(
   return outcome == CornerEvaluation::Outcome::kSolved;
 }
 
-ForceRange StabilityEvaluator::Impl::force_range(std::span<const FingerControl> controls,
-                                                 double stop_below) {
+void StabilityEvaluator::Impl::force_range(std::span<const FingerControl> controls,
+                                           double stop_below, ForceRange& range) {
   SpreadModel spread_model;
   spread_model.free_sliding_loads = scene.planner.rules.determinate_support;
   const ForceSpread& spread =
       spread_solver.solve(planar_generators, controls, spread_model, stop_below);
-  ForceRange range;
   range.equilibrium = spread.outcome == ForceSpread::Outcome::kSolved;
   range.margin = range.equilibrium ? spread.margin : kInfeasibleZ;
+  range.lowest.clear();
+  range.highest.clear();
+  range.support.reset();
   if (range.equilibrium) {
-    range.lowest = spread.lowest;
-    range.highest = spread.highest;
+    range.lowest.assign(spread.lowest.begin(), spread.lowest.end());
+    range.highest.assign(spread.highest.begin(), spread.highest.end());
     range.support = spread.lowest_support;
   }
-  return range;
 }
 
 ForceRange StabilityEvaluator::Impl::step_force_range(const Pose& pose, const Eigen::Vector3d& step,
                                                       std::span<const FingerLocation> fingers,
                                                       std::span<const FingerControl> controls,
                                                       double stop_below) {
-  std::optional<ForceRange> combined;
+  ForceRange& combined = combined_range_scratch;
+  ForceRange& range = force_range_scratch;
+  bool started = false;
+  const auto widen = [&] {
+    if (started) {
+      merge_force_ranges(combined, range);
+    } else {
+      combined = range;
+      started = true;
+    }
+  };
   for (const Eigen::Vector3d& strayed : model.strayed_steps(step)) {
     load_planar(pose, strayed, fingers);
-    merge_force_ranges(combined, force_range(controls, stop_below));
-    if (combined->margin < stop_below) break;
+    force_range(controls, stop_below, range);
+    widen();
+    if (combined.margin < stop_below) break;
   }
   load_planar(pose, step, fingers);
-  if (combined && combined->margin < stop_below) return *combined;
-  merge_force_ranges(combined, force_range(controls, stop_below));
-  return *combined;
+  if (started && combined.margin < stop_below) return combined;
+  force_range(controls, stop_below, range);
+  widen();
+  return combined;
 }
 
 bool StabilityEvaluator::Impl::holds_with_horizontal_friction(
