@@ -213,10 +213,15 @@ std::vector<double> ContactModel::planning_command_ceilings(
 
 bool ContactModel::planning_controls_admissible(std::span<const FingerLocation> fingers,
                                                 std::span<const FingerControl> controls) const {
+  return planning_controls_admissible(fingers, controls, planning_command_ceilings(fingers));
+}
+
+bool ContactModel::planning_controls_admissible(std::span<const FingerLocation> fingers,
+                                                std::span<const FingerControl> controls,
+                                                std::span<const double> ceilings) const {
   std::vector<ControlMode> modes;
   for (const auto& control : controls) modes.push_back(control.mode);
   if (!modes_admissible(fingers, modes)) return false;
-  const auto ceilings = planning_command_ceilings(fingers);
   for (std::size_t i = 0; i < controls.size(); ++i) {
     if (modes[i] == ControlMode::kForce && controls[i].normal_force > ceilings[i]) return false;
   }

@@ -97,6 +97,10 @@ class ContactModel {
   // Whether controls (from an earlier step) obey the rules and those ceilings.
   bool planning_controls_admissible(std::span<const FingerLocation> fingers,
                                     std::span<const FingerControl> controls) const;
+  // The same, with the fingers' planning_command_ceilings() already at hand.
+  bool planning_controls_admissible(std::span<const FingerLocation> fingers,
+                                    std::span<const FingerControl> controls,
+                                    std::span<const double> ceilings) const;
   // The largest command of `commanded` that the opposed finger `holding` balances within Nmax,
   // with the object's whole floor friction and a disturbance of z_min against it.
   double opposed_force_ceiling(const FingerLocation& commanded,

@@ -224,7 +224,8 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
   std::vector<ControlMode> previous_modes;
   for (const auto& control : previous) previous_modes.push_back(control.mode);
   const bool keep_previous =
-      !previous.empty() && impl_->model.planning_controls_admissible(fingers, previous);
+      !previous.empty() && impl_->model.planning_controls_admissible(
+                               fingers, previous, impl_->planning_ceilings(fingers));
   impl_->load(pose, step, fingers);
   std::optional<CornerEvaluation> at_previous;
   if (keep_previous) {
@@ -235,7 +236,7 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
     }
     at_previous = e;
   }
-  const std::vector<double> ceilings = impl_->model.planning_command_ceilings(fingers);
+  const std::vector<double>& ceilings = impl_->planning_ceilings(fingers);
   auto selection = impl_->select_modes(fingers, z_min, previous, ceilings);
   if (selection.outcome == Outcome::kFailed) return fall_back();
   StabilityResult& best = selection.result;

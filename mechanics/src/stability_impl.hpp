@@ -90,7 +90,10 @@ struct StabilityEvaluator::Impl {
                         StabilityResult& result, ForceRange& range);
 
   // Whether some finger's command is held below Nmax by a pinch ceiling.
-  bool ceilings_bind(std::span<const FingerLocation> fingers) const;
+  bool ceilings_bind(std::span<const FingerLocation> fingers);
+  // model.planning_command_ceilings(fingers), kept for the fingers asked last: a move's steps
+  // all have the same fingers.
+  const std::vector<double>& planning_ceilings(std::span<const FingerLocation> fingers);
 
   // Whether a step turned down with the pinch ceilings would reach z_min without them (to tell
   // the ceilings' share of rejections).
@@ -145,9 +148,11 @@ struct StabilityEvaluator::Impl {
   CommandSearch search;
   std::vector<Generator> generators;
   std::vector<Generator> planar_generators;
-  ForceRange force_range_scratch;          // step_force_range's, per direction
-  ForceRange combined_range_scratch;       // and over the directions so far
-  std::vector<Generator> drag_generators;  // for drag_carried_by_pushers()
+  ForceRange force_range_scratch;               // step_force_range's, per direction
+  ForceRange combined_range_scratch;            // and over the directions so far
+  std::vector<Generator> drag_generators;       // for drag_carried_by_pushers()
+  std::vector<FingerLocation> ceiling_fingers;  // planning_ceilings()' fingers
+  std::vector<double> ceilings;                 // and their ceilings
   int planar_finger_count = 0;
   std::int64_t reference_solves = 0;
   std::int64_t fallbacks = 0;

@@ -142,10 +142,19 @@ bool StabilityEvaluator::Impl::lighter_commands(const Pose& pose, const Eigen::V
   return false;
 }
 
-bool StabilityEvaluator::Impl::ceilings_bind(std::span<const FingerLocation> fingers) const {
-  const auto ceilings = model.planning_command_ceilings(fingers);
-  return std::any_of(ceilings.begin(), ceilings.end(),
+bool StabilityEvaluator::Impl::ceilings_bind(std::span<const FingerLocation> fingers) {
+  const std::vector<double>& bounds = planning_ceilings(fingers);
+  return std::any_of(bounds.begin(), bounds.end(),
                      [&](double c) { return c < model.max_normal_force(); });
+}
+
+const std::vector<double>& StabilityEvaluator::Impl::planning_ceilings(
+    std::span<const FingerLocation> fingers) {
+  if (!std::equal(fingers.begin(), fingers.end(), ceiling_fingers.begin(), ceiling_fingers.end())) {
+    ceilings = model.planning_command_ceilings(fingers);
+    ceiling_fingers.assign(fingers.begin(), fingers.end());
+  }
+  return ceilings;
 }
 
 bool StabilityEvaluator::Impl::reaches_without_ceilings(const Pose& pose,
@@ -208,7 +217,8 @@ StepOutcome StabilityEvaluator::check_rules(const Pose& pose, const Eigen::Vecto
                                             std::optional<ForceRange>& range) {
   const StepRules& rules = impl_->scene.planner.rules;
   range.reset();
-  if (!impl_->model.planning_controls_admissible(fingers, controls)) {
+  if (!impl_->model.planning_controls_admissible(fingers, controls,
+                                                 impl_->planning_ceilings(fingers))) {
     return StepOutcome::kPinchCeiling;
   }
   if (rules.horizontal_finger_friction &&

@@ -219,6 +219,40 @@ TEST_F(Analytic, PlannerKeepsPinchCommandsBelowTheCeiling) {
   EXPECT_LE(force_command(moved), ceiling + 1e-9);
 }
 
+// The command ceilings depend on the fingers alone, and the evaluator keeps those of the fingers
+// it was asked about last: after other fingers, a step check gives what a fresh evaluator gives.
+TEST_F(Analytic, StepChecksDoNotDependOnTheFingersCheckedBefore) {
+  const std::vector<std::vector<FingerLocation>> finger_sets{
+      {{0, 0, -3}, {1, 0, -3}},  // a level pinch: ceilings near Nmax less the floor friction
+      {{0, 0, -3}, {1, 0, -2}},  // one a unit higher: ceilings at the couple's, m g r, lower
+      {{4, 0, 0}, {1, 0, -3}},   // top and back: no ceiling below Nmax
+  };
+  const std::vector<FingerControl> strong{{P, 0.0}, {F, 40.0}};
+  for (const Eigen::Vector3d& step : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0)}) {
+    for (const auto& first : finger_sets) {
+      for (const auto& then : finger_sets) {
+        evaluator_.evaluate_step(Pose{}, step, first, 0.5);
+        const StabilityResult shared = evaluator_.evaluate_step(Pose{}, step, then, 0.5, strong);
+        std::optional<ForceRange> range;
+        const StepOutcome shared_rules =
+            evaluator_.check_rules(Pose{}, step, then, strong, 0.5, range);
+        StabilityEvaluator fresh(scene_, body_);
+        const StabilityResult alone = fresh.evaluate_step(Pose{}, step, then, 0.5, strong);
+        // The same up to rounding: a warm start takes other pivots.
+        EXPECT_EQ(shared.outcome, alone.outcome);
+        EXPECT_NEAR(shared.z, alone.z, 1e-9);
+        ASSERT_EQ(shared.controls.size(), alone.controls.size());
+        for (std::size_t i = 0; i < alone.controls.size(); ++i) {
+          EXPECT_EQ(shared.controls[i].mode, alone.controls[i].mode);
+          EXPECT_NEAR(shared.controls[i].normal_force, alone.controls[i].normal_force, 1e-9);
+        }
+        StabilityEvaluator fresh_rules(scene_, body_);
+        EXPECT_EQ(shared_rules, fresh_rules.check_rules(Pose{}, step, then, strong, 0.5, range));
+      }
+    }
+  }
+}
+
 // Contacts at different heights make the pinch a couple N dh; the planner keeps it within what
 // the weight holds on the footprint (m g times the inradius 2.5).
 TEST_F(Analytic, PinchCeilingsFollowFloorFrictionAndTheCouple) {
