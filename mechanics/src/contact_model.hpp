@@ -28,8 +28,9 @@ struct Generator {
 };
 
 // Widens `into` by `range`: the smaller margin, each finger's lower lowest and higher highest
-// (no ranges once either has no equilibrium). An empty `into` becomes `range`.
+// (no ranges once either has no equilibrium).
 void merge_force_ranges(ForceRange& into, const ForceRange& range);
+// The same, where an empty `into` becomes `range`.
 void merge_force_ranges(std::optional<ForceRange>& into, const ForceRange& range);
 
 class ContactModel {

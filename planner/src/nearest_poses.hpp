@@ -14,9 +14,8 @@ namespace graspless::planner {
 // A linear scan: the tie rule (every pose within 1e-12 of the nearest, for a random pick among
 // them) needs every pose looked at. Most are ruled out by their planar distance alone, read from
 // a contiguous copy of the poses (the tree's nodes are large), before the full distance with its
-// wrapped angle is computed. The margin on
-// that test (relative 1e-9, far above rounding) keeps the answer that of the full scan, which a
-// test checks.
+// wrapped angle is computed. The margin on that test (relative 1e-9, far above rounding) keeps
+// the answer that of the full scan, which a test checks.
 class NearestPoses {
  public:
   explicit NearestPoses(const Eigen::Vector3d& weights);
