@@ -92,6 +92,12 @@ Wrench ContactModel::load() const {
 void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& step,
                                     std::span<const FingerLocation> fingers,
                                     std::vector<Generator>& out, FingerFriction friction) const {
+  build_floor_generators(pose, step, out);
+  append_finger_generators(fingers, out, friction);
+}
+
+void ContactModel::build_floor_generators(const Pose& pose, const Eigen::Vector3d& step,
+                                          std::vector<Generator>& out) const {
   out.clear();
   const Eigen::Vector3d com = body_->center_of_mass();
   const Eigen::Vector2d translation = world_to_object_direction(pose, step.head<2>());
@@ -116,6 +122,12 @@ void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& ste
                      -1, index});
     }
   }
+}
+
+void ContactModel::append_finger_generators(std::span<const FingerLocation> fingers,
+                                            std::vector<Generator>& out,
+                                            FingerFriction friction) const {
+  const Eigen::Vector3d com = body_->center_of_mass();
   for (std::size_t i = 0; i < fingers.size(); ++i) {
     const Face& face = body_->face(fingers[i].face);
     const Eigen::Vector3d lever = body_->location_point(fingers[i]) - com;

@@ -63,6 +63,12 @@ class ContactModel {
   void build_generators(const Pose& pose, const Eigen::Vector3d& step,
                         std::span<const FingerLocation> fingers, std::vector<Generator>& out,
                         FingerFriction friction = FingerFriction::kCone) const;
+  // The two parts of build_generators(), for callers that vary the step at fixed fingers: the
+  // floor's generators replace `out`, the fingers' are appended to it.
+  void build_floor_generators(const Pose& pose, const Eigen::Vector3d& step,
+                              std::vector<Generator>& out) const;
+  void append_finger_generators(std::span<const FingerLocation> fingers,
+                                std::vector<Generator>& out, FingerFriction friction) const;
 
   // Step directions within the rules' direction tolerance of `step` (world frame): `step` plus
   // m e for e = +-x, +-y and +-1/ell in the rotation, where m = tan(tolerance) times the step's

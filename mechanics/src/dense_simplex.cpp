@@ -210,7 +210,7 @@ DenseSimplex::Status DenseSimplex::restore_feasibility(int held, int step_limit)
     const double* t = row(worst);
     int entering = -1;
     double best = kPivotTolerance;
-    for (int j = 0; j < width_; ++j) {
+    for (int j = 0; j < columns_; ++j) {  // a nonbasic artificial is fixed at zero
       const auto c = static_cast<std::size_t>(j);
       if (row_of_[c] >= 0 || j == held || !(upper_[c] > lower_[c])) continue;
       const double direction = at_upper_[c] ? -1.0 : 1.0;
@@ -262,7 +262,8 @@ DenseSimplex::Status DenseSimplex::iterate() {
 int DenseSimplex::choose_entering(bool smallest_index) const {
   int best = -1;
   double best_score = kDualTolerance;
-  for (int j = 0; j < width_; ++j) {
+  // Artificials start basic and are fixed at zero once they leave: none can enter.
+  for (int j = 0; j < columns_; ++j) {
     const auto c = static_cast<std::size_t>(j);
     // The score first: most columns do not improve (a basic one's reduced cost is 0).
     const double score = at_upper_[c] ? -reduced_costs_[c] : reduced_costs_[c];

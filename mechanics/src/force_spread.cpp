@@ -259,16 +259,9 @@ ForceSpreadSolver::PointSolve ForceSpreadSolver::solve_point(
     return PointSolve::kNotDeterminate;
   }
   row_rhs(controls, point_layout_, point_rhs_);
-  for (int c = 0; c < n; ++c) {
-    column_values(generators[static_cast<std::size_t>(c)], patterns, point_layout_, column_);
-    for (int row = 0; row < n; ++row) point_lu_.at(row, c) = column_[static_cast<std::size_t>(row)];
-  }
-  count_vertex_generators(generators, model_->body().footprint().size(), vertex_generators_);
-  double norm = 0.0;  // the matrix's 1-norm, before factor() overwrites it
-  for (int c = 0; c < n; ++c) {
-    double column = 0.0;
-    for (int row = 0; row < n; ++row) column += std::abs(point_lu_.at(row, c));
-    norm = std::max(norm, column);
+  const double norm = fill_point_matrix(generators, patterns);
+  if (spread.free_sliding_loads) {
+    count_vertex_generators(generators, model_->body().footprint().size(), vertex_generators_);
   }
   if (!point_lu_.factor(n)) return PointSolve::kNotDeterminate;
   // A bound on the condition number: no balance passes that the exact number would fail.
@@ -294,6 +287,33 @@ ForceSpreadSolver::PointSolve ForceSpreadSolver::solve_point(
     unclear = unclear || value < lower - kBoundTolerance || value > bound + kBoundTolerance;
   }
   return unclear ? PointSolve::kNotDeterminate : PointSolve::kPoint;
+}
+
+// column_values() written straight into the factor's storage: this runs seven times per step
+// check. The 1-norm is summed in row order, as a sum over the whole column would be.
+double ForceSpreadSolver::fill_point_matrix(std::span<const Generator> generators,
+                                            const Eigen::MatrixXd& patterns) {
+  const RowLayout& layout = point_layout_;
+  const int n = layout.rows;
+  double norm = 0.0;
+  for (int c = 0; c < n; ++c) {
+    const Generator& g = generators[static_cast<std::size_t>(c)];
+    double column = 0.0;
+    for (int row = 0; row < kWrenchRows; ++row) {
+      column += std::abs(point_lu_.at(row, c) = g.wrench[row]);
+    }
+    for (int row = kWrenchRows; row < n; ++row) point_lu_.at(row, c) = 0.0;
+    if (g.finger >= 0) {
+      const int row = layout.force_row[static_cast<std::size_t>(g.finger)];
+      if (row >= 0) column += point_lu_.at(row, c) = 1.0;
+    }
+    for (Eigen::Index p = 0; p < patterns.cols() && g.vertex >= 0; ++p) {
+      column += std::abs(point_lu_.at(layout.pattern_row + static_cast<int>(p), c) =
+                             patterns(g.vertex, p));
+    }
+    norm = std::max(norm, column);
+  }
+  return norm;
 }
 
 double ForceSpreadSolver::point_finger_force(std::span<const Generator> generators,

@@ -82,6 +82,9 @@ class ForceSpreadSolver {
   // point or none, and every range of the spread is its value there.
   PointSolve solve_point(std::span<const Generator> generators,
                          std::span<const FingerControl> controls, const SpreadModel& spread);
+  // Fills point_lu_'s leading block with the balance of point_layout_ (one column per
+  // generator) and returns its 1-norm.
+  double fill_point_matrix(std::span<const Generator> generators, const Eigen::MatrixXd& patterns);
   // Over point_, the normal force finger `finger` exerts and the load the footprint carries
   // away from `edge`.
   double point_finger_force(std::span<const Generator> generators, int finger) const;

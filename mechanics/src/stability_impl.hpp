@@ -41,6 +41,10 @@ struct StabilityEvaluator::Impl {
   // only horizontal under the vertical-friction rule, the whole cone otherwise.
   void load_planar(const Pose& pose, const Eigen::Vector3d& step,
                    std::span<const FingerLocation> fingers);
+  // load_planar() in two parts, for the directions of one step, which differ only in the floor's
+  // generators: the fingers' once, then per direction the floor's before them.
+  void load_planar_fingers(std::span<const FingerLocation> fingers);
+  void load_planar_step(const Pose& pose, const Eigen::Vector3d& step);
 
   // Whether the undisturbed equilibrium exists at `controls` with the generators of
   // load_planar(); nullopt when the solve failed.
@@ -148,11 +152,12 @@ struct StabilityEvaluator::Impl {
   CommandSearch search;
   std::vector<Generator> generators;
   std::vector<Generator> planar_generators;
-  ForceRange force_range_scratch;               // step_force_range's, per direction
-  ForceRange combined_range_scratch;            // and over the directions so far
-  std::vector<Generator> drag_generators;       // for drag_carried_by_pushers()
-  std::vector<FingerLocation> ceiling_fingers;  // planning_ceilings()' fingers
-  std::vector<double> ceilings;                 // and their ceilings
+  std::vector<Generator> planar_finger_generators;  // load_planar_fingers()'
+  ForceRange force_range_scratch;                   // step_force_range's, per direction
+  ForceRange combined_range_scratch;                // and over the directions so far
+  std::vector<Generator> drag_generators;           // for drag_carried_by_pushers()
+  std::vector<FingerLocation> ceiling_fingers;      // planning_ceilings()' fingers
+  std::vector<double> ceilings;                     // and their ceilings
   int planar_finger_count = 0;
   std::int64_t reference_solves = 0;
   std::int64_t fallbacks = 0;

@@ -15,6 +15,18 @@ void StabilityEvaluator::Impl::load_planar(const Pose& pose, const Eigen::Vector
   planar_finger_count = static_cast<int>(fingers.size());
 }
 
+void StabilityEvaluator::Impl::load_planar_fingers(std::span<const FingerLocation> fingers) {
+  planar_finger_generators.clear();
+  model.append_finger_generators(fingers, planar_finger_generators, model.balance_friction());
+  planar_finger_count = static_cast<int>(fingers.size());
+}
+
+void StabilityEvaluator::Impl::load_planar_step(const Pose& pose, const Eigen::Vector3d& step) {
+  model.build_floor_generators(pose, step, planar_generators);
+  planar_generators.insert(planar_generators.end(), planar_finger_generators.begin(),
+                           planar_finger_generators.end());
+}
+
 std::optional<bool> StabilityEvaluator::Impl::planar_equilibrium(
     std::span<const FingerControl> controls) {
   planar_corners.load_step(planar_generators, planar_finger_count);
@@ -57,13 +69,14 @@ ForceRange StabilityEvaluator::Impl::step_force_range(const Pose& pose, const Ei
       started = true;
     }
   };
+  load_planar_fingers(fingers);
   for (const Eigen::Vector3d& strayed : model.strayed_steps(step)) {
-    load_planar(pose, strayed, fingers);
+    load_planar_step(pose, strayed);
     force_range(controls, stop_below, range);
     widen();
     if (combined.margin < stop_below) break;
   }
-  load_planar(pose, step, fingers);
+  load_planar_step(pose, step);
   if (started && combined.margin < stop_below) return combined;
   force_range(controls, stop_below, range);
   widen();
