@@ -198,6 +198,26 @@ const CornerEvaluation& CornerSolver::evaluate(double stop_below,
   return e;
 }
 
+bool CornerSolver::every_corner_reaches(double cap) {
+  assert(cap > 0.0 && cap < kZCap);
+  if (undisturbed() != CornerEvaluation::Outcome::kSolved) return false;
+  bool at_phase_one_basis = true;
+  for (int t = 0; t < kCorners; ++t) {
+    const int corner = first_corner_ ^ (t ^ (t >> 1));  // evaluate()'s order
+    const bool shown = reaches_cap_where_the_last_ended(corner, cap);
+    at_phase_one_basis = false;
+    if (shown) continue;
+    double z = 0.0;
+    if (solve_corner(corner, at_phase_one_basis, cap, z) != CornerSolve::kAtLeastCap) {
+      evaluation_.corners.clear();  // a corner below the cap was recorded: evaluate() redoes it
+      evaluation_.corner_z.clear();
+      evaluation_.slopes.clear();
+      return false;
+    }
+  }
+  return true;
+}
+
 CornerEvaluation::Outcome CornerSolver::undisturbed() {
   ++solves_;
   if (warm_start()) {

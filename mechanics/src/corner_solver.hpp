@@ -69,6 +69,11 @@ class CornerSolver {
   // far cannot be the smallest and is skipped (z stays exact). A corner that reaches the smallest z
   // so far is not recorded either, so every recorded corner value and slope is exact.
   const CornerEvaluation& evaluate(double stop_below, std::span<const double> lower_bounds = {});
+  // Whether every corner's largest r is at least `cap`, shown by a feasible point with r = cap
+  // for each (a short search from where the last ended, else a solve capped there). False also
+  // when the equilibrium without disturbance does not exist or a solve failed: evaluate() tells
+  // those apart. Records nothing in the evaluation.
+  bool every_corner_reaches(double cap);
   // Whether the equilibrium without disturbance exists (kSolved), by phase 1 alone: no corner
   // is solved. kInfeasible records the infeasibility certificate as evaluate() does.
   CornerEvaluation::Outcome undisturbed();

@@ -214,7 +214,8 @@ StabilityResult StabilityEvaluator::evaluate_auto(const Pose& pose, const Eigen:
 StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen::Vector3d& step,
                                                   std::span<const FingerLocation> fingers,
                                                   double z_min,
-                                                  std::span<const FingerControl> previous) {
+                                                  std::span<const FingerControl> previous,
+                                                  StepZ wanted) {
   using Outcome = Impl::ModeSelection::Outcome;
   const auto fall_back = [&] {
     return impl_->with_reference([&](ReferenceStabilityEvaluator& reference) {
@@ -228,6 +229,16 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
                                fingers, previous, impl_->planning_ceilings(fingers));
   impl_->load(pose, step, fingers);
   std::optional<CornerEvaluation> at_previous;
+  // Shown with a margin above z_min, so that the exact z the branch below finds is at least
+  // z_min too and both keep the previous controls; otherwise that branch decides.
+  if (keep_previous && wanted == StepZ::kAtLeastZMin && z_min > 0.0 && z_min < kZCap / 2) {
+    impl_->corners.set_controls(previous);
+    if (impl_->corners.every_corner_reaches(z_min + tie_tolerance(z_min))) {
+      StabilityResult kept(z_min, std::vector<FingerControl>(previous.begin(), previous.end()));
+      kept.z_is_lower_bound = true;
+      return kept;
+    }
+  }
   if (keep_previous) {
     const CornerEvaluation& e = impl_->fixed(previous, z_min);
     if (e.outcome == CornerEvaluation::Outcome::kFailed) return fall_back();

@@ -182,9 +182,16 @@ bool StabilityEvaluator::Impl::reaches_without_ceilings(const Pose& pose,
 StabilityResult StabilityEvaluator::evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
                                                   std::span<const FingerLocation> fingers,
                                                   double z_min,
-                                                  std::span<const FingerControl> previous) {
+                                                  std::span<const FingerControl> previous,
+                                                  StepZ wanted) {
   const StepRules& rules = impl_->scene.planner.rules;
-  StabilityResult result = step_controls(pose, step, fingers, z_min, previous);
+  StabilityResult result = step_controls(pose, step, fingers, z_min, previous, wanted);
+  const auto refuse = [&](StepOutcome outcome) {
+    result.z = kInfeasibleZ;
+    result.z_is_lower_bound = false;
+    result.outcome = outcome;
+    return result;
+  };
   if (result.z < z_min) {
     result.outcome = result.z < 0.0 ? StepOutcome::kNoEquilibrium : StepOutcome::kBelowZMin;
     if (impl_->ceilings_bind(fingers) &&
@@ -195,9 +202,7 @@ StabilityResult StabilityEvaluator::evaluate_step(const Pose& pose, const Eigen:
   }
   if (rules.horizontal_finger_friction &&
       !impl_->holds_with_horizontal_friction(pose, step, fingers, result.controls)) {
-    result.z = kInfeasibleZ;
-    result.outcome = StepOutcome::kVerticalFriction;
-    return result;
+    return refuse(StepOutcome::kVerticalFriction);
   }
   // Pushers that cannot carry the drag alone at the chosen commands may at lighter ones, which
   // lower the floor friction a press adds.
@@ -205,9 +210,7 @@ StabilityResult StabilityEvaluator::evaluate_step(const Pose& pose, const Eigen:
       !impl_->drag_carried_by_pushers(pose, step, fingers, result.controls)) {
     ForceRange range;
     if (!impl_->lighter_commands(pose, step, fingers, z_min, result, range)) {
-      result.z = kInfeasibleZ;
-      result.outcome = StepOutcome::kPressingDrag;
-      return result;
+      return refuse(StepOutcome::kPressingDrag);
     }
     if (rules.determinate_forces) result.forces = std::move(range);
     return result;
@@ -216,9 +219,7 @@ StabilityResult StabilityEvaluator::evaluate_step(const Pose& pose, const Eigen:
     ForceRange range = impl_->step_force_range(pose, step, fingers, result.controls, z_min);
     if (range.margin < z_min &&
         !impl_->lighter_commands(pose, step, fingers, z_min, result, range)) {
-      result.z = kInfeasibleZ;
-      result.outcome = StepOutcome::kIndeterminate;
-      return result;
+      return refuse(StepOutcome::kIndeterminate);
     }
     result.forces = std::move(range);
   }

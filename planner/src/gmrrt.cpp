@@ -12,6 +12,10 @@ namespace graspless::planner {
 namespace gmrrt {
 namespace {
 
+// The search needs only whether a step reaches z_min; z is computed on the steps of the path it
+// returns (simplify_path()).
+constexpr mechanics::StepZ kSearchZ = mechanics::StepZ::kAtLeastZMin;
+
 Scene effective_scene(const Scene& scene, const PlannerOptions& options) {
   Scene effective = scene;
   PlannerParams& params = effective.planner;
@@ -41,6 +45,7 @@ int Gmrrt::add_move_node(int parent, MoveResult move) {
   node.parent = parent;
   node.action = WaypointAction::kMove;
   node.steps = PackedSteps(move.steps, static_cast<int>(node.fingers.size()));
+  node.step = move.step;
   tree_.push_back(std::move(node));
   const int index = static_cast<int>(tree_.size()) - 1;
   if (pose_distance(params_.weights, tree_.back().pose, scene_.goal) <= kGoalTolerance) {
@@ -53,13 +58,13 @@ int Gmrrt::add_move_node(int parent, MoveResult move) {
 void Gmrrt::connect_to_goal(int node) {
   if (goal_node_ >= 0) return;
   const Node& from = tree_[static_cast<std::size_t>(node)];
-  MoveResult move = mover_.check(from.pose, scene_.goal, from.fingers, from.controls);
+  MoveResult move = mover_.check(from.pose, scene_.goal, from.fingers, from.controls, kSearchZ);
   if (move.steps_done() >= 1) add_move_node(node, std::move(move));
 }
 
 double Gmrrt::extend_by_move(int near, const Pose& target) {
   const Node& from = tree_[static_cast<std::size_t>(near)];
-  MoveResult move = mover_.check(from.pose, target, from.fingers, from.controls);
+  MoveResult move = mover_.check(from.pose, target, from.fingers, from.controls, kSearchZ);
   if (move.steps_planned == 0) return 0.0;
   const double failure_rate = move.failure_rate();
   if (move.steps_done() >= 1) {
@@ -194,7 +199,9 @@ void Gmrrt::grow_candidates() {
   candidates_.add_locations();
 }
 
-std::vector<Waypoint> Gmrrt::read_path(int goal_node) const {
+std::vector<Waypoint> Gmrrt::read_path(int goal_node,
+                                       std::vector<Eigen::Vector3d>& move_steps) const {
+  move_steps.clear();
   std::vector<int> chain;
   for (int node = goal_node; node >= 0; node = tree_[static_cast<std::size_t>(node)].parent) {
     chain.push_back(node);
@@ -213,10 +220,12 @@ std::vector<Waypoint> Gmrrt::read_path(int goal_node) const {
       // At rest the fingers hold the controls of the move that follows (filled in below).
       path.push_back({node.action, node.pose,
                       with_controls(node.fingers, default_controls(node.fingers)), std::nullopt});
+      move_steps.push_back(Eigen::Vector3d::Zero());
       continue;
     }
     for (int i = 0; i < node.steps.size(); ++i) {
       path.push_back(move_waypoint(node.fingers, node.steps.step(i)));
+      move_steps.push_back(node.step);
     }
   }
   for (std::size_t i = path.size(); i-- > 1;) {
@@ -235,7 +244,8 @@ Plan Gmrrt::finish(bool reached, std::string reason) {
   plan.seed = params_.seed;
   plan.profile = params_.profile;
   plan.scene = scene_;
-  if (reached) plan.path = read_path(goal_node_);
+  std::vector<Eigen::Vector3d> move_steps;
+  if (reached) plan.path = read_path(goal_node_, move_steps);
   // Table-1 statistics describe the search; simplification is measured on its own.
   const PathMeasure search = measure_path(plan.path, params_.weights);
   plan.stats.regrasps = search.regrasps;
@@ -253,15 +263,16 @@ Plan Gmrrt::finish(bool reached, std::string reason) {
   plan.stats.step_check_s = mover_.step_check_seconds();
   plan.stats.step_outcomes = mover_.step_outcomes();
   plan.stats.candidate_cap_reached = candidate_cap_reached_;
-  if (reached) simplify(plan);
+  if (reached) simplify(plan, move_steps);
   return plan;
 }
 
-void Gmrrt::simplify(Plan& plan) {
+void Gmrrt::simplify(Plan& plan, std::span<const Eigen::Vector3d> move_steps) {
   const double cpu_start = thread_cpu_seconds();
   SimplifyOptions options;
   options.command_tolerance = kSimplifyCommandShare * scene_.fingers.max_normal_force;
-  plan.path = simplify_path(plan.path, mover_, collision_, random_, params_, options);
+  plan.path =
+      simplify_path(plan.path, mover_, collision_, random_, params_, options, nullptr, move_steps);
   plan.stats.simplify_cpu_s = thread_cpu_seconds() - cpu_start;
   const PathMeasure simplified = measure_path(plan.path, params_.weights);
   plan.stats.path_regrasps = simplified.regrasps;

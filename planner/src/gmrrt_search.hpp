@@ -41,6 +41,9 @@ struct Node {
   int parent = -1;
   WaypointAction action = WaypointAction::kStart;
   PackedSteps steps;  // a move's steps from the parent's pose
+  // The move's step vector s (MoveResult::step): the steps whose z the search left unset get it
+  // from the pose before them and s when they are on the path returned.
+  Eigen::Vector3d step = Eigen::Vector3d::Zero();
   // Cleared when a replay failed on the node's edge or on one it grew from: the search no longer
   // extends it, and no path goes through it.
   bool alive = true;
@@ -112,8 +115,11 @@ class Gmrrt {
   double extend_by_regrasp(int near, const Pose& target);
   void report_progress(std::chrono::steady_clock::time_point start);
   Plan finish(bool reached, std::string reason);
-  void simplify(Plan& plan);
-  std::vector<Waypoint> read_path(int goal_node) const;
+  // `move_steps` as read_path() gives them.
+  void simplify(Plan& plan, std::span<const Eigen::Vector3d> move_steps);
+  // The path to `goal_node`; per waypoint, `move_steps` gets the step vector its move was checked
+  // with (zero off moves), from which simplify_path() computes the z the search left unset.
+  std::vector<Waypoint> read_path(int goal_node, std::vector<Eigen::Vector3d>& move_steps) const;
   std::vector<FingerControl> default_controls(std::span<const FingerLocation> fingers) const;
 
   Scene scene_;

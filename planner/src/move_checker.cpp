@@ -86,13 +86,14 @@ MoveChecker::MoveChecker(const Scene& scene, const Body& /*body*/,
 
 MoveResult MoveChecker::check(const Pose& from, const Pose& to,
                               std::span<const FingerLocation> fingers,
-                              std::span<const FingerControl> previous) {
+                              std::span<const FingerControl> previous, mechanics::StepZ z) {
   MoveResult result;
   const PlannerParams& params = scene_->planner;
   const double distance = pose_distance(params.weights, from, to);
   result.steps_planned = static_cast<int>(std::ceil(distance / params.step - 1e-12));
   if (result.steps_planned == 0) return result;
   const Eigen::Vector3d step = pose_difference(from, to) / result.steps_planned;
+  result.step = step;
   Pose current = from;
   std::vector<FingerControl> controls(previous.begin(), previous.end());
   for (int i = 1; i <= result.steps_planned; ++i) {
@@ -114,7 +115,7 @@ MoveResult MoveChecker::check(const Pose& from, const Pose& to,
     }
     const auto started = std::chrono::steady_clock::now();
     mechanics::StabilityResult stability =
-        stability_->evaluate_step(current, step, fingers, params.step_z_min(), controls);
+        stability_->evaluate_step(current, step, fingers, params.step_z_min(), controls, z);
     step_check_seconds_ +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     ++outcomes_[stability.outcome];
@@ -123,11 +124,19 @@ MoveResult MoveChecker::check(const Pose& from, const Pose& to,
       return result;
     }
     controls = stability.controls;
+    std::optional<double> step_z;
+    if (!stability.z_is_lower_bound) step_z = stability.z;
     result.steps.push_back(
-        {next, std::move(stability.controls), stability.z, std::move(stability.forces)});
+        {next, std::move(stability.controls), step_z, std::move(stability.forces)});
     current = next;
   }
   return result;
+}
+
+double MoveChecker::exact_z(const Pose& before, const Eigen::Vector3d& step,
+                            std::span<const FingerLocation> fingers,
+                            std::span<const FingerControl> controls) {
+  return stability_->evaluate_fixed(before, step, fingers, controls);
 }
 
 }  // namespace graspless::planner

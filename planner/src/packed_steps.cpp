@@ -1,6 +1,7 @@
 #include "packed_steps.hpp"
 
 #include <cassert>
+#include <cmath>
 #include <limits>
 
 namespace graspless::planner {
@@ -14,8 +15,8 @@ PackedSteps::PackedSteps(std::span<const MoveStep> steps, int finger_count)
     const bool forces = step.forces.has_value();
     const bool bounds = forces && step.forces->lowest.size() == fingers_;
     values_.insert(values_.end(),
-                   {step.pose.x, step.pose.y, step.pose.theta, step.z, forces ? 1.0 : 0.0,
-                    forces && step.forces->equilibrium ? 1.0 : 0.0,
+                   {step.pose.x, step.pose.y, step.pose.theta, step.z.value_or(kNone),
+                    forces ? 1.0 : 0.0, forces && step.forces->equilibrium ? 1.0 : 0.0,
                     forces ? step.forces->margin : kNone, bounds ? 1.0 : 0.0});
     for (std::size_t i = 0; i < fingers_; ++i) {
       const FingerControl& control = step.controls[i];
@@ -33,7 +34,8 @@ Pose PackedSteps::pose(int step) const {
 
 MoveStep PackedSteps::step(int step) const {
   const double* v = at(step);
-  MoveStep out{{v[0], v[1], v[2]}, {}, v[3], std::nullopt};
+  MoveStep out{{v[0], v[1], v[2]}, {}, std::nullopt, std::nullopt};
+  if (!std::isnan(v[3])) out.z = v[3];
   const double* finger = v + kHeader;
   for (std::size_t i = 0; i < fingers_; ++i, finger += kPerFinger) {
     out.controls.push_back(

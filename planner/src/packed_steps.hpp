@@ -24,8 +24,9 @@ class PackedSteps {
   MoveStep step(int step) const;
 
  private:
-  // Per step: the pose, z, whether it has force ranges, their equilibrium flag and margin,
-  // whether they hold per-finger bounds; then per finger its mode, command, lowest and highest.
+  // Per step: the pose, z (NaN when unset), whether it has force ranges, their equilibrium flag and
+  // margin, whether they hold per-finger bounds; then per finger its mode, command, lowest and
+  // highest.
   static constexpr std::size_t kHeader = 8;
   static constexpr std::size_t kPerFinger = 4;
   std::size_t stride() const { return kHeader + kPerFinger * fingers_; }

@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 namespace graspless::planner {
 namespace {
@@ -23,7 +25,8 @@ struct Stride {
   Pose pose;
   Fingers fingers;
   std::vector<FingerControl> controls;
-  double z = 0.0;
+  std::optional<double> z;  // unset: computed from `step` if the stride stays in the path
+  Eigen::Vector3d step = Eigen::Vector3d::Zero();
   // What the step check found beside z (the determinate-forces rule), carried into the plan.
   std::vector<std::optional<std::array<double, 2>>> force_ranges;
   std::optional<double> force_margin;
@@ -39,8 +42,8 @@ std::vector<PlannedFinger> planned(const Stride& stride, bool with_ranges) {
   return fingers;
 }
 
-Stride stride_of(const Waypoint& move) {
-  Stride stride{move.pose, locations_of(move), controls_of(move), move.z.value_or(0.0),
+Stride stride_of(const Waypoint& move, const Eigen::Vector3d& step = Eigen::Vector3d::Zero()) {
+  Stride stride{move.pose, locations_of(move), controls_of(move), move.z, step,
                 {},        move.force_margin};
   for (const PlannedFinger& finger : move.fingers)
     stride.force_ranges.push_back(finger.force_range);
@@ -70,8 +73,9 @@ bool same_controls(std::span<const FingerControl> a, std::span<const FingerContr
 // vertex k.
 class Simplifier {
  public:
-  Simplifier(std::span<const Waypoint> path, MoveChecker& mover, const CollisionChecker& collision,
-             Random& random, const PlannerParams& params, const SimplifyOptions& options)
+  Simplifier(std::span<const Waypoint> path, std::span<const Eigen::Vector3d> move_steps,
+             MoveChecker& mover, const CollisionChecker& collision, Random& random,
+             const PlannerParams& params, const SimplifyOptions& options)
       : mover_(mover),
         collision_(collision),
         random_(random),
@@ -80,9 +84,13 @@ class Simplifier {
         options_(options),
         start_(path.front().pose),
         first_checks_(mover.step_checks()) {
-    for (const Waypoint& waypoint : path) {
-      if (waypoint.action != WaypointAction::kMove) continue;
-      strides_.push_back(stride_of(waypoint));
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      if (path[i].action != WaypointAction::kMove) continue;
+      if (!path[i].z && move_steps.size() != path.size()) {
+        throw std::invalid_argument("simplify_path: move waypoint " + std::to_string(i) +
+                                    " has no z and no step vector to compute it from");
+      }
+      strides_.push_back(stride_of(path[i], path[i].z ? Eigen::Vector3d::Zero() : move_steps[i]));
     }
     const double searched = length_between(0, vertex_count() - 1);
     budget_ =
@@ -124,7 +132,7 @@ class Simplifier {
   void remove_regrasps();
   bool random_shortcut();
   void straight_through();
-  std::vector<Waypoint> waypoints() const;
+  std::vector<Waypoint> waypoints();
 
   MoveChecker& mover_;
   const CollisionChecker& collision_;
@@ -326,7 +334,14 @@ bool Simplifier::random_shortcut() {
   return sets[1] != sets[0] && within_budget() && try_shortcut(first, last, sets[1]);
 }
 
-std::vector<Waypoint> Simplifier::waypoints() const {
+std::vector<Waypoint> Simplifier::waypoints() {
+  for (std::size_t k = 0; k < strides_.size(); ++k) {
+    Stride& stride = strides_[k];
+    if (!stride.z) {
+      stride.z =
+          mover_.exact_z(vertex(static_cast<int>(k)), stride.step, stride.fingers, stride.controls);
+    }
+  }
   std::vector<Waypoint> path;
   path.push_back({WaypointAction::kStart, start_, planned(strides_.front(), false), std::nullopt});
   for (std::size_t k = 0; k < strides_.size(); ++k) {
@@ -377,7 +392,8 @@ std::vector<Waypoint> Simplifier::run(SimplifyReport& report) {
 std::vector<Waypoint> simplify_path(std::span<const Waypoint> path, MoveChecker& mover,
                                     const CollisionChecker& collision, Random& random,
                                     const PlannerParams& params, const SimplifyOptions& options,
-                                    SimplifyReport* report) {
+                                    SimplifyReport* report,
+                                    std::span<const Eigen::Vector3d> move_steps) {
   SimplifyReport ignored;
   SimplifyReport& out = report != nullptr ? *report : ignored;
   const bool has_moves = std::any_of(path.begin(), path.end(), [](const Waypoint& waypoint) {
@@ -387,7 +403,7 @@ std::vector<Waypoint> simplify_path(std::span<const Waypoint> path, MoveChecker&
     out = {};
     return {path.begin(), path.end()};
   }
-  Simplifier simplifier(path, mover, collision, random, params, options);
+  Simplifier simplifier(path, move_steps, mover, collision, random, params, options);
   return simplifier.run(out);
 }
 

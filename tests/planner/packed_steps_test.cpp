@@ -43,9 +43,15 @@ TEST(PackedSteps, GiveBackEveryStepExactly) {
        {{ControlMode::kPosition, 0.0}, {ControlMode::kPosition, 0.0}},
        0.5,
        no_equilibrium},
+      // A step whose check only showed z >= z_min.
+      {{4.0, 5.0, 6.0},
+       {{ControlMode::kForce, 3.5}, {ControlMode::kPosition, 0.0}},
+       std::nullopt,
+       ranges},
   };
   const PackedSteps packed(steps, 2);
-  ASSERT_EQ(packed.size(), 3);
+  ASSERT_EQ(packed.size(), 4);
+  EXPECT_FALSE(packed.step(3).z.has_value());
   for (int i = 0; i < packed.size(); ++i) {
     expect_same(packed.step(i), steps[static_cast<std::size_t>(i)]);
     EXPECT_EQ(packed.pose(i).x, steps[static_cast<std::size_t>(i)].pose.x);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <stdexcept>
 #include <string>
 
 #include "graspless/mechanics/stability.hpp"
@@ -36,20 +38,24 @@ std::vector<PlannedFinger> with_controls(std::span<const FingerLocation> fingers
   return planned;
 }
 
-// Appends a checked straight move (it must be connectable all the way).
+// Appends a checked straight move (it must be connectable all the way), and to `move_steps`
+// the step vector of each waypoint's move when given.
 void append_move(std::vector<Waypoint>& path, Checkers& checkers, const Pose& to,
-                 const std::vector<FingerLocation>& fingers) {
+                 const std::vector<FingerLocation>& fingers,
+                 mechanics::StepZ z = mechanics::StepZ::kExact,
+                 std::vector<Eigen::Vector3d>* move_steps = nullptr) {
   std::vector<FingerControl> previous;
   if (path.back().action == WaypointAction::kMove) {
     for (const PlannedFinger& finger : path.back().fingers) previous.push_back(finger.control);
   }
-  const MoveResult move = checkers.mover.check(path.back().pose, to, fingers, previous);
+  const MoveResult move = checkers.mover.check(path.back().pose, to, fingers, previous, z);
   ASSERT_EQ(move.stop, MoveStop::kReached);
   if (path.back().action != WaypointAction::kMove) {
     path.back().fingers = with_controls(fingers, move.steps.front().controls);
   }
   for (const MoveStep& step : move.steps) {
     path.push_back(move_waypoint(fingers, step));
+    if (move_steps != nullptr) move_steps->push_back(move.step);
   }
 }
 
@@ -127,6 +133,36 @@ TEST(PathSimplifier, KeepsMovesAroundAnObstacle) {
   EXPECT_TRUE(check.valid) << check.waypoint << ": " << check.reason;
   const double straight = pose_distance(scene.planner.weights, path.front().pose, path.back().pose);
   EXPECT_GT(measure_path(simplified, scene.planner.weights).length, straight + 1.0);
+}
+
+// Moves whose checks only showed z >= z_min get their z when they stay in the path: what an
+// exact check reports, and what check-plan recomputes.
+TEST(PathSimplifier, ComputesTheZTheStepChecksLeftUnset) {
+  Scene scene;
+  Checkers checkers(scene);
+  const Pose start{20, 20, 0};
+  const Pose goal{30, 24, 0.4};
+  std::vector<Waypoint> exact{{WaypointAction::kStart, start, {}, std::nullopt}};
+  append_move(exact, checkers, goal, kPinch);
+  std::vector<Waypoint> bounded{{WaypointAction::kStart, start, {}, std::nullopt}};
+  std::vector<Eigen::Vector3d> move_steps{Eigen::Vector3d::Zero()};
+  append_move(bounded, checkers, goal, kPinch, mechanics::StepZ::kAtLeastZMin, &move_steps);
+  const auto unset = std::count_if(bounded.begin(), bounded.end(), [](const Waypoint& w) {
+    return w.action == WaypointAction::kMove && !w.z;
+  });
+  EXPECT_GT(unset, 10);
+  Random random(2);
+  EXPECT_THROW(simplify_path(bounded, checkers.mover, checkers.collision, random, scene.planner),
+               std::invalid_argument);
+  const std::vector<Waypoint> simplified = simplify_path(
+      bounded, checkers.mover, checkers.collision, random, scene.planner, {}, nullptr, move_steps);
+  ASSERT_EQ(simplified.size(), exact.size());  // a straight move: nothing to shorten
+  for (std::size_t i = 1; i < exact.size(); ++i) {
+    ASSERT_TRUE(simplified[i].z.has_value()) << "waypoint " << i;
+    EXPECT_NEAR(*simplified[i].z, *exact[i].z, 1e-9 * std::max(1.0, *exact[i].z));
+  }
+  const PlanCheck check = check_plan(plan_of(scene, simplified));
+  EXPECT_TRUE(check.valid) << check.waypoint << ": " << check.reason;
 }
 
 }  // namespace

@@ -86,6 +86,57 @@ TEST_P(RecordedSteps, FastStepCheckMatchesGlpkAlongThePlan) {
   EXPECT_GT(steps_checked, 30);
 }
 
+// The search's step check (StepZ::kAtLeastZMin) decides as the exact one, also with z_min just
+// above and just below each step's exact z, and a z it leaves as a lower bound is one the exact
+// check finds at least z_min.
+TEST_P(RecordedSteps, CheckingOnlyThatZReachesZMinDecidesAsTheExactCheck) {
+  Scene scene = testing::short_problem();
+  scene.planner.profile = GetParam();
+  int bounded = 0;
+  int checks = 0;
+  for (const std::uint64_t seed : {1u, 2u}) {
+    planner::PlannerOptions options;
+    options.seed = seed;
+    const Plan plan = planner::plan_manipulation(scene, options);
+    ASSERT_TRUE(plan.reached) << "seed " << seed;
+    const Body body(scene.object);
+    mechanics::StabilityEvaluator exact(scene, body);
+    mechanics::StabilityEvaluator at_least(scene, body);
+    for (const MoveStepCase& c : move_steps(plan)) {
+      for (const double z_min :
+           {scene.planner.step_z_min(), c.z * (1.0 - 1e-6), c.z * (1.0 + 1e-6)}) {
+        const auto e = exact.evaluate_step(c.from, c.step, c.fingers, z_min, c.previous);
+        const auto a = at_least.evaluate_step(c.from, c.step, c.fingers, z_min, c.previous,
+                                              mechanics::StepZ::kAtLeastZMin);
+        ++checks;
+        EXPECT_FALSE(e.z_is_lower_bound);
+        ASSERT_EQ(a.outcome, e.outcome) << "seed " << seed << " z_min " << z_min;
+        ASSERT_EQ(a.controls.size(), e.controls.size());
+        for (std::size_t f = 0; f < e.controls.size(); ++f) {
+          EXPECT_EQ(a.controls[f].mode, e.controls[f].mode);
+          EXPECT_LT(relative(a.controls[f].normal_force, e.controls[f].normal_force), 1e-9);
+        }
+        ASSERT_EQ(a.forces.has_value(), e.forces.has_value());
+        if (e.forces) {
+          EXPECT_LT(relative(a.forces->margin, e.forces->margin), 1e-9);
+        }
+        if (!a.z_is_lower_bound) {
+          EXPECT_LT(relative(a.z, e.z), 1e-9) << "seed " << seed;
+          continue;
+        }
+        ++bounded;
+        EXPECT_EQ(a.outcome, StepOutcome::kAccepted);
+        EXPECT_EQ(a.z, z_min);
+        EXPECT_GE(e.z, z_min) << "seed " << seed;
+        EXPECT_LT(relative(at_least.evaluate_fixed(c.from, c.step, c.fingers, a.controls), e.z),
+                  1e-9);
+      }
+    }
+  }
+  // Most steps keep the previous controls, so most are answered with the bound alone.
+  EXPECT_GT(bounded, checks / 4);
+}
+
 INSTANTIATE_TEST_SUITE_P(Profiles, RecordedSteps, ::testing::Values("fast", "paper"));
 
 }  // namespace

@@ -27,7 +27,19 @@ struct StabilityResult {
   // rule on) the force range at the returned controls.
   StepOutcome outcome = StepOutcome::kAccepted;
   std::optional<ForceRange> forces;
+  // evaluate_step with StepZ::kAtLeastZMin only: z is z_min and stands for "at least z_min".
+  bool z_is_lower_bound = false;
   bool feasible() const { return z >= 0.0; }
+};
+
+// How much of an accepted step's z evaluate_step computes.
+enum class StepZ {
+  kExact,  // z itself
+  // Where the previous controls are kept, only that z >= z_min: each disturbance corner is shown
+  // to reach z_min, none is solved for its own value. Outcome, controls and force range are those
+  // of kExact; evaluate_fixed() gives the z when it is wanted (the search needs it only for the
+  // steps of the path it returns).
+  kAtLeastZMin,
 };
 
 // The quasi-static mechanics of docs/mechanics.md: equilibrium of one step and the stability z.
@@ -66,10 +78,12 @@ class StabilityEvaluator {
   // every equilibrium the model leaves open, at the planned and at strayed step directions,
   // every position finger's force stays inside (0, Nmax) by z_min (lighter commands are tried
   // before giving up). A step a rule refuses has z = kInfeasibleZ and `outcome` names the rule;
-  // an accepted one carries its force range in `forces`.
+  // an accepted one carries its force range in `forces`. With StepZ::kAtLeastZMin an accepted
+  // step that keeps `previous` may report z = z_min as a lower bound (z_is_lower_bound).
   StabilityResult evaluate_step(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers, double z_min,
-                                std::span<const FingerControl> previous = {});
+                                std::span<const FingerControl> previous = {},
+                                StepZ wanted = StepZ::kExact);
 
   // The normal-force range of every finger over the undisturbed equilibria at fixed controls,
   // with the floor and fingertip friction the planner's rules allow (what the determinate-forces
@@ -105,7 +119,7 @@ class StabilityEvaluator {
   // evaluate_step() without the vertical-friction rule.
   StabilityResult step_controls(const Pose& pose, const Eigen::Vector3d& step,
                                 std::span<const FingerLocation> fingers, double z_min,
-                                std::span<const FingerControl> previous);
+                                std::span<const FingerControl> previous, StepZ wanted);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -26,16 +26,19 @@ const char* to_string(MoveStop stop);
 struct MoveStep {
   Pose pose;
   std::vector<FingerControl> controls;
-  double z = 0.0;
+  // Unset when the check only showed z >= z_min (mechanics::StepZ::kAtLeastZMin).
+  std::optional<double> z;
   std::optional<ForceRange> forces;  // with the determinate-forces rule
 };
 
-// The plan waypoint of one step, with the force ranges the step check found.
+// The plan waypoint of one step, with the force ranges the step check found (and no z where
+// the step has none).
 Waypoint move_waypoint(std::span<const FingerLocation> fingers, const MoveStep& step);
 
 struct MoveResult {
-  int steps_planned = 0;        // n = ceil(d / Delta)
-  std::vector<MoveStep> steps;  // the connectable prefix
+  int steps_planned = 0;                           // n = ceil(d / Delta)
+  Eigen::Vector3d step = Eigen::Vector3d::Zero();  // s, what each step was checked with
+  std::vector<MoveStep> steps;                     // the connectable prefix
   MoveStop stop = MoveStop::kReached;
   int steps_done() const { return static_cast<int>(steps.size()); }
   double failure_rate() const {
@@ -77,9 +80,15 @@ class MoveChecker {
               mechanics::StabilityEvaluator& stability);
 
   // Steps X_i = from + i s, s = (to - from) / n; the last step lands exactly on `to`.
-  // `previous` are the controls in force before the move (empty when none).
+  // `previous` are the controls in force before the move (empty when none). With
+  // StepZ::kAtLeastZMin a step's z may be left unset (see MoveStep::z): exact_z() computes it.
   MoveResult check(const Pose& from, const Pose& to, std::span<const FingerLocation> fingers,
-                   std::span<const FingerControl> previous);
+                   std::span<const FingerControl> previous,
+                   mechanics::StepZ z = mechanics::StepZ::kExact);
+  // The z of a step checked from `before` with step vector `step` (MoveResult::step) at the
+  // controls it chose, as check() with StepZ::kExact would have reported it.
+  double exact_z(const Pose& before, const Eigen::Vector3d& step,
+                 std::span<const FingerLocation> fingers, std::span<const FingerControl> controls);
 
   // From now on, steps the ban covers fail (counted as StepOutcome::kFailedReplay).
   void ban(StepBan ban) { bans_.push_back(std::move(ban)); }

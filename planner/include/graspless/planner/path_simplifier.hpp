@@ -44,10 +44,16 @@ struct SimplifyReport {
 // improves. The result keeps the plan format: moves of single Delta-steps, regrasps that keep the
 // pose. `params` gives the metric d and Delta; `random` is the run's generator, so the same seed
 // gives the same path.
+//
+// A move waypoint of `path` may lack its z when its step check only showed z >= z_min
+// (mechanics::StepZ::kAtLeastZMin); `move_steps` then holds, per waypoint, the step vector that
+// check used (MoveResult::step), and the z of such a step is computed if it stays in the path.
+// Every move of the result has its z.
 std::vector<Waypoint> simplify_path(std::span<const Waypoint> path, MoveChecker& mover,
                                     const CollisionChecker& collision, Random& random,
                                     const PlannerParams& params,
                                     const SimplifyOptions& options = {},
-                                    SimplifyReport* report = nullptr);
+                                    SimplifyReport* report = nullptr,
+                                    std::span<const Eigen::Vector3d> move_steps = {});
 
 }  // namespace graspless::planner
