@@ -50,9 +50,13 @@ Stride stride_of(const Waypoint& move, const Eigen::Vector3d& step = Eigen::Vect
   return stride;
 }
 
-Stride stride_of(const MoveStep& step, const Fingers& fingers) {
-  return stride_of(move_waypoint(fingers, step));
+Stride stride_of(const MoveStep& step, const Eigen::Vector3d& move_step, const Fingers& fingers) {
+  return stride_of(move_waypoint(fingers, step), move_step);
 }
+
+// The simplifier, like the search, needs only whether each step reaches z_min; the z of the
+// steps that stay in the path is computed at the end (waypoints()).
+constexpr mechanics::StepZ kCheckZ = mechanics::StepZ::kAtLeastZMin;
 
 // Same modes, and commands within `tolerance` of each other.
 bool same_controls(std::span<const FingerControl> a, std::span<const FingerControl> b,
@@ -193,10 +197,10 @@ int Simplifier::regrasps_with(int first, int last, const Fingers& fingers) const
 std::optional<std::vector<Stride>> Simplifier::checked_move(const Pose& from, const Pose& to,
                                                             const Fingers& fingers,
                                                             std::vector<FingerControl> previous) {
-  MoveResult move = mover_.check(from, to, fingers, previous);
+  MoveResult move = mover_.check(from, to, fingers, previous, kCheckZ);
   if (move.stop != MoveStop::kReached || move.steps.empty()) return std::nullopt;
   std::vector<Stride> strides;
-  for (const MoveStep& step : move.steps) strides.push_back(stride_of(step, fingers));
+  for (const MoveStep& step : move.steps) strides.push_back(stride_of(step, move.step, fingers));
   return strides;
 }
 
@@ -231,7 +235,7 @@ void Simplifier::splice(int first, int last, std::vector<Stride> replacement) {
 // One step checked on its own, free to choose any controls: when it fails, no sequence of
 // steps through it can pass.
 bool Simplifier::step_alone(const Pose& from, const Pose& to, const Fingers& fingers) {
-  return mover_.check(from, to, fingers, {}).stop == MoveStop::kReached;
+  return mover_.check(from, to, fingers, {}, kCheckZ).stop == MoveStop::kReached;
 }
 
 // Most shortcuts fail; a few steps spread over the move (its end first, then its middle and
