@@ -49,15 +49,20 @@ class SmallLu {
 
   // x = A^-1 b, both of the factored size.
   void solve(const double* b, double* x) const {
+    // The term of the entry found just before is taken from a register: a load of it (a vector
+    // load, with its neighbour) would wait for its store to complete. The terms keep their order.
+    double last = 0.0;
     for (int row = 0; row < n_; ++row) {
       double value = b[order_[row]];
-      for (int c = 0; c < row; ++c) value -= at(row, c) * x[c];
-      x[row] = value;
+      for (int c = 0; c + 1 < row; ++c) value -= at(row, c) * x[c];
+      if (row > 0) value -= at(row, row - 1) * last;
+      x[row] = last = value;
     }
     for (int row = n_ - 1; row >= 0; --row) {
       double value = x[row];
-      for (int c = row + 1; c < n_; ++c) value -= at(row, c) * x[c];
-      x[row] = value * inverse_pivots_[row];
+      if (row + 1 < n_) value -= at(row, row + 1) * last;
+      for (int c = row + 2; c < n_; ++c) value -= at(row, c) * x[c];
+      x[row] = last = value * inverse_pivots_[row];
     }
   }
 
@@ -66,19 +71,23 @@ class SmallLu {
   // (|t_ii| on the diagonal, -|t_ij| off it). M(T)^-1 is non-negative, so its largest column sum
   // is the largest entry of the solution of M(T)^T y = 1: one triangular solve.
   double inverse_norm_bound() const {
+    // The entry found just before comes from a register, as in solve().
     std::array<double, kMaxSize> sums{};
+    double last = 0.0;
     double upper = 0.0;  // bounds ||U^-1||_1: M(U)^T y = 1, forward
     for (int j = 0; j < n_; ++j) {
       double value = 1.0;
-      for (int i = 0; i < j; ++i) value += std::abs(at(i, j)) * sums[i];
-      sums[j] = value * std::abs(inverse_pivots_[j]);
-      upper = std::max(upper, sums[j]);
+      for (int i = 0; i + 1 < j; ++i) value += std::abs(at(i, j)) * sums[i];
+      if (j > 0) value += std::abs(at(j - 1, j)) * last;
+      sums[j] = last = value * std::abs(inverse_pivots_[j]);
+      upper = std::max(upper, last);
     }
     double lower = 0.0;  // bounds ||L^-1||_1: M(L)^T z = 1, backward (L's diagonal is 1)
     for (int j = n_ - 1; j >= 0; --j) {
       double value = 1.0;
-      for (int i = j + 1; i < n_; ++i) value += std::abs(at(i, j)) * sums[i];
-      sums[j] = value;
+      if (j + 1 < n_) value += std::abs(at(j + 1, j)) * last;
+      for (int i = j + 2; i < n_; ++i) value += std::abs(at(i, j)) * sums[i];
+      sums[j] = last = value;
       lower = std::max(lower, value);
     }
     return upper * lower;
