@@ -253,12 +253,18 @@ ForceSpreadSolver::PointSolve ForceSpreadSolver::solve_point(
     std::span<const Generator> generators, std::span<const FingerControl> controls,
     const SpreadModel& spread) {
   const Eigen::MatrixXd& patterns = load_patterns(spread);
-  lay_out_rows(controls, patterns.cols(), point_layout_);
+  // The rows depend on the controls alone, which the directions of one step share.
+  if (!std::equal(controls.begin(), controls.end(), point_controls_.begin(),
+                  point_controls_.end()) ||
+      point_layout_.rows - point_layout_.pattern_row != patterns.cols()) {
+    lay_out_rows(controls, patterns.cols(), point_layout_);
+    row_rhs(controls, point_layout_, point_rhs_);
+    point_controls_.assign(controls.begin(), controls.end());
+  }
   const int n = point_layout_.rows;
   if (static_cast<int>(generators.size()) != n || n > kMaxPointRows) {
     return PointSolve::kNotDeterminate;
   }
-  row_rhs(controls, point_layout_, point_rhs_);
   const double norm = fill_point_matrix(generators, patterns);
   if (spread.free_sliding_loads) {
     count_vertex_generators(generators, model_->body().footprint().size(), vertex_generators_);

@@ -147,8 +147,9 @@ class ForceSpreadSolver {
   // solve_point's scratch: the balance (one column per generator), then its factors.
   static constexpr int kMaxPointRows = 16;
   SmallLu<kMaxPointRows> point_lu_;
-  RowLayout point_layout_;
-  std::vector<double> point_rhs_;
+  RowLayout point_layout_;         // for point_controls_
+  std::vector<double> point_rhs_;  // for point_controls_
+  std::vector<FingerControl> point_controls_;
   std::vector<int> vertex_generators_;         // per footprint vertex, its floor generators
   std::array<double, kMaxPointRows> point_{};  // solve_point's solution, per generator
   std::int64_t solves_ = 0;
