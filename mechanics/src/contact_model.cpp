@@ -98,9 +98,15 @@ void ContactModel::build_generators(const Pose& pose, const Eigen::Vector3d& ste
 
 void ContactModel::build_floor_generators(const Pose& pose, const Eigen::Vector3d& step,
                                           std::vector<Generator>& out) const {
+  build_floor_generators(WorldToObject(pose), step, out);
+}
+
+void ContactModel::build_floor_generators(const WorldToObject& to_object,
+                                          const Eigen::Vector3d& step,
+                                          std::vector<Generator>& out) const {
   out.clear();
   const Eigen::Vector3d com = body_->center_of_mass();
-  const Eigen::Vector2d translation = world_to_object_direction(pose, step.head<2>());
+  const Eigen::Vector2d translation = to_object(step.head<2>());
   const double scale = translation.norm() + std::abs(step.z()) * ell_;
   const auto& footprint = body_->footprint();
   for (std::size_t j = 0; j < footprint.size(); ++j) {

@@ -67,6 +67,8 @@ class ContactModel {
   // floor's generators replace `out`, the fingers' are appended to it.
   void build_floor_generators(const Pose& pose, const Eigen::Vector3d& step,
                               std::vector<Generator>& out) const;
+  void build_floor_generators(const WorldToObject& to_object, const Eigen::Vector3d& step,
+                              std::vector<Generator>& out) const;
   void append_finger_generators(std::span<const FingerLocation> fingers,
                                 std::vector<Generator>& out, FingerFriction friction) const;
 

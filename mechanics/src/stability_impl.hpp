@@ -44,7 +44,7 @@ struct StabilityEvaluator::Impl {
   // load_planar() in two parts, for the directions of one step, which differ only in the floor's
   // generators: the fingers' once, then per direction the floor's before them.
   void load_planar_fingers(std::span<const FingerLocation> fingers);
-  void load_planar_step(const Pose& pose, const Eigen::Vector3d& step);
+  void load_planar_step(const WorldToObject& to_object, const Eigen::Vector3d& step);
 
   // Whether the undisturbed equilibrium exists at `controls` with the generators of
   // load_planar(); nullopt when the solve failed.

@@ -21,8 +21,9 @@ void StabilityEvaluator::Impl::load_planar_fingers(std::span<const FingerLocatio
   planar_finger_count = static_cast<int>(fingers.size());
 }
 
-void StabilityEvaluator::Impl::load_planar_step(const Pose& pose, const Eigen::Vector3d& step) {
-  model.build_floor_generators(pose, step, planar_generators);
+void StabilityEvaluator::Impl::load_planar_step(const WorldToObject& to_object,
+                                                const Eigen::Vector3d& step) {
+  model.build_floor_generators(to_object, step, planar_generators);
   planar_generators.insert(planar_generators.end(), planar_finger_generators.begin(),
                            planar_finger_generators.end());
 }
@@ -70,13 +71,14 @@ ForceRange StabilityEvaluator::Impl::step_force_range(const Pose& pose, const Ei
     }
   };
   load_planar_fingers(fingers);
+  const WorldToObject to_object(pose);
   for (const Eigen::Vector3d& strayed : model.strayed_steps(step)) {
-    load_planar_step(pose, strayed);
+    load_planar_step(to_object, strayed);
     force_range(controls, stop_below, range);
     widen();
     if (combined.margin < stop_below) break;
   }
-  load_planar_step(pose, step);
+  load_planar_step(to_object, step);
   if (started && combined.margin < stop_below) return combined;
   force_range(controls, stop_below, range);
   widen();

@@ -53,10 +53,10 @@ Eigen::Vector3d to_world(const Pose& pose, const Eigen::Vector3d& object_point) 
 }
 
 Eigen::Vector2d world_to_object_direction(const Pose& pose, const Eigen::Vector2d& world_vector) {
-  const double c = std::cos(pose.theta);
-  const double s = std::sin(pose.theta);
-  return {c * world_vector.x() + s * world_vector.y(),
-          -s * world_vector.x() + c * world_vector.y()};
+  return WorldToObject(pose)(world_vector);
 }
+
+WorldToObject::WorldToObject(const Pose& pose)
+    : c_(std::cos(pose.theta)), s_(std::sin(pose.theta)) {}
 
 }  // namespace graspless

@@ -41,4 +41,19 @@ Eigen::Vector3d to_world(const Pose& pose, const Eigen::Vector3d& object_point);
 // World-frame planar vector -> object frame (rotation by -theta).
 Eigen::Vector2d world_to_object_direction(const Pose& pose, const Eigen::Vector2d& world_vector);
 
+// The same rotation with its cosine and sine computed once, for many vectors at one pose; each
+// gives what world_to_object_direction() gives.
+class WorldToObject {
+ public:
+  explicit WorldToObject(const Pose& pose);
+  Eigen::Vector2d operator()(const Eigen::Vector2d& world_vector) const {
+    return {c_ * world_vector.x() + s_ * world_vector.y(),
+            -s_ * world_vector.x() + c_ * world_vector.y()};
+  }
+
+ private:
+  double c_;
+  double s_;
+};
+
 }  // namespace graspless
