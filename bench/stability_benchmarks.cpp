@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <random>
+#include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "graspless/mechanics/stability.hpp"
@@ -53,17 +55,25 @@ void step_check_pinch_with_mode_selection(benchmark::State& state) {
 }
 
 // A move of kMoveSteps steps with rotation, each step checked with the previous step's controls
-// as the planner's EXTEND does; the first step has none. Reported per step.
+// as the planner's EXTEND does; the first step has none. Reported per step. `z`: as the search
+// asks (StepZ::kAtLeastZMin, the fast evaluator only) or exactly.
 template <typename Evaluator>
 void step_check_along_move(benchmark::State& state, const std::vector<FingerLocation>& fingers,
-                           const Eigen::Vector3d& step) {
+                           const Eigen::Vector3d& step,
+                           mechanics::StepZ z = mechanics::StepZ::kExact) {
   Fixture<Evaluator> f;
+  const auto check = [&](const Pose& pose, std::span<const FingerControl> previous) {
+    if constexpr (std::is_same_v<Evaluator, mechanics::StabilityEvaluator>) {
+      return f.evaluator.evaluate_step(pose, step, fingers, kZMin, previous, z);
+    } else {
+      return f.evaluator.evaluate_step(pose, step, fingers, kZMin, previous);
+    }
+  };
   for (auto _ : state) {
     std::vector<FingerControl> previous;
     Pose pose = kPose;
     for (int i = 0; i < kMoveSteps; ++i) {
-      mechanics::StabilityResult result =
-          f.evaluator.evaluate_step(pose, step, fingers, kZMin, previous);
+      mechanics::StabilityResult result = check(pose, previous);
       if (!(result.z >= kZMin)) state.SkipWithError("the benchmark move must stay stable");
       previous = std::move(result.controls);
       pose = pose_plus(pose, step);
@@ -83,6 +93,16 @@ void step_check_along_move_pinch(benchmark::State& state) {
 template <typename Evaluator>
 void step_check_along_move_pushers(benchmark::State& state) {
   step_check_along_move<Evaluator>(state, kCornerPushers, {0.1, 0.05, 0.002});
+}
+
+void search_step_check_along_move_pinch(benchmark::State& state) {
+  step_check_along_move<mechanics::StabilityEvaluator>(state, kPinch, {0.05, 0.1, 0.004},
+                                                       mechanics::StepZ::kAtLeastZMin);
+}
+
+void search_step_check_along_move_pushers(benchmark::State& state) {
+  step_check_along_move<mechanics::StabilityEvaluator>(state, kCornerPushers, {0.1, 0.05, 0.002},
+                                                       mechanics::StepZ::kAtLeastZMin);
 }
 
 // Seeded random two-finger configurations on the default box: poses, steps with and without
@@ -188,6 +208,11 @@ void register_all() {
                 step_check_along_move_pinch<Glpk>);
   register_pair("BM_StepCheckAlongMovePushers", step_check_along_move_pushers<Fast>,
                 step_check_along_move_pushers<Glpk>);
+  benchmark::RegisterBenchmark("BM_SearchStepCheckAlongMove", search_step_check_along_move_pinch)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_SearchStepCheckAlongMovePushers",
+                               search_step_check_along_move_pushers)
+      ->Unit(benchmark::kMicrosecond);
   register_pair("BM_StepCheckRandomConfigurations", step_check_random_configurations<Fast>,
                 step_check_random_configurations<Glpk>);
   benchmark::RegisterBenchmark("BM_StepCheckFingers", step_check_fingers)

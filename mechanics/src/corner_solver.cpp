@@ -209,9 +209,6 @@ bool CornerSolver::every_corner_reaches(double cap) {
     if (shown) continue;
     double z = 0.0;
     if (solve_corner(corner, at_phase_one_basis, cap, z) != CornerSolve::kAtLeastCap) {
-      evaluation_.corners.clear();  // a corner below the cap was recorded: evaluate() redoes it
-      evaluation_.corner_z.clear();
-      evaluation_.slopes.clear();
       return false;
     }
   }

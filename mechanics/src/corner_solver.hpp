@@ -72,7 +72,7 @@ class CornerSolver {
   // Whether every corner's largest r is at least `cap`, shown by a feasible point with r = cap
   // for each (a short search from where the last ended, else a solve capped there). False also
   // when the equilibrium without disturbance does not exist or a solve failed: evaluate() tells
-  // those apart. Records nothing in the evaluation.
+  // those apart. The last evaluation's record is not kept; evaluate() makes a new one.
   bool every_corner_reaches(double cap);
   // Whether the equilibrium without disturbance exists (kSolved), by phase 1 alone: no corner
   // is solved. kInfeasible records the infeasibility certificate as evaluate() does.

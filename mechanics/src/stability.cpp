@@ -230,7 +230,8 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
   impl_->load(pose, step, fingers);
   std::optional<CornerEvaluation> at_previous;
   // Shown with a margin above z_min, so that the exact z the branch below finds is at least
-  // z_min too and both keep the previous controls; otherwise that branch decides.
+  // z_min too and both keep the previous controls; otherwise that branch decides. (The corner
+  // searches need a cap inside (0, kZCap).)
   if (keep_previous && wanted == StepZ::kAtLeastZMin && z_min > 0.0 && z_min < kZCap / 2) {
     impl_->corners.set_controls(previous);
     if (impl_->corners.every_corner_reaches(z_min + tie_tolerance(z_min))) {
