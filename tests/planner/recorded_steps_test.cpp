@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <utility>
 #include <vector>
 
 #include "graspless/mechanics/stability.hpp"
@@ -46,21 +49,36 @@ std::vector<MoveStepCase> move_steps(const Plan& plan) {
 
 double relative(double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); }
 
-class RecordedSteps : public ::testing::TestWithParam<const char*> {};
-
-TEST_P(RecordedSteps, FastStepCheckMatchesGlpkAlongThePlan) {
+Scene short_problem(const char* profile) {
   Scene scene = testing::short_problem();
-  scene.planner.profile = GetParam();
-  int steps_checked = 0;
-  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+  scene.planner.profile = profile;
+  return scene;
+}
+
+// Per seed, the move steps of the scene's plan with that seed (each plan must reach the goal).
+std::vector<std::pair<std::uint64_t, std::vector<MoveStepCase>>> recorded(
+    const Scene& scene, std::initializer_list<std::uint64_t> seeds) {
+  std::vector<std::pair<std::uint64_t, std::vector<MoveStepCase>>> plans;
+  for (const std::uint64_t seed : seeds) {
     planner::PlannerOptions options;
     options.seed = seed;
     const Plan plan = planner::plan_manipulation(scene, options);
-    ASSERT_TRUE(plan.reached) << "seed " << seed;
-    const Body body(scene.object);
+    EXPECT_TRUE(plan.reached) << "seed " << seed;
+    plans.emplace_back(seed, move_steps(plan));
+  }
+  return plans;
+}
+
+class RecordedSteps : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RecordedSteps, FastStepCheckMatchesGlpkAlongThePlan) {
+  const Scene scene = short_problem(GetParam());
+  int steps_checked = 0;
+  const Body body(scene.object);
+  for (const auto& [seed, steps] : recorded(scene, {1u, 2u, 3u})) {
     mechanics::StabilityEvaluator fast(scene, body);
     mechanics::ReferenceStabilityEvaluator reference(scene, body);
-    for (const MoveStepCase& c : move_steps(plan)) {
+    for (const MoveStepCase& c : steps) {
       // The whole step check again, from other bases than the search's: the plan's controls.
       const mechanics::StabilityResult again =
           fast.evaluate_step(c.from, c.step, c.fingers, scene.planner.step_z_min(), c.previous);
@@ -90,19 +108,14 @@ TEST_P(RecordedSteps, FastStepCheckMatchesGlpkAlongThePlan) {
 // above and just below each step's exact z, and a z it leaves as a lower bound is one the exact
 // check finds at least z_min.
 TEST_P(RecordedSteps, CheckingOnlyThatZReachesZMinDecidesAsTheExactCheck) {
-  Scene scene = testing::short_problem();
-  scene.planner.profile = GetParam();
+  const Scene scene = short_problem(GetParam());
   int bounded = 0;
   int checks = 0;
-  for (const std::uint64_t seed : {1u, 2u}) {
-    planner::PlannerOptions options;
-    options.seed = seed;
-    const Plan plan = planner::plan_manipulation(scene, options);
-    ASSERT_TRUE(plan.reached) << "seed " << seed;
-    const Body body(scene.object);
+  const Body body(scene.object);
+  for (const auto& [seed, steps] : recorded(scene, {1u, 2u})) {
     mechanics::StabilityEvaluator exact(scene, body);
     mechanics::StabilityEvaluator at_least(scene, body);
-    for (const MoveStepCase& c : move_steps(plan)) {
+    for (const MoveStepCase& c : steps) {
       for (const double z_min :
            {scene.planner.step_z_min(), c.z * (1.0 - 1e-6), c.z * (1.0 + 1e-6)}) {
         const auto e = exact.evaluate_step(c.from, c.step, c.fingers, z_min, c.previous);
