@@ -72,7 +72,8 @@ class CornerSolver {
   // Whether every corner's largest r is at least `cap`, shown by a feasible point with r = cap
   // for each (a short search from where the last ended, else a solve capped there). False also
   // when the equilibrium without disturbance does not exist or a solve failed: evaluate() tells
-  // those apart. The last evaluation's record is not kept; evaluate() makes a new one.
+  // those apart. The last evaluation's record is not kept (a corner solved below the cap may be
+  // appended to it); evaluate() makes a new one.
   bool every_corner_reaches(double cap);
   // Whether the equilibrium without disturbance exists (kSolved), by phase 1 alone: no corner
   // is solved. kInfeasible records the infeasibility certificate as evaluate() does.
@@ -96,8 +97,9 @@ class CornerSolver {
     kFailed,
   };
   CornerSolve solve_corner(int corner, bool at_phase_one_basis, double cap, double& z);
-  // Whether a few pivots from where the last corner's search or solve ended, with this
-  // corner's disturbance in r's column, find a feasible point with r at the cap: then this
+  // Whether a few pivots from where the last corner's search or solve ended (or from the phase-1
+  // basis), with this corner's disturbance in r's column, find a feasible point with r at the
+  // cap: then this
   // corner's largest r is at least the cap. Leaves the simplex at that point, or anywhere when
   // false (the next solve restores the phase-1 basis).
   bool reaches_cap_where_the_last_ended(int corner, double cap);

@@ -254,12 +254,14 @@ ForceSpreadSolver::PointSolve ForceSpreadSolver::solve_point(
     const SpreadModel& spread) {
   const Eigen::MatrixXd& patterns = load_patterns(spread);
   // The rows depend on the controls alone, which the directions of one step share.
-  if (!std::equal(controls.begin(), controls.end(), point_controls_.begin(),
+  if (!point_rows_laid_out_ ||
+      !std::equal(controls.begin(), controls.end(), point_controls_.begin(),
                   point_controls_.end()) ||
       point_layout_.rows - point_layout_.pattern_row != patterns.cols()) {
     lay_out_rows(controls, patterns.cols(), point_layout_);
     row_rhs(controls, point_layout_, point_rhs_);
     point_controls_.assign(controls.begin(), controls.end());
+    point_rows_laid_out_ = true;
   }
   const int n = point_layout_.rows;
   if (static_cast<int>(generators.size()) != n || n > kMaxPointRows) {

@@ -150,6 +150,7 @@ class ForceSpreadSolver {
   RowLayout point_layout_;         // for point_controls_
   std::vector<double> point_rhs_;  // for point_controls_
   std::vector<FingerControl> point_controls_;
+  bool point_rows_laid_out_ = false;
   std::vector<int> vertex_generators_;         // per footprint vertex, its floor generators
   std::array<double, kMaxPointRows> point_{};  // solve_point's solution, per generator
   std::int64_t solves_ = 0;

@@ -132,6 +132,11 @@ TEST_P(RecordedSteps, CheckingOnlyThatZReachesZMinDecidesAsTheExactCheck) {
         ASSERT_EQ(a.forces.has_value(), e.forces.has_value());
         if (e.forces) {
           EXPECT_LT(relative(a.forces->margin, e.forces->margin), 1e-9);
+          ASSERT_EQ(a.forces->lowest.size(), e.forces->lowest.size());
+          for (std::size_t f = 0; f < e.forces->lowest.size(); ++f) {
+            EXPECT_LT(relative(a.forces->lowest[f], e.forces->lowest[f]), 1e-9);
+            EXPECT_LT(relative(a.forces->highest[f], e.forces->highest[f]), 1e-9);
+          }
         }
         if (!a.z_is_lower_bound) {
           EXPECT_LT(relative(a.z, e.z), 1e-9) << "seed " << seed;

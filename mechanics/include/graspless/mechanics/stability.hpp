@@ -37,8 +37,9 @@ enum class StepZ {
   kExact,  // z itself
   // Where the previous controls are kept, only that z >= z_min: each disturbance corner is shown
   // to reach z_min, none is solved for its own value. Outcome, controls and force range are those
-  // of kExact; evaluate_fixed() gives the z when it is wanted (the search needs it only for the
-  // steps of the path it returns).
+  // of kExact (up to the last digits, where a warm start takes other pivots); evaluate_fixed()
+  // gives the z when it is wanted (the search needs it only for the steps of the path it
+  // returns).
   kAtLeastZMin,
 };
 

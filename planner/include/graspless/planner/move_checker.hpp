@@ -86,7 +86,8 @@ class MoveChecker {
                    std::span<const FingerControl> previous,
                    mechanics::StepZ z = mechanics::StepZ::kExact);
   // The z of a step checked from `before` with step vector `step` (MoveResult::step) at the
-  // controls it chose, as check() with StepZ::kExact would have reported it.
+  // controls it chose: what check() with StepZ::kExact reports, up to the last digits (another
+  // warm start takes other pivots).
   double exact_z(const Pose& before, const Eigen::Vector3d& step,
                  std::span<const FingerLocation> fingers, std::span<const FingerControl> controls);
 

@@ -47,8 +47,10 @@ struct SimplifyReport {
 //
 // A move waypoint of `path` may lack its z when its step check only showed z >= z_min
 // (mechanics::StepZ::kAtLeastZMin); `move_steps` then holds, per waypoint, the step vector that
-// check used (MoveResult::step), and the z of such a step is computed if it stays in the path.
-// Every move of the result has its z.
+// check used (MoveResult::step), and the z of such a step is computed if it stays in the path
+// (std::invalid_argument when a move lacks its z and `move_steps` does not cover the path). Every
+// move of the result has its z, unless `path` does not start with its start waypoint or has no
+// moves: it is then returned as it is.
 std::vector<Waypoint> simplify_path(std::span<const Waypoint> path, MoveChecker& mover,
                                     const CollisionChecker& collision, Random& random,
                                     const PlannerParams& params,
