@@ -201,16 +201,12 @@ const CornerEvaluation& CornerSolver::evaluate(double stop_below,
 bool CornerSolver::every_corner_reaches(double cap) {
   assert(cap > 0.0 && cap < kZCap);
   if (undisturbed() != CornerEvaluation::Outcome::kSolved) return false;
-  bool at_phase_one_basis = true;
   for (int t = 0; t < kCorners; ++t) {
     const int corner = first_corner_ ^ (t ^ (t >> 1));  // evaluate()'s order
-    const bool shown = reaches_cap_where_the_last_ended(corner, cap);
-    at_phase_one_basis = false;
-    if (shown) continue;
+    if (reaches_cap_where_the_last_ended(corner, cap)) continue;
+    // The search moved the simplex off the phase-1 basis: the solve restores it.
     double z = 0.0;
-    if (solve_corner(corner, at_phase_one_basis, cap, z) != CornerSolve::kAtLeastCap) {
-      return false;
-    }
+    if (solve_corner(corner, false, cap, z) != CornerSolve::kAtLeastCap) return false;
   }
   return true;
 }

@@ -11,8 +11,8 @@ namespace graspless::mechanics {
 
 void StabilityEvaluator::Impl::load_planar(const Pose& pose, const Eigen::Vector3d& step,
                                            std::span<const FingerLocation> fingers) {
-  model.build_generators(pose, step, fingers, planar_generators, model.balance_friction());
-  planar_finger_count = static_cast<int>(fingers.size());
+  load_planar_fingers(fingers);
+  load_planar_step(WorldToObject(pose), step);
 }
 
 void StabilityEvaluator::Impl::load_planar_fingers(std::span<const FingerLocation> fingers) {
