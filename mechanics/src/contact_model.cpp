@@ -8,14 +8,24 @@
 namespace graspless::mechanics {
 namespace {
 
-std::array<Wrench, kCorners> disturbance_corners(double ell) {
+std::array<Wrench, kCornerAxes> disturbance_axes(double ell) {
+  std::array<Wrench, kCornerAxes> axes{};
+  for (Wrench& axis : axes) axis = Wrench::Zero();
+  axes[0][0] = 1.0;
+  axes[1][1] = 1.0;
+  axes[2][2] = 1.0;
+  axes[3][5] = ell;
+  return axes;
+}
+
+std::array<Wrench, kCorners> disturbance_corners(const std::array<Wrench, kCornerAxes>& axes) {
   std::array<Wrench, kCorners> corners{};
   for (int k = 0; k < kCorners; ++k) {
     Wrench d = Wrench::Zero();
-    d[0] = (k & 1) ? 1.0 : -1.0;
-    d[1] = (k & 2) ? 1.0 : -1.0;
-    d[2] = (k & 4) ? 1.0 : -1.0;
-    d[5] = ((k & 8) ? 1.0 : -1.0) * ell;
+    for (int i = 0; i < kCornerAxes; ++i) {
+      const Wrench& axis = axes[static_cast<std::size_t>(i)];
+      d += (k >> i) & 1 ? axis : Wrench(-axis);
+    }
     corners[static_cast<std::size_t>(k)] = d;
   }
   return corners;
@@ -75,7 +85,8 @@ ContactModel::ContactModel(const Scene& scene, const Body& body)
       rules_(scene.planner.rules),
       footprint_inradius_(inradius(body.footprint())),
       ell_(body.footprint_radius()),
-      corners_(disturbance_corners(body.footprint_radius())) {
+      corner_axes_(disturbance_axes(body.footprint_radius())),
+      corners_(disturbance_corners(corner_axes_)) {
   for (int l = 0; l < scene.friction.cone_edges; ++l) {
     const double phi = 2 * kPi * l / scene.friction.cone_edges;
     cone_cos_.push_back(std::cos(phi));

@@ -19,6 +19,9 @@ namespace graspless::mechanics {
 using Wrench = Eigen::Matrix<double, 6, 1>;
 inline constexpr int kWrenchRows = 6;
 inline constexpr int kCorners = 16;
+// The disturbance box's axes: corner k is the sum over axes i of axis i, taken with + where bit i
+// of k is set and with - where it is not.
+inline constexpr int kCornerAxes = 4;
 
 // A contact force generator: a direction at a point, owned by a floor vertex or a finger.
 struct Generator {
@@ -42,6 +45,9 @@ class ContactModel {
   double max_normal_force() const { return max_normal_force_; }
   // The disturbance corners (+-1, +-1, +-1, 0, 0, +-ell): forces and yaw moment only.
   const std::array<Wrench, kCorners>& corners() const { return corners_; }
+  // The box's axes (1, 0, 0, 0, 0, 0), (0, 1, 0, ...), (0, 0, 1, ...) and (0, ..., 0, ell), in
+  // the bit order of the corners' indices.
+  const std::array<Wrench, kCornerAxes>& corner_axes() const { return corner_axes_; }
   // What the contacts must carry without disturbance: the weight.
   Wrench load() const;
 
@@ -131,6 +137,7 @@ class ContactModel {
   StepRules rules_;
   double footprint_inradius_;
   double ell_;
+  std::array<Wrench, kCornerAxes> corner_axes_;
   std::array<Wrench, kCorners> corners_;
   std::vector<double> cone_cos_;
   std::vector<double> cone_sin_;

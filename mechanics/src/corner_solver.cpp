@@ -1,7 +1,10 @@
 #include "corner_solver.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
+#include <cmath>
+#include <cstdint>
 
 namespace graspless::mechanics {
 namespace {
@@ -201,14 +204,68 @@ const CornerEvaluation& CornerSolver::evaluate(double stop_below,
 bool CornerSolver::every_corner_reaches(double cap) {
   assert(cap > 0.0 && cap < kZCap);
   if (undisturbed() != CornerEvaluation::Outcome::kSolved) return false;
-  for (int t = 0; t < kCorners; ++t) {
+  constexpr std::uint32_t kEveryCorner = (1u << kCorners) - 1;
+  measure_moves(phase_one_moves_);
+  std::uint32_t shown = phase_one_moves_.reaching(cap, -1, kEveryCorner);
+  shown_at_basis_ += std::popcount(shown);
+  for (int t = 0; t < kCorners && shown != kEveryCorner; ++t) {
     const int corner = first_corner_ ^ (t ^ (t >> 1));  // evaluate()'s order
-    if (reaches_cap_where_the_last_ended(corner, cap)) continue;
-    // The search moved the simplex off the phase-1 basis: the solve restores it.
-    double z = 0.0;
-    if (solve_corner(corner, false, cap, z) != CornerSolve::kAtLeastCap) return false;
+    if ((shown >> corner) & 1u) continue;
+    if (!reaches_cap_where_the_last_ended(corner, cap)) {
+      // The search moved the simplex off the phase-1 basis: the solve restores it.
+      double z = 0.0;
+      if (solve_corner(corner, false, cap, z) != CornerSolve::kAtLeastCap) return false;
+    }
+    shown |= 1u << corner;
+    // The simplex is at a feasible point of this corner's LP, r nonbasic at the cap.
+    measure_moves(here_moves_);
+    const std::uint32_t here = here_moves_.reaching(cap, corner, kEveryCorner & ~shown);
+    shown_at_basis_ += std::popcount(here);
+    shown |= here;
   }
   return true;
+}
+
+void CornerSolver::measure_moves(CapMoves& moves) {
+  const int rows = kWrenchRows + finger_count_;
+  simplex_.feasible_moves(moves.down, moves.up);
+  column_.assign(static_cast<std::size_t>(rows), 0.0);
+  for (int i = 0; i < kCornerAxes; ++i) {
+    const Wrench& axis = model_->corner_axes()[static_cast<std::size_t>(i)];
+    for (int row = 0; row < kWrenchRows; ++row) column_[static_cast<std::size_t>(row)] = axis[row];
+    simplex_.basis_solve(column_, moves.axis[static_cast<std::size_t>(i)]);
+  }
+}
+
+// Corner k's disturbance is the sum of the axes with signs s(k), so with r at the cap the basic
+// values sit at x - cap B^-1 d_k = x - S(k), S(k) = sum_i s_i(k) cap B^-1 axis_i, where x is
+// their value with r at 0. At this basis they sit at x - S(current) (x at the phase-1 basis):
+// corner k is feasible when S(current) - S(k) moves no basic value past its bounds.
+std::uint32_t CornerSolver::CapMoves::reaching(double cap, int current,
+                                               std::uint32_t candidates) const {
+  static_assert(kCornerAxes == 4 && kCorners == 16);
+  std::uint32_t shown = candidates;
+  for (std::size_t r = 0; r < down.size() && shown != 0; ++r) {
+    const double m0 = cap * axis[0][r];
+    const double m1 = cap * axis[1][r];
+    const double m2 = cap * axis[2][r];
+    const double m3 = cap * axis[3][r];
+    // S(k) = low[k & 3] + high[k >> 2]: the first two axes' signs, then the last two's.
+    const std::array<double, 4> low = {-m0 - m1, m0 - m1, -m0 + m1, m0 + m1};
+    const std::array<double, 4> high = {-m2 - m3, m2 - m3, -m2 + m3, m2 + m3};
+    const double at = current < 0 ? 0.0
+                                  : low[static_cast<std::size_t>(current & 3)] +
+                                        high[static_cast<std::size_t>(current >> 2)];
+    const double lowest = at - up[r];
+    const double highest = at + down[r];
+    for (std::uint32_t left = shown; left != 0; left &= left - 1) {
+      const int corner = std::countr_zero(left);
+      const double sum =
+          low[static_cast<std::size_t>(corner & 3)] + high[static_cast<std::size_t>(corner >> 2)];
+      if (!(sum >= lowest && sum <= highest)) shown &= ~(1u << corner);
+    }
+  }
+  return shown;
 }
 
 CornerEvaluation::Outcome CornerSolver::undisturbed() {

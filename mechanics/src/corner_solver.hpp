@@ -86,6 +86,8 @@ class CornerSolver {
   // Corners shown to reach the cap where the last corner's solve ended, without a solve of
   // their own.
   std::int64_t certified_at_cap() const { return certified_at_cap_; }
+  // Corners every_corner_reaches() showed at a basis it was at, without a search of their own.
+  std::int64_t shown_at_basis() const { return shown_at_basis_; }
   std::int64_t pivots() const { return simplex_.pivots(); }
 
  private:
@@ -103,6 +105,19 @@ class CornerSolver {
   // corner's largest r is at least the cap. Leaves the simplex at that point, or anywhere when
   // false (the next solve restores the phase-1 basis).
   bool reaches_cap_where_the_last_ended(int corner, double cap);
+  // At one basis, r nonbasic: how far each basic value may move down and up within its bounds,
+  // and how it moves per unit of r along each axis of the disturbance box (B^-1 axis_i).
+  struct CapMoves {
+    std::vector<double> down;
+    std::vector<double> up;
+    std::array<std::vector<double>, kCornerAxes> axis;
+    // The corners of `candidates` (bit k for corner k) that have a feasible point with r = cap at
+    // this basis, r sitting there at 0 (`current` -1) or at the cap in corner `current`'s
+    // column. A search from there would find it without a pivot.
+    std::uint32_t reaching(double cap, int current, std::uint32_t candidates) const;
+  };
+  // CapMoves at the simplex's current basis.
+  void measure_moves(CapMoves& moves);
   void record_infeasibility();
   void set_command_column(int finger_row, double value);
   void build();
@@ -125,11 +140,14 @@ class CornerSolver {
   std::vector<double> finger_rhs_;   // the finger rows' right-hand sides as set
   std::vector<double> slack_upper_;  // the finger slacks' upper bounds as set
   std::vector<double> column_;       // scratch: one generator's column
+  CapMoves phase_one_moves_;         // at the last phase-1 basis
+  CapMoves here_moves_;              // scratch: where a search or solve ended
   int first_corner_ = 0;             // the corner that bound last time
   CornerEvaluation evaluation_;
   std::int64_t solves_ = 0;
   std::int64_t warm_starts_ = 0;
   std::int64_t certified_at_cap_ = 0;
+  std::int64_t shown_at_basis_ = 0;
 };
 
 }  // namespace graspless::mechanics

@@ -487,6 +487,17 @@ bool DenseSimplex::primal_feasible() const {
   return true;
 }
 
+void DenseSimplex::feasible_moves(std::vector<double>& down, std::vector<double>& up) const {
+  down.resize(static_cast<std::size_t>(rows_));
+  up.resize(static_cast<std::size_t>(rows_));
+  for (int r = 0; r < rows_; ++r) {
+    const auto i = static_cast<std::size_t>(r);
+    const auto b = static_cast<std::size_t>(basis_[i]);
+    down[i] = basic_values_[i] - (lower_[b] - kPrimalTolerance);
+    up[i] = upper_[b] + kPrimalTolerance - basic_values_[i];
+  }
+}
+
 void DenseSimplex::save(Snapshot& snapshot) const {
   snapshot.rows = rows_;
   snapshot.columns = columns_;

@@ -76,6 +76,15 @@ class DenseSimplex {
   // The same, with the negation of another column's current coefficients (a mirror column).
   bool replace_column_with_negation(int column, int source);
   bool primal_feasible() const;
+  // B^-1 a for a column a (one entry per row): when the right-hand side moves by -t a, the basic
+  // values move by -t B^-1 a.
+  void basis_solve(std::span<const double> values, std::vector<double>& out) const {
+    transform_column(values, out);
+  }
+  // Per row, how far its basic value may move down and up and still hold the bounds as
+  // primal_feasible() accepts them (infinite past an infinite bound).
+  void feasible_moves(std::vector<double>& down, std::vector<double>& up) const;
+  bool basic(int column) const { return row_of_[static_cast<std::size_t>(column)] >= 0; }
   // A new right-hand side for one row, keeping the basis (the basic values follow); it may leave
   // the basis primal infeasible.
   void shift_rhs(int row, double value);

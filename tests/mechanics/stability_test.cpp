@@ -1314,6 +1314,51 @@ TEST(CornerSolver, CornersThatCannotLowerTheSmallestStopAtItExactly) {
   EXPECT_GT(capped.certified_at_cap(), solved);
 }
 
+// every_corner_reaches(cap) shows most corners at a basis it is at, by how the basic values move
+// with the disturbance, without a search. Along random moves (one solver, so its warm starts are
+// exercised too), with caps just above and below each step's exact z and far from it, it answers
+// as the exact z does wherever the two are more than rounding apart.
+TEST(CornerSolver, EveryCornerReachingTheCapAgreesWithTheExactZ) {
+  const Scene scene;
+  const Body body(scene.object);
+  const ContactModel model(scene, body);
+  CornerSolver shown(model);
+  CornerSolver exact(model);
+  std::mt19937 random(17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> face(0, 3);  // the side faces
+  std::vector<Generator> generators;
+  int reached = 0;
+  int missed = 0;
+  for (int move = 0; move < 40; ++move) {
+    const std::vector<FingerLocation> fingers{{face(random), 2.0 * unit(random), -3.0},
+                                              {face(random), 2.0 * unit(random), -3.0}};
+    const std::vector<FingerControl> controls{{F, 25.0 + 20.0 * unit(random)}, {}};
+    const Eigen::Vector3d step(0.1 * unit(random), 0.1 * unit(random), 0.01 * unit(random));
+    Pose pose{0, 0, unit(random)};
+    for (int i = 0; i < 10; ++i, pose = pose_plus(pose, step)) {
+      model.build_generators(pose, step, fingers, generators);
+      exact.load_step(generators, 2);
+      exact.set_controls(controls);
+      const CornerEvaluation& e = exact.evaluate(-1.0);
+      if (e.outcome != CornerEvaluation::Outcome::kSolved || e.z <= 0.0 || e.z >= kZCap) continue;
+      for (const double cap : {e.z * (1.0 - 1e-6), e.z * (1.0 + 1e-6), 0.5 * e.z, 2.0 * e.z}) {
+        if (cap >= kZCap) continue;
+        shown.load_step(generators, 2);
+        shown.set_controls(controls);
+        const bool answer = shown.every_corner_reaches(cap);
+        EXPECT_EQ(answer, e.z >= cap)
+            << "move " << move << " step " << i << " z " << e.z << " cap " << cap;
+        ++(answer ? reached : missed);
+      }
+    }
+  }
+  EXPECT_GT(reached, 100);
+  EXPECT_GT(missed, 100);
+  // Most corners needed no search: 16 per call that reached the cap at most.
+  EXPECT_GT(shown.shown_at_basis(), 8 * reached);
+}
+
 // Along a move the corner solver starts each phase 1 from the last feasible basis. With the
 // commands and modes changing on the way (some steps without an equilibrium), every step's
 // outcome and z are those of a solver built for that step alone.
