@@ -353,6 +353,7 @@ const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generator
   s.margin = kZCap;
   s.binding_finger = -1;
   s.lowest_support.reset();
+  s.nonnegative_point = false;
   const PointSolve point =
       solve_points_ ? solve_point(generators, controls, spread) : PointSolve::kNotDeterminate;
   if (point == PointSolve::kNoEquilibrium) {
@@ -364,6 +365,9 @@ const ForceSpread& ForceSpreadSolver::solve(std::span<const Generator> generator
   const bool at_point = point == PointSolve::kPoint;
   if (at_point) {
     ++point_solves_;
+    s.nonnegative_point =
+        std::all_of(point_.begin(), point_.begin() + static_cast<std::ptrdiff_t>(generators.size()),
+                    [](double x) { return x >= 0.0; });
   } else if (!reload_columns(generators, controls, spread)) {
     load(generators, controls, spread);
     ++solves_;

@@ -49,6 +49,10 @@ struct ForceSpread {
   // footprint carries away from an edge (below zero: some split tips the object over it). Unset
   // when the solve stopped before it.
   std::optional<double> lowest_support;
+  // Solved as a determinate balance whose one solution has every multiplier >= 0: then it is
+  // also a solution of the undisturbed LPs over the same generators (which take no pulling
+  // load), with each position finger's force that of the spread.
+  bool nonnegative_point = false;
   std::vector<double> lowest;   // per finger, over the equilibria (force fingers: the command)
   std::vector<double> highest;  // per finger
 };

@@ -75,11 +75,13 @@ struct StabilityEvaluator::Impl {
 
   // The force range over the undisturbed equilibria of load_planar()'s generators, into `range`
   // (its storage reused); stops once the margin is below `stop_below`.
-  void force_range(std::span<const FingerControl> controls, double stop_below, ForceRange& range);
+  // Returns whether the solve found a determinate balance without pulling loads
+  // (ForceSpread::nonnegative_point).
+  bool force_range(std::span<const FingerControl> controls, double stop_below, ForceRange& range);
 
   // The force range over the planned step and every strayed one (ContactModel::strayed_steps):
   // the smallest margin, the lowest and the highest force of each finger. Leaves the planned
-  // step's generators loaded (load_planar).
+  // step's generators loaded (load_planar), and sets planned_balance_shown.
   ForceRange step_force_range(const Pose& pose, const Eigen::Vector3d& step,
                               std::span<const FingerLocation> fingers,
                               std::span<const FingerControl> controls, double stop_below);
@@ -159,6 +161,11 @@ struct StabilityEvaluator::Impl {
   std::vector<FingerLocation> ceiling_fingers;      // planning_ceilings()' fingers
   std::vector<double> ceilings;                     // and their ceilings
   int planar_finger_count = 0;
+  // The last step_force_range() solved the planned step as a determinate balance without
+  // pulling loads: an undisturbed equilibrium of load_planar()'s generators at those controls,
+  // with each position finger's force inside (0, Nmax) when the margin is positive. The
+  // vertical-friction rule's LP has that point, so it holds.
+  bool planned_balance_shown = false;
   std::int64_t reference_solves = 0;
   std::int64_t fallbacks = 0;
 };

@@ -37,7 +37,7 @@ std::optional<bool> StabilityEvaluator::Impl::planar_equilibrium(
   return outcome == CornerEvaluation::Outcome::kSolved;
 }
 
-void StabilityEvaluator::Impl::force_range(std::span<const FingerControl> controls,
+bool StabilityEvaluator::Impl::force_range(std::span<const FingerControl> controls,
                                            double stop_below, ForceRange& range) {
   SpreadModel spread_model;
   spread_model.free_sliding_loads = scene.planner.rules.determinate_support;
@@ -53,6 +53,7 @@ void StabilityEvaluator::Impl::force_range(std::span<const FingerControl> contro
     range.highest.assign(spread.highest.begin(), spread.highest.end());
     range.support = spread.lowest_support;
   }
+  return spread.nonnegative_point;
 }
 
 ForceRange StabilityEvaluator::Impl::step_force_range(const Pose& pose, const Eigen::Vector3d& step,
@@ -70,6 +71,7 @@ ForceRange StabilityEvaluator::Impl::step_force_range(const Pose& pose, const Ei
       started = true;
     }
   };
+  planned_balance_shown = false;
   load_planar_fingers(fingers);
   const WorldToObject to_object(pose);
   for (const Eigen::Vector3d& strayed : model.strayed_steps(step)) {
@@ -80,7 +82,7 @@ ForceRange StabilityEvaluator::Impl::step_force_range(const Pose& pose, const Ei
   }
   load_planar_step(to_object, step);
   if (started && combined.margin < stop_below) return combined;
-  force_range(controls, stop_below, range);
+  planned_balance_shown = force_range(controls, stop_below, range);
   widen();
   return combined;
 }
@@ -202,28 +204,36 @@ StabilityResult StabilityEvaluator::evaluate_step(const Pose& pose, const Eigen:
     }
     return result;
   }
-  if (rules.horizontal_finger_friction &&
+  const bool drag_rule = rules.pushers_carry_the_drag && impl_->presses_from_above(fingers);
+  // Without the drag rule the force range comes first: the balance it solves for the planned
+  // step, when it is a determinate one without pulling loads and the margin holds, is one the
+  // vertical-friction rule's LP has, and that LP is not solved. The outcome is the same.
+  std::optional<ForceRange> range;
+  if (rules.determinate_forces && !drag_rule) {
+    range = impl_->step_force_range(pose, step, fingers, result.controls, z_min);
+  }
+  const bool friction_shown = range && range->margin >= z_min && impl_->planned_balance_shown;
+  if (rules.horizontal_finger_friction && !friction_shown &&
       !impl_->holds_with_horizontal_friction(pose, step, fingers, result.controls)) {
     return refuse(StepOutcome::kVerticalFriction);
   }
   // Pushers that cannot carry the drag alone at the chosen commands may at lighter ones, which
   // lower the floor friction a press adds.
-  if (rules.pushers_carry_the_drag && impl_->presses_from_above(fingers) &&
-      !impl_->drag_carried_by_pushers(pose, step, fingers, result.controls)) {
-    ForceRange range;
-    if (!impl_->lighter_commands(pose, step, fingers, z_min, result, range)) {
+  if (drag_rule && !impl_->drag_carried_by_pushers(pose, step, fingers, result.controls)) {
+    ForceRange lighter_range;
+    if (!impl_->lighter_commands(pose, step, fingers, z_min, result, lighter_range)) {
       return refuse(StepOutcome::kPressingDrag);
     }
-    if (rules.determinate_forces) result.forces = std::move(range);
+    if (rules.determinate_forces) result.forces = std::move(lighter_range);
     return result;
   }
   if (rules.determinate_forces) {
-    ForceRange range = impl_->step_force_range(pose, step, fingers, result.controls, z_min);
-    if (range.margin < z_min &&
-        !impl_->lighter_commands(pose, step, fingers, z_min, result, range)) {
+    if (!range) range = impl_->step_force_range(pose, step, fingers, result.controls, z_min);
+    if (range->margin < z_min &&
+        !impl_->lighter_commands(pose, step, fingers, z_min, result, *range)) {
       return refuse(StepOutcome::kIndeterminate);
     }
-    result.forces = std::move(range);
+    result.forces = std::move(*range);
   }
   return result;
 }

@@ -1420,6 +1420,7 @@ TEST(ForceSpreadSolver, ADeterminateBalanceSolvedDirectlyMatchesItsLps) {
   std::vector<Generator> generators;
   int solved = 0;
   int without_equilibrium = 0;
+  int nonnegative = 0;
   for (int n = 0; n < 900; ++n) {
     const std::vector<FingerLocation> fingers{{face(random), 2.0 * unit(random), -3.0},
                                               {face(random), 2.0 * unit(random), -3.0}};
@@ -1437,6 +1438,15 @@ TEST(ForceSpreadSolver, ADeterminateBalanceSolvedDirectlyMatchesItsLps) {
       continue;
     }
     ++solved;
+    // A point without pulling loads is an undisturbed equilibrium of the same generators as the
+    // corner LPs take them (the vertical-friction rule's LP): that LP has it.
+    if (a.nonnegative_point) {
+      ++nonnegative;
+      CornerSolver planar(model);
+      planar.load_step(generators, 2);
+      planar.set_controls(controls);
+      EXPECT_EQ(planar.undisturbed(), CornerEvaluation::Outcome::kSolved) << "case " << n;
+    }
     EXPECT_NEAR(a.margin, b.margin, 1e-9 * std::max(1.0, std::abs(b.margin))) << "case " << n;
     EXPECT_EQ(a.binding_finger, b.binding_finger) << "case " << n;
     ASSERT_EQ(a.lowest_support.has_value(), b.lowest_support.has_value()) << "case " << n;
@@ -1450,6 +1460,7 @@ TEST(ForceSpreadSolver, ADeterminateBalanceSolvedDirectlyMatchesItsLps) {
   }
   EXPECT_GT(solved, 150);
   EXPECT_GT(without_equilibrium, 150);
+  EXPECT_GT(nonnegative, 50);
   EXPECT_EQ(lps.point_solves(), 0);
   EXPECT_GT(direct.point_solves(), 600);
   EXPECT_LT(direct.solves(), lps.solves() / 4);
