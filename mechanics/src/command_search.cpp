@@ -258,7 +258,7 @@ CommandChoice CommandSearch::conclusion(CommandChoice::Outcome outcome, double z
 
 CommandChoice CommandSearch::maximize(CornerSolver& corners, std::span<const ControlMode> modes,
                                       std::span<const double> start, double give_up_at,
-                                      std::span<const double> ceilings) {
+                                      std::span<const double> ceilings, double enough) {
   using Outcome = CommandChoice::Outcome;
   using Status = DenseSimplex::Status;
   start_search(modes, ceilings);
@@ -276,8 +276,9 @@ CommandChoice CommandSearch::maximize(CornerSolver& corners, std::span<const Con
     const CornerEvaluation& e = evaluate(corners, point, stop_threshold(best, give_up_at));
     if (e.outcome == CornerEvaluation::Outcome::kFailed) return {};
     learn(e, point, best);
-    if (best.found() && best.z >= kZCap)
+    if (best.found() && (best.z >= kZCap || best.z >= enough)) {
       return conclusion(Outcome::kFound, best.z, kZCap, best.point);
+    }
     double bound = kZCap;
     std::vector<double> next;
     const Status status = solve_max_master(bound, next);

@@ -41,11 +41,13 @@ class CommandSearch {
   explicit CommandSearch(double max_normal_force) : max_normal_force_(max_normal_force) {}
 
   // The largest z over the commands, starting at `start` (per finger). Stops with kGaveUp once
-  // the bound shows the largest z is at most `give_up_at`. `ceilings` (per finger, or empty for
-  // Nmax everywhere) bounds each command from above.
+  // the bound shows the largest z is at most `give_up_at`, and with kFound at the first commands
+  // whose z is at least `enough` (then z is theirs, not the largest). `ceilings` (per finger, or
+  // empty for Nmax everywhere) bounds each command from above.
   CommandChoice maximize(CornerSolver& corners, std::span<const ControlMode> modes,
                          std::span<const double> start, double give_up_at,
-                         std::span<const double> ceilings = {});
+                         std::span<const double> ceilings = {},
+                         double enough = DenseSimplex::kInfinity);
 
   // The commands closest to `target` in L1 among those reaching z_min (the same cutting planes
   // with t fixed at z_min, and the distance as objective). `seed`, when given, is an

@@ -75,7 +75,7 @@ std::vector<double> search_start(std::span<const ControlMode> modes,
 // The best z for one assignment, unless it is proven to be at most `give_up_at`.
 StabilityEvaluator::Impl::ModeResult StabilityEvaluator::Impl::solve_modes(
     std::span<const ControlMode> modes, double give_up_at, std::span<const FingerControl> previous,
-    std::span<const double> ceilings) {
+    std::span<const double> ceilings, double enough) {
   if (!has_force(modes)) {
     const auto controls = controls_of(modes, {});
     const CornerEvaluation& e = fixed(controls, give_up_at);
@@ -92,7 +92,7 @@ StabilityEvaluator::Impl::ModeResult StabilityEvaluator::Impl::solve_modes(
     return {outcome, {e.z, controls}};
   }
   const auto start = search_start(modes, previous, model.max_normal_force());
-  const CommandChoice choice = search.maximize(corners, modes, start, give_up_at, ceilings);
+  const CommandChoice choice = search.maximize(corners, modes, start, give_up_at, ceilings, enough);
   switch (choice.outcome) {
     case CommandChoice::Outcome::kFound:
       return {ModeResult::Outcome::kSolved, {choice.z, controls_of(modes, choice.commands)}};
@@ -114,7 +114,7 @@ StabilityEvaluator::Impl::ModeResult StabilityEvaluator::Impl::solve_modes(
 // (Without a threshold that relaxation rarely pays: measured slower on pinches.)
 StabilityEvaluator::Impl::ModeSelection StabilityEvaluator::Impl::select_modes(
     std::span<const FingerLocation> fingers, double z_needed,
-    std::span<const FingerControl> previous, std::span<const double> ceilings) {
+    std::span<const FingerControl> previous, std::span<const double> ceilings, bool any_reaching) {
   using Outcome = ModeSelection::Outcome;
   const auto candidates = undominated(model.admissible_modes(fingers));
   const auto first_controls = controls_of(candidates.front(), {});
@@ -138,7 +138,8 @@ StabilityEvaluator::Impl::ModeSelection StabilityEvaluator::Impl::select_modes(
     if (best && best->z >= bound - tie_tolerance(bound)) break;
     double give_up_at = threshold ? z_needed - tie_tolerance(z_needed) : -kZCap;
     if (best) give_up_at = std::max(give_up_at, best->z + tie_tolerance(best->z));
-    ModeResult mode_result = solve_modes(modes, give_up_at, previous, ceilings);
+    const double enough = any_reaching ? z_needed : DenseSimplex::kInfinity;
+    ModeResult mode_result = solve_modes(modes, give_up_at, previous, ceilings, enough);
     switch (mode_result.outcome) {
       case ModeResult::Outcome::kFailed:
         return {Outcome::kFailed, {}};
@@ -146,6 +147,9 @@ StabilityEvaluator::Impl::ModeSelection StabilityEvaluator::Impl::select_modes(
         if (!best && mode_result.result.z > best_bound) best_bound = mode_result.result.z;
         break;
       case ModeResult::Outcome::kSolved:
+        if (any_reaching && mode_result.result.z >= z_needed) {
+          return {Outcome::kBest, std::move(mode_result.result)};
+        }
         if (!best || mode_result.result.z > best->z) best = std::move(mode_result.result);
         break;
     }

@@ -126,11 +126,15 @@ struct StabilityEvaluator::Impl {
   };
 
   // `ceilings`: per finger, the largest command a search may choose (empty: the model's Nmax).
+  // `any_reaching`: stop at the first controls that reach `z_needed` (kBest with those), for a
+  // caller that asks only whether some do.
   ModeSelection select_modes(std::span<const FingerLocation> fingers, double z_needed,
                              std::span<const FingerControl> previous,
-                             std::span<const double> ceilings);
+                             std::span<const double> ceilings, bool any_reaching = false);
+  // `enough`: as CommandSearch::maximize() takes it.
   ModeResult solve_modes(std::span<const ControlMode> modes, double give_up_at,
-                         std::span<const FingerControl> previous, std::span<const double> ceilings);
+                         std::span<const FingerControl> previous, std::span<const double> ceilings,
+                         double enough = DenseSimplex::kInfinity);
 
   // Answers one call with the GLPK reference: created, used and destroyed here, in the calling
   // thread, as GLPK requires.

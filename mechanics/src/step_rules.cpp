@@ -179,7 +179,7 @@ bool StabilityEvaluator::Impl::reaches_without_ceilings(const Pose& pose,
                                                         std::span<const FingerLocation> fingers,
                                                         double z_min) {
   load(pose, step, fingers);
-  const auto selection = select_modes(fingers, z_min, {}, {});
+  const auto selection = select_modes(fingers, z_min, {}, {}, /*any_reaching=*/true);
   return selection.outcome == ModeSelection::Outcome::kBest && selection.result.z >= z_min;
 }
 

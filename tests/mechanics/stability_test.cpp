@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "command_search.hpp"
 #include "contact_model.hpp"
 #include "corner_solver.hpp"
 #include "dense_simplex.hpp"
@@ -1031,6 +1032,40 @@ TEST_P(CrossCheck, FastPathMatchesGlpk) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, CrossCheck, ::testing::Range(0, 4));
 
+// A step turned down for z is labelled a pinch-ceiling refusal exactly when some controls
+// without the ceilings reach z_min (the label's search stops at the first that do): the largest
+// z without ceilings, evaluate_auto()'s, tells. Random cases over the cross-check scenes, with
+// z_min between 0.1 and 2.
+TEST(StepOutcomes, APinchCeilingRefusalIsOneThatControlsWithoutCeilingsWouldPass) {
+  int ceiling = 0;
+  int other = 0;
+  for (const Scene& scene : cross_check_scenes()) {
+    const Body body(scene.object);
+    StabilityEvaluator evaluator(scene, body);
+    StabilityEvaluator largest(scene, body);
+    RandomCases random(scene, body, 77);
+    for (int n = 0; n < 1500; ++n) {
+      const Pose pose = random.pose();
+      const Eigen::Vector3d step = random.step(pose);
+      const auto fingers = random.fingers();
+      const double z_min = random.z_min();
+      const StabilityResult result = evaluator.evaluate_step(pose, step, fingers, z_min);
+      const StepOutcome outcome = result.outcome;
+      if (outcome != StepOutcome::kPinchCeiling && outcome != StepOutcome::kBelowZMin &&
+          outcome != StepOutcome::kNoEquilibrium) {
+        continue;
+      }
+      const double unbounded = largest.evaluate_auto(pose, step, fingers).z;
+      if (std::abs(unbounded - z_min) < 1e-6 * std::max(1.0, z_min)) continue;  // a tie
+      EXPECT_EQ(outcome == StepOutcome::kPinchCeiling, unbounded >= z_min)
+          << "case " << n << ": z without ceilings " << unbounded << ", z_min " << z_min;
+      ++(outcome == StepOutcome::kPinchCeiling ? ceiling : other);
+    }
+  }
+  EXPECT_GT(ceiling, 5);
+  EXPECT_GT(other, 50);
+}
+
 }  // namespace
 }  // namespace graspless::mechanics
 
@@ -1357,6 +1392,47 @@ TEST(CornerSolver, EveryCornerReachingTheCapAgreesWithTheExactZ) {
   EXPECT_GT(missed, 100);
   // Most corners needed no search: 16 per call that reached the cap at most.
   EXPECT_GT(shown.shown_at_basis(), 8 * reached);
+}
+
+// maximize() with `enough` stops at the first commands whose z reaches it: that z is at least
+// `enough` and at most the largest, and where the largest is below `enough` the search is the
+// full one. Random pinches with one force finger, from a weak start (0.1 Nmax).
+TEST(CommandSearch, EnoughStopsAtTheFirstCommandsReachingIt) {
+  const Scene scene;
+  const Body body(scene.object);
+  const ContactModel model(scene, body);
+  CornerSolver corners(model);
+  CommandSearch search(scene.fingers.max_normal_force);
+  std::mt19937 random(23);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<Generator> generators;
+  const std::vector<ControlMode> modes{F, P};
+  const std::vector<double> start{0.1 * scene.fingers.max_normal_force, 0.0};
+  int stopped_early = 0;
+  int solved = 0;
+  for (int n = 0; n < 600; ++n) {
+    const std::vector<FingerLocation> fingers{{1, 2.0 * unit(random), -3.0},
+                                              {3, 2.0 * unit(random), -3.0}};
+    const Eigen::Vector3d step(unit(random), unit(random), 0.05 * unit(random));
+    model.build_generators(Pose{}, step, fingers, generators);
+    corners.load_step(generators, 2);
+    const CommandChoice full = search.maximize(corners, modes, start, -kZCap);
+    if (full.outcome != CommandChoice::Outcome::kFound || full.z <= 0.0) continue;
+    ++solved;
+    const std::int64_t evaluations = search.evaluations();
+    const CommandChoice half = search.maximize(corners, modes, start, -kZCap, {}, 0.5 * full.z);
+    ASSERT_EQ(half.outcome, CommandChoice::Outcome::kFound) << "case " << n;
+    EXPECT_GE(half.z, 0.5 * full.z) << "case " << n;
+    EXPECT_LE(half.z, full.z * (1.0 + 1e-9)) << "case " << n;
+    if (half.z < full.z * (1.0 - 1e-6)) ++stopped_early;
+    EXPECT_LE(search.evaluations() - evaluations, evaluations) << "case " << n;
+    const CommandChoice above =
+        search.maximize(corners, modes, start, -kZCap, {}, 2.0 * full.z + 1.0);
+    ASSERT_EQ(above.outcome, CommandChoice::Outcome::kFound) << "case " << n;
+    EXPECT_NEAR(above.z, full.z, 1e-9 * std::max(1.0, full.z)) << "case " << n;
+  }
+  EXPECT_GT(solved, 100);
+  EXPECT_GT(stopped_early, 20);
 }
 
 // Along a move the corner solver starts each phase 1 from the last feasible basis. With the
