@@ -1349,6 +1349,22 @@ TEST(CornerSolver, CornersThatCannotLowerTheSmallestStopAtItExactly) {
   EXPECT_GT(capped.certified_at_cap(), solved);
 }
 
+// Random pinches: two fingers on random side faces, the first force-controlled at 5 to 45 N.
+class SidePinches {
+ public:
+  explicit SidePinches(unsigned seed) : random_(seed) {}
+  std::vector<FingerLocation> fingers() {
+    return {{face_(random_), 2.0 * unit(), -3.0}, {face_(random_), 2.0 * unit(), -3.0}};
+  }
+  std::vector<FingerControl> controls() { return {{F, 25.0 + 20.0 * unit()}, {}}; }
+  double unit() { return unit_(random_); }
+
+ private:
+  std::mt19937 random_;
+  std::uniform_real_distribution<double> unit_{-1.0, 1.0};
+  std::uniform_int_distribution<int> face_{0, 3};  // the side faces
+};
+
 // every_corner_reaches(cap) shows most corners at a basis it is at, by how the basic values move
 // with the disturbance, without a search. Along random moves (one solver, so its warm starts are
 // exercised too), with caps just above and below each step's exact z and far from it, it answers
@@ -1359,18 +1375,15 @@ TEST(CornerSolver, EveryCornerReachingTheCapAgreesWithTheExactZ) {
   const ContactModel model(scene, body);
   CornerSolver shown(model);
   CornerSolver exact(model);
-  std::mt19937 random(17);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  std::uniform_int_distribution<int> face(0, 3);  // the side faces
+  SidePinches random(17);
   std::vector<Generator> generators;
   int reached = 0;
   int missed = 0;
   for (int move = 0; move < 40; ++move) {
-    const std::vector<FingerLocation> fingers{{face(random), 2.0 * unit(random), -3.0},
-                                              {face(random), 2.0 * unit(random), -3.0}};
-    const std::vector<FingerControl> controls{{F, 25.0 + 20.0 * unit(random)}, {}};
-    const Eigen::Vector3d step(0.1 * unit(random), 0.1 * unit(random), 0.01 * unit(random));
-    Pose pose{0, 0, unit(random)};
+    const std::vector<FingerLocation> fingers = random.fingers();
+    const std::vector<FingerControl> controls = random.controls();
+    const Eigen::Vector3d step(0.1 * random.unit(), 0.1 * random.unit(), 0.01 * random.unit());
+    Pose pose{0, 0, random.unit()};
     for (int i = 0; i < 10; ++i, pose = pose_plus(pose, step)) {
       model.build_generators(pose, step, fingers, generators);
       exact.load_step(generators, 2);
@@ -1490,18 +1503,15 @@ TEST(ForceSpreadSolver, ADeterminateBalanceSolvedDirectlyMatchesItsLps) {
   const ContactModel model(scene, body);
   ForceSpreadSolver direct(model);
   ForceSpreadSolver lps(model, /*solve_points=*/false);
-  std::mt19937 random(5);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  std::uniform_int_distribution<int> face(0, 3);  // the side faces
+  SidePinches random(5);
   std::vector<Generator> generators;
   int solved = 0;
   int without_equilibrium = 0;
   int nonnegative = 0;
   for (int n = 0; n < 900; ++n) {
-    const std::vector<FingerLocation> fingers{{face(random), 2.0 * unit(random), -3.0},
-                                              {face(random), 2.0 * unit(random), -3.0}};
-    const std::vector<FingerControl> controls{{F, 25.0 + 20.0 * unit(random)}, {}};
-    const Eigen::Vector3d step(unit(random), unit(random), 0.05 * unit(random));
+    const std::vector<FingerLocation> fingers = random.fingers();
+    const std::vector<FingerControl> controls = random.controls();
+    const Eigen::Vector3d step(random.unit(), random.unit(), 0.05 * random.unit());
     model.build_generators(Pose{}, step, fingers, generators,
                            ContactModel::FingerFriction::kHorizontal);
     SpreadModel spread;
