@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <cassert>
-#include <cmath>
 #include <cstdint>
 
 namespace graspless::mechanics {
@@ -205,8 +204,8 @@ bool CornerSolver::every_corner_reaches(double cap) {
   assert(cap > 0.0 && cap < kZCap);
   if (undisturbed() != CornerEvaluation::Outcome::kSolved) return false;
   constexpr std::uint32_t kEveryCorner = (1u << kCorners) - 1;
-  measure_moves(phase_one_moves_);
-  std::uint32_t shown = phase_one_moves_.reaching(cap, -1, kEveryCorner);
+  measure_moves(moves_);
+  std::uint32_t shown = moves_.reaching(cap, -1, kEveryCorner);
   shown_at_basis_ += std::popcount(shown);
   for (int t = 0; t < kCorners && shown != kEveryCorner; ++t) {
     const int corner = first_corner_ ^ (t ^ (t >> 1));  // evaluate()'s order
@@ -218,8 +217,8 @@ bool CornerSolver::every_corner_reaches(double cap) {
     }
     shown |= 1u << corner;
     // The simplex is at a feasible point of this corner's LP, r nonbasic at the cap.
-    measure_moves(here_moves_);
-    const std::uint32_t here = here_moves_.reaching(cap, corner, kEveryCorner & ~shown);
+    measure_moves(moves_);
+    const std::uint32_t here = moves_.reaching(cap, corner, kEveryCorner & ~shown);
     shown_at_basis_ += std::popcount(here);
     shown |= here;
   }
@@ -227,6 +226,7 @@ bool CornerSolver::every_corner_reaches(double cap) {
 }
 
 void CornerSolver::measure_moves(CapMoves& moves) {
+  assert(!simplex_.basic(r_column()));  // what CapMoves::reaching() rests on
   const int rows = kWrenchRows + finger_count_;
   simplex_.feasible_moves(moves.down, moves.up);
   column_.assign(static_cast<std::size_t>(rows), 0.0);
@@ -237,10 +237,12 @@ void CornerSolver::measure_moves(CapMoves& moves) {
   }
 }
 
-// Corner k's disturbance is the sum of the axes with signs s(k), so with r at the cap the basic
-// values sit at x - cap B^-1 d_k = x - S(k), S(k) = sum_i s_i(k) cap B^-1 axis_i, where x is
-// their value with r at 0. At this basis they sit at x - S(current) (x at the phase-1 basis):
-// corner k is feasible when S(current) - S(k) moves no basic value past its bounds.
+// Corner k's disturbance is the sum of the axes with signs s(k), so with r at the cap in corner
+// k's column the basic values of this basis sit at x - cap B^-1 d_k = x - S(k), S(k) =
+// sum_i s_i(k) cap B^-1 axis_i, where x is their value with r at 0. They sit at x - S(current)
+// now (at the phase-1 basis `current` is -1 and S(current) is 0): corner k is feasible when
+// S(current) - S(k) moves no basic value past its bounds. The four products per row serve all
+// sixteen corners; each then costs an addition and two comparisons per row.
 std::uint32_t CornerSolver::CapMoves::reaching(double cap, int current,
                                                std::uint32_t candidates) const {
   static_assert(kCornerAxes == 4 && kCorners == 16);

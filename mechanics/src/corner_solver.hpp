@@ -70,7 +70,9 @@ class CornerSolver {
   // so far is not recorded either, so every recorded corner value and slope is exact.
   const CornerEvaluation& evaluate(double stop_below, std::span<const double> lower_bounds = {});
   // Whether every corner's largest r is at least `cap`, shown by a feasible point with r = cap
-  // for each (a short search from where the last ended, else a solve capped there). False also
+  // for each: read off the phase-1 basis and the bases later searches end at (see
+  // CapMoves::reaching), else a short search from where the last ended, else a solve capped
+  // there. False also
   // when the equilibrium without disturbance does not exist or a solve failed: evaluate() tells
   // those apart. The last evaluation's record is not kept (a corner solved below the cap may be
   // appended to it); evaluate() makes a new one.
@@ -140,8 +142,7 @@ class CornerSolver {
   std::vector<double> finger_rhs_;   // the finger rows' right-hand sides as set
   std::vector<double> slack_upper_;  // the finger slacks' upper bounds as set
   std::vector<double> column_;       // scratch: one generator's column
-  CapMoves phase_one_moves_;         // at the last phase-1 basis
-  CapMoves here_moves_;              // scratch: where a search or solve ended
+  CapMoves moves_;                   // scratch: every_corner_reaches()' reading of a basis
   int first_corner_ = 0;             // the corner that bound last time
   CornerEvaluation evaluation_;
   std::int64_t solves_ = 0;

@@ -49,9 +49,9 @@ struct ForceSpread {
   // footprint carries away from an edge (below zero: some split tips the object over it). Unset
   // when the solve stopped before it.
   std::optional<double> lowest_support;
-  // Solved as a determinate balance whose one solution has every multiplier >= 0: then it is
-  // also a solution of the undisturbed LPs over the same generators (which take no pulling
-  // load), with each position finger's force that of the spread.
+  // Solved as a determinate balance whose one solution has every multiplier >= 0. With a margin
+  // >= 0 (each position finger's force then inside [0, Nmax]) it is also a solution of the
+  // undisturbed LPs over the same generators, which take no pulling load.
   bool nonnegative_point = false;
   std::vector<double> lowest;   // per finger, over the equilibria (force fingers: the command)
   std::vector<double> highest;  // per finger

@@ -167,7 +167,7 @@ struct StabilityEvaluator::Impl {
   int planar_finger_count = 0;
   // The last step_force_range() solved the planned step as a determinate balance without
   // pulling loads: an undisturbed equilibrium of load_planar()'s generators at those controls,
-  // with each position finger's force inside (0, Nmax) when the margin is positive. The
+  // with each position finger's force inside [0, Nmax] when the margin is at least 0. The
   // vertical-friction rule's LP has that point, so it holds.
   bool planned_balance_shown = false;
   std::int64_t reference_solves = 0;

@@ -212,7 +212,9 @@ StabilityResult StabilityEvaluator::evaluate_step(const Pose& pose, const Eigen:
   if (rules.determinate_forces && !drag_rule) {
     range = impl_->step_force_range(pose, step, fingers, result.controls, z_min);
   }
-  const bool friction_shown = range && range->margin >= z_min && impl_->planned_balance_shown;
+  // (The margin at least 0 too: it keeps each position finger's force within [0, Nmax].)
+  const bool friction_shown =
+      range && range->margin >= std::max(z_min, 0.0) && impl_->planned_balance_shown;
   if (rules.horizontal_finger_friction && !friction_shown &&
       !impl_->holds_with_horizontal_friction(pose, step, fingers, result.controls)) {
     return refuse(StepOutcome::kVerticalFriction);

@@ -1035,7 +1035,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, CrossCheck, ::testing::Range(0, 4));
 // A step turned down for z is labelled a pinch-ceiling refusal exactly when some controls
 // without the ceilings reach z_min (the label's search stops at the first that do): the largest
 // z without ceilings, evaluate_auto()'s, tells. Random cases over the cross-check scenes, with
-// z_min between 0.1 and 2.
+// z_min 0.1, 0.5 or 2.
 TEST(StepOutcomes, APinchCeilingRefusalIsOneThatControlsWithoutCeilingsWouldPass) {
   int ceiling = 0;
   int other = 0;
@@ -1429,20 +1429,24 @@ TEST(CommandSearch, EnoughStopsAtTheFirstCommandsReachingIt) {
     const Eigen::Vector3d step(unit(random), unit(random), 0.05 * unit(random));
     model.build_generators(Pose{}, step, fingers, generators);
     corners.load_step(generators, 2);
+    const std::int64_t before = search.evaluations();
     const CommandChoice full = search.maximize(corners, modes, start, -kZCap);
+    const std::int64_t full_evaluations = search.evaluations() - before;
     if (full.outcome != CommandChoice::Outcome::kFound || full.z <= 0.0) continue;
     ++solved;
-    const std::int64_t evaluations = search.evaluations();
+    // The full search ends within its gap tolerance (1e-8, relative) of the optimum.
+    const double tolerance = 1e-8 * std::max(1.0, full.z);
+    const std::int64_t before_half = search.evaluations();
     const CommandChoice half = search.maximize(corners, modes, start, -kZCap, {}, 0.5 * full.z);
     ASSERT_EQ(half.outcome, CommandChoice::Outcome::kFound) << "case " << n;
     EXPECT_GE(half.z, 0.5 * full.z) << "case " << n;
-    EXPECT_LE(half.z, full.z * (1.0 + 1e-9)) << "case " << n;
+    EXPECT_LE(half.z, full.z + tolerance) << "case " << n;
+    EXPECT_LE(search.evaluations() - before_half, full_evaluations) << "case " << n;
     if (half.z < full.z * (1.0 - 1e-6)) ++stopped_early;
-    EXPECT_LE(search.evaluations() - evaluations, evaluations) << "case " << n;
     const CommandChoice above =
         search.maximize(corners, modes, start, -kZCap, {}, 2.0 * full.z + 1.0);
     ASSERT_EQ(above.outcome, CommandChoice::Outcome::kFound) << "case " << n;
-    EXPECT_NEAR(above.z, full.z, 1e-9 * std::max(1.0, full.z)) << "case " << n;
+    EXPECT_NEAR(above.z, full.z, tolerance) << "case " << n;
   }
   EXPECT_GT(solved, 100);
   EXPECT_GT(stopped_early, 20);
@@ -1524,9 +1528,10 @@ TEST(ForceSpreadSolver, ADeterminateBalanceSolvedDirectlyMatchesItsLps) {
       continue;
     }
     ++solved;
-    // A point without pulling loads is an undisturbed equilibrium of the same generators as the
-    // corner LPs take them (the vertical-friction rule's LP): that LP has it.
-    if (a.nonnegative_point) {
+    // A point without pulling loads and with a margin >= 0 (each position finger's force within
+    // [0, Nmax]) is an undisturbed equilibrium of the same generators as the corner LPs take
+    // them (the vertical-friction rule's LP): that LP has it.
+    if (a.nonnegative_point && a.margin >= 0.0) {
       ++nonnegative;
       CornerSolver planar(model);
       planar.load_step(generators, 2);
