@@ -72,10 +72,9 @@ class CornerSolver {
   // Whether every corner's largest r is at least `cap`, shown by a feasible point with r = cap
   // for each: read off the phase-1 basis and the bases later searches end at (see
   // CapMoves::reaching), else a short search from where the last ended, else a solve capped
-  // there. False also
-  // when the equilibrium without disturbance does not exist or a solve failed: evaluate() tells
-  // those apart. The last evaluation's record is not kept (a corner solved below the cap may be
-  // appended to it); evaluate() makes a new one.
+  // there. False also when the equilibrium without disturbance does not exist or a solve
+  // failed: evaluate() tells those apart. The last evaluation's record is not kept (a corner solved
+  // below the cap may be appended to it); evaluate() makes a new one.
   bool every_corner_reaches(double cap);
   // Whether the equilibrium without disturbance exists (kSolved), by phase 1 alone: no corner
   // is solved. kInfeasible records the infeasibility certificate as evaluate() does.
@@ -103,9 +102,8 @@ class CornerSolver {
   CornerSolve solve_corner(int corner, bool at_phase_one_basis, double cap, double& z);
   // Whether a few pivots from where the last corner's search or solve ended (or from the phase-1
   // basis), with this corner's disturbance in r's column, find a feasible point with r at the
-  // cap: then this
-  // corner's largest r is at least the cap. Leaves the simplex at that point, or anywhere when
-  // false (the next solve restores the phase-1 basis).
+  // cap: then this corner's largest r is at least the cap. Leaves the simplex at that point, or
+  // anywhere when false (the next solve restores the phase-1 basis).
   bool reaches_cap_where_the_last_ended(int corner, double cap);
   // At one basis, r nonbasic: how far each basic value may move down and up within its bounds,
   // and how it moves per unit of r along each axis of the disturbance box (B^-1 axis_i).

@@ -396,8 +396,7 @@ GRASPLESS_WIDE_VECTORS void DenseSimplex::pivot(int pivot_row, int entering) {
 }
 
 // B^-1 a = sum_i a_i B^-1 e_i, and B^-1 e_i is artificial column i times its sign.
-void DenseSimplex::transform_column(std::span<const double> values,
-                                    std::vector<double>& out) const {
+void DenseSimplex::basis_solve(std::span<const double> values, std::vector<double>& out) const {
   out.assign(static_cast<std::size_t>(rows_), 0.0);
   for (int i = 0; i < rows_; ++i) {
     const double a =
@@ -409,7 +408,7 @@ void DenseSimplex::transform_column(std::span<const double> values,
 
 bool DenseSimplex::replace_column(int column, std::span<const double> values) {
   assert(phase_ != kNoBasis && static_cast<int>(values.size()) == rows_);
-  transform_column(values, column_scratch_);
+  basis_solve(values, column_scratch_);
   if (!install_column(column, column_scratch_)) return false;
   for (int i = 0; i < rows_; ++i) {
     matrix_[static_cast<std::size_t>(i * columns_ + column)] = values[static_cast<std::size_t>(i)];

@@ -78,9 +78,7 @@ class DenseSimplex {
   bool primal_feasible() const;
   // B^-1 a for a column a (one entry per row): when the right-hand side moves by -t a, the basic
   // values move by -t B^-1 a.
-  void basis_solve(std::span<const double> values, std::vector<double>& out) const {
-    transform_column(values, out);
-  }
+  void basis_solve(std::span<const double> values, std::vector<double>& out) const;
   // Per row, how far its basic value may move down and up and still hold the bounds as
   // primal_feasible() accepts them (infinite past an infinite bound).
   void feasible_moves(std::vector<double>& down, std::vector<double>& up) const;
@@ -123,7 +121,6 @@ class DenseSimplex {
   int choose_leaving(int entering, double direction, bool bland, double& step);
   StepResult step(int entering, bool bland);
   void pivot(int pivot_row, int entering);
-  void transform_column(std::span<const double> values, std::vector<double>& out) const;
   // replace_column once the new tableau column B^-1 a is known (the matrix is the caller's).
   bool install_column(int column, const std::vector<double>& entry);
 

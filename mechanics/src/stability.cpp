@@ -134,11 +134,11 @@ StabilityEvaluator::Impl::ModeSelection StabilityEvaluator::Impl::select_modes(
   }
   std::optional<StabilityResult> best;
   double best_bound = kInfeasibleZ;  // over the assignments given up on
+  const double enough = any_reaching ? z_needed : DenseSimplex::kInfinity;
   for (const auto& modes : candidates) {
     if (best && best->z >= bound - tie_tolerance(bound)) break;
     double give_up_at = threshold ? z_needed - tie_tolerance(z_needed) : -kZCap;
     if (best) give_up_at = std::max(give_up_at, best->z + tie_tolerance(best->z));
-    const double enough = any_reaching ? z_needed : DenseSimplex::kInfinity;
     ModeResult mode_result = solve_modes(modes, give_up_at, previous, ceilings, enough);
     switch (mode_result.outcome) {
       case ModeResult::Outcome::kFailed:
