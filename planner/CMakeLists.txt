@@ -14,4 +14,6 @@ add_library(planner
 add_library(graspless::planner ALIAS planner)
 target_include_directories(planner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
-target_link_libraries(planner PUBLIC mechanics model Threads::Threads PRIVATE graspless_build_flags)
+# nanoflann is header-only and used in private sources: the installed package does not need it.
+target_link_libraries(planner PUBLIC mechanics model Threads::Threads
+  PRIVATE graspless_build_flags $<BUILD_INTERFACE:nanoflann::nanoflann>)

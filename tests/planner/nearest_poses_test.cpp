@@ -68,13 +68,70 @@ TEST(NearestPoses, GivesTheFullScansNearestAndTies) {
   EXPECT_GT(queries_with_ties, 20);  // the near-ties are exercised
 }
 
+// Past the threshold the k-d tree answers: poses added between queries as the planner adds
+// nodes, duplicates (regrasps), headings at the wrap, near-ties and unusable poses. Once with
+// the tree from the first pose on, once from the planner's threshold.
+class NearestPosesTree : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(NearestPosesTree, GivesTheFullScansAnswer) {
+  const std::size_t index_from = GetParam();
+  for (const double heading_weight : {(50.0 / kPi) * (50.0 / kPi), 1.0, 0.0}) {
+    const Eigen::Vector3d weights(1.0, 2.0, heading_weight);
+    std::mt19937_64 random(23);
+    std::uniform_real_distribution<double> field(0.0, 100.0);
+    std::uniform_real_distribution<double> angle(-kPi, kPi);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    NearestPoses index(weights, index_from);
+    std::vector<Pose> poses;
+    std::vector<bool> usable;
+    int queries = 0;
+    int queries_with_ties = 0;
+    for (int round = 0; round < 400; ++round) {
+      const Pose target{field(random), field(random), angle(random)};
+      for (int added = 0; added < 12; ++added) {
+        Pose pose{field(random), field(random), angle(random)};
+        const double kind = unit(random);
+        if (kind < 0.1 && !poses.empty()) {
+          pose = poses[static_cast<std::size_t>(random() % poses.size())];
+        } else if (kind < 0.15) {
+          pose.theta = unit(random) < 0.5 ? kPi : -kPi;
+        } else if (kind < 0.2) {
+          // Near the target, a fraction of 1e-12 apart or exactly as far: near and exact ties.
+          pose = {target.x + 0.5 + 4e-13 * std::floor(3 * unit(random)), target.y, target.theta};
+        } else if (kind < 0.25) {
+          pose = {target.x, target.y, wrap_angle(target.theta + kPi - 1e-3 * unit(random))};
+        }
+        poses.push_back(pose);
+        usable.push_back(unit(random) > 0.1);
+        index.add(pose);
+      }
+      usable[0] = true;
+      std::vector<int> ties;
+      index.nearest(
+          target, [&](int i) { return usable[static_cast<std::size_t>(i)]; }, ties);
+      const std::vector<int> expected = full_scan(weights, poses, usable, target);
+      ASSERT_EQ(ties, expected) << "weight " << heading_weight << ", round " << round;
+      if (poses.size() >= index_from) ++queries;
+      if (expected.size() > 1) ++queries_with_ties;
+    }
+    // Most queries past the threshold were the tree's, not the scan's.
+    EXPECT_GT(index.indexed_queries(), queries * 3 / 4) << "weight " << heading_weight;
+    EXPECT_GT(queries_with_ties, 10) << "weight " << heading_weight;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Thresholds, NearestPosesTree,
+                         ::testing::Values(std::size_t{1}, NearestPoses::kIndexFrom));
+
 TEST(NearestPoses, NoneWhenNoPoseIsUsable) {
-  NearestPoses index({1.0, 1.0, 1.0});
-  index.add({1.0, 2.0, 0.5});
-  std::vector<int> ties{7};
-  index.nearest(
-      {0.0, 0.0, 0.0}, [](int) { return false; }, ties);
-  EXPECT_TRUE(ties.empty());
+  for (const std::size_t count : {std::size_t{1}, NearestPoses::kIndexFrom + 5}) {
+    NearestPoses index({1.0, 1.0, 1.0});
+    for (std::size_t i = 0; i < count; ++i) index.add({1.0 + static_cast<double>(i), 2.0, 0.5});
+    std::vector<int> ties{7};
+    index.nearest(
+        {0.0, 0.0, 0.0}, [](int) { return false; }, ties);
+    EXPECT_TRUE(ties.empty()) << count << " poses";
+  }
 }
 
 }  // namespace
