@@ -226,8 +226,6 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
       return reference.step_controls(pose, step, fingers, z_min, previous);
     });
   };
-  std::vector<ControlMode> previous_modes;
-  for (const auto& control : previous) previous_modes.push_back(control.mode);
   const bool keep_previous =
       !previous.empty() && impl_->model.planning_controls_admissible(
                                fingers, previous, impl_->planning_ceilings(fingers));
@@ -262,12 +260,14 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
   std::vector<double> target;
   for (std::size_t i = 0; i < best.controls.size(); ++i) {
     modes.push_back(best.controls[i].mode);
-    const bool same_force =
-        modes.back() == ControlMode::kForce && previous_modes[i] == modes.back();
+    const bool same_force = modes.back() == ControlMode::kForce && previous[i].mode == modes.back();
     target.push_back(same_force ? previous[i].normal_force : best.controls[i].normal_force);
   }
   if (!has_force(modes)) return std::move(best);
-  const CornerEvaluation* seed = modes == previous_modes ? &*at_previous : nullptr;
+  const bool same_modes = std::equal(
+      modes.begin(), modes.end(), previous.begin(), previous.end(),
+      [](ControlMode mode, const FingerControl& control) { return mode == control.mode; });
+  const CornerEvaluation* seed = same_modes ? &*at_previous : nullptr;
   const CommandChoice choice =
       impl_->search.closest(impl_->corners, modes, target, z_min, seed, ceilings);
   switch (choice.outcome) {

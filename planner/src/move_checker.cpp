@@ -94,6 +94,7 @@ MoveResult MoveChecker::check(const Pose& from, const Pose& to,
   if (result.steps_planned == 0) return result;
   const Eigen::Vector3d step = pose_difference(from, to) / result.steps_planned;
   result.step = step;
+  result.steps.reserve(static_cast<std::size_t>(result.steps_planned));
   Pose current = from;
   std::vector<FingerControl> controls(previous.begin(), previous.end());
   for (int i = 1; i <= result.steps_planned; ++i) {
