@@ -28,6 +28,22 @@ std::vector<int> full_scan(const Eigen::Vector3d& weights, const std::vector<Pos
   return ties;
 }
 
+// The index's answer and the full scan's (the first pose usable, as the tree's root always is).
+struct Answers {
+  std::vector<int> index;
+  std::vector<int> scan;
+};
+Answers both_answers(const NearestPoses& index, const Eigen::Vector3d& weights,
+                     const std::vector<Pose>& poses, std::vector<bool>& usable,
+                     const Pose& target) {
+  usable[0] = true;
+  Answers answers;
+  index.nearest(
+      target, [&](int i) { return usable[static_cast<std::size_t>(i)]; }, answers.index);
+  answers.scan = full_scan(weights, poses, usable, target);
+  return answers;
+}
+
 TEST(NearestPoses, GivesTheFullScansNearestAndTies) {
   const Eigen::Vector3d weights(1.0, 1.0, (50.0 / kPi) * (50.0 / kPi));
   std::mt19937_64 random(11);
@@ -57,13 +73,9 @@ TEST(NearestPoses, GivesTheFullScansNearestAndTies) {
       usable.push_back(unit(random) > 0.2);
       index.add(pose);
     }
-    usable[0] = true;
-    std::vector<int> ties;
-    index.nearest(
-        target, [&](int i) { return usable[static_cast<std::size_t>(i)]; }, ties);
-    const std::vector<int> expected = full_scan(weights, poses, usable, target);
-    EXPECT_EQ(ties, expected) << "trial " << trial;
-    if (expected.size() > 1) ++queries_with_ties;
+    const Answers answers = both_answers(index, weights, poses, usable, target);
+    EXPECT_EQ(answers.index, answers.scan) << "trial " << trial;
+    if (answers.scan.size() > 1) ++queries_with_ties;
   }
   EXPECT_GT(queries_with_ties, 20);  // the near-ties are exercised
 }
@@ -105,14 +117,10 @@ TEST_P(NearestPosesTree, GivesTheFullScansAnswer) {
         usable.push_back(unit(random) > 0.1);
         index.add(pose);
       }
-      usable[0] = true;
-      std::vector<int> ties;
-      index.nearest(
-          target, [&](int i) { return usable[static_cast<std::size_t>(i)]; }, ties);
-      const std::vector<int> expected = full_scan(weights, poses, usable, target);
-      ASSERT_EQ(ties, expected) << "weight " << heading_weight << ", round " << round;
+      const Answers answers = both_answers(index, weights, poses, usable, target);
+      ASSERT_EQ(answers.index, answers.scan) << "weight " << heading_weight << ", round " << round;
       if (poses.size() >= index_from) ++queries;
-      if (expected.size() > 1) ++queries_with_ties;
+      if (answers.scan.size() > 1) ++queries_with_ties;
     }
     // Most queries past the threshold were the tree's, not the scan's.
     EXPECT_GT(index.indexed_queries(), queries * 3 / 4) << "weight " << heading_weight;
