@@ -15,10 +15,14 @@
 
 // nanoflann copies trees whose bounding box is filled only when built, which GCC's optimiser
 // reports as maybe uninitialised where the copies are inlined; the box is never read unbuilt.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <nanoflann.hpp>
 #pragma GCC diagnostic pop
+#else
+#include <nanoflann.hpp>
+#endif
 
 namespace graspless::planner {
 
