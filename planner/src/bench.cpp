@@ -69,6 +69,15 @@ double mean(const std::vector<double>& values) {
   return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
 }
 
+// The sample standard deviation over the root of the count; 0 with fewer than two values.
+double standard_error(const std::vector<double>& values, double mean_value) {
+  if (values.size() < 2) return 0.0;
+  double squares = 0.0;
+  for (const double v : values) squares += (v - mean_value) * (v - mean_value);
+  const auto n = static_cast<double>(values.size());
+  return std::sqrt(squares / (n - 1.0) / n);
+}
+
 void summarize_paths(const std::vector<TrialResult>& trials, BenchSummary& summary) {
   std::vector<double> search_length, length, search_rotation, rotation, regrasps, simplify;
   double search_cpu = 0.0;
@@ -169,6 +178,7 @@ BenchSummary summarize(const std::vector<TrialResult>& trials) {
   if (!cpu.empty()) {
     summary.mean_cpu_s =
         std::accumulate(cpu.begin(), cpu.end(), 0.0) / static_cast<double>(cpu.size());
+    summary.mean_cpu_standard_error_s = standard_error(cpu, summary.mean_cpu_s);
     summary.median_cpu_s = percentile(cpu, 0.5);
     summary.p90_cpu_s = percentile(cpu, 0.9);
     summary.p95_cpu_s = percentile(cpu, 0.95);
@@ -246,6 +256,13 @@ std::string format_bench_table(const Scene& scene, const std::string& label,
       out += line;
     }
   }
+  if (s.trials >= 2) {
+    std::snprintf(line, sizeof line,
+                  "mean CPU %.4fs, standard error %.4fs (over other seeds, a 95 %% interval "
+                  "for the mean is about twice that either side)\n",
+                  s.mean_cpu_s, s.mean_cpu_standard_error_s);
+    out += line;
+  }
   std::snprintf(line, sizeof line,
                 "trials %d, reached %d, plans failing check-plan %d; mean step checks %.0f, LP "
                 "solves %.0f (per step check %.1f us, %.1f LP solves); planning / checking the "
@@ -294,6 +311,7 @@ nlohmann::json bench_to_json(const std::string& label, const BenchSummary& s,
             {"reached", s.reached},
             {"invalid_plans", s.invalid_plans},
             {"mean_cpu_s", s.mean_cpu_s},
+            {"mean_cpu_standard_error_s", s.mean_cpu_standard_error_s},
             {"median_cpu_s", s.median_cpu_s},
             {"p90_cpu_s", s.p90_cpu_s},
             {"p95_cpu_s", s.p95_cpu_s},

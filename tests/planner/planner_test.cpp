@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "graspless/model/plan.hpp"
 #include "graspless/planner/bench.hpp"
@@ -141,6 +144,21 @@ TEST(Bench, AWorkersExceptionReachesTheCallerWithItsMessage) {
     }
     EXPECT_LE(started.load(), 6);
   }
+}
+
+// The mean's standard error is the trials' sample standard deviation over the root of their
+// count, and the text says it; with one trial there is none.
+TEST(Bench, ReportsTheMeansStandardError) {
+  std::vector<TrialResult> trials(4);
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    trials[i].stats.cpu_time_s = 1.0 + static_cast<double>(i);
+  }
+  const BenchSummary summary = summarize(trials);
+  EXPECT_DOUBLE_EQ(summary.mean_cpu_s, 2.5);
+  EXPECT_NEAR(summary.mean_cpu_standard_error_s, std::sqrt(5.0 / 3.0) / 2.0, 1e-12);
+  const std::string table = format_bench_table(testing::short_problem(), "short", summary);
+  EXPECT_NE(table.find("standard error 0.6455s"), std::string::npos) << table;
+  EXPECT_DOUBLE_EQ(summarize({trials.front()}).mean_cpu_standard_error_s, 0.0);
 }
 
 // Walled in tightly at the start, every extension fails and the failure rate keeps asking for

@@ -57,6 +57,10 @@ struct BenchSummary {
   int reached = 0;
   int invalid_plans = 0;
   double mean_cpu_s = 0.0;
+  // The mean's standard error: the trials' sample standard deviation over the root of their
+  // count (0 with fewer than two). A few long trials carry much of the mean, so this says how
+  // far another set of seeds could move it.
+  double mean_cpu_standard_error_s = 0.0;
   double median_cpu_s = 0.0;
   double p90_cpu_s = 0.0;
   double p95_cpu_s = 0.0;
