@@ -2,7 +2,7 @@
 // against the linear scan. As in the planner, poses join one at a time with a query after each,
 // from none to range(0) poses, uniformly random over the paper's 100 x 100 field and weights;
 // `per_query` is the mean cost of a query with its pose's share of keeping the index up. The
-// crossover sets NearestPoses::kIndexFrom.
+// tree here serves from the first pose on; where the two cross sets NearestPoses::kIndexFrom.
 
 #include <benchmark/benchmark.h>
 
@@ -37,15 +37,13 @@ void grow_and_query(benchmark::State& state, std::size_t index_from) {
                                                          benchmark::Counter::kInvert);
 }
 
-void with_tree(benchmark::State& state) {
-  grow_and_query(state, planner::NearestPoses::kIndexFrom);
-}
+void with_tree(benchmark::State& state) { grow_and_query(state, 1); }
 void with_scan(benchmark::State& state) {
   grow_and_query(state, std::numeric_limits<std::size_t>::max());
 }
 
-BENCHMARK(with_tree)->Name("BM_NearestPoseTree")->RangeMultiplier(4)->Range(1024, 65536);
-BENCHMARK(with_scan)->Name("BM_NearestPoseScan")->RangeMultiplier(4)->Range(1024, 65536);
+BENCHMARK(with_tree)->Name("BM_NearestPoseTree")->RangeMultiplier(4)->Range(64, 65536);
+BENCHMARK(with_scan)->Name("BM_NearestPoseScan")->RangeMultiplier(4)->Range(64, 65536);
 
 }  // namespace
 }  // namespace graspless

@@ -257,10 +257,13 @@ std::string format_bench_table(const Scene& scene, const std::string& label,
     }
   }
   if (s.trials >= 2) {
-    std::snprintf(line, sizeof line,
-                  "mean CPU %.4fs, standard error %.4fs (over other seeds, a 95 %% interval "
-                  "for the mean is about twice that either side)\n",
-                  s.mean_cpu_s, s.mean_cpu_standard_error_s);
+    // The normal approximation of the mean's interval needs some trials (Student's t for two is
+    // 12.7, not 2).
+    std::snprintf(line, sizeof line, "mean CPU %.4fs, standard error %.4fs%s\n", s.mean_cpu_s,
+                  s.mean_cpu_standard_error_s,
+                  s.trials >= 30 ? " (over other seeds, a 95 % interval for the mean is about "
+                                   "twice that either side)"
+                                 : "");
     out += line;
   }
   std::snprintf(line, sizeof line,

@@ -94,7 +94,8 @@ MoveResult MoveChecker::check(const Pose& from, const Pose& to,
   if (result.steps_planned == 0) return result;
   const Eigen::Vector3d step = pose_difference(from, to) / result.steps_planned;
   result.step = step;
-  result.steps.reserve(static_cast<std::size_t>(result.steps_planned));
+  // Most moves stop within a few dozen steps; a tiny step size must not reserve millions.
+  result.steps.reserve(static_cast<std::size_t>(std::min(result.steps_planned, 64)));
   Pose current = from;
   std::vector<FingerControl> controls(previous.begin(), previous.end());
   for (int i = 1; i <= result.steps_planned; ++i) {

@@ -34,12 +34,14 @@ namespace graspless::planner {
 // poses scaled by the square roots of the weights, where the weighted distance is Euclidean: the
 // wrapped heading is the nearest of the target's three images a full turn apart. Poses join the
 // tree in batches (one at a time, its rebuilds would cost more than the scan saves); the latest
-// are scanned in the scaled coordinates alongside it. The search finds every pose within a
-// relative 1e-9 of the nearest (far above the two distances' rounding differences), and those
-// are measured with pose_distance itself. When they are one distance, exact ties or a single
-// pose, that is the scan's answer; anything else near a tie is left to the scan. Without the
-// tree every query cost the search tree's size: the longest plans spent a sixth of their time
-// here.
+// are scanned in the scaled coordinates alongside it. The search finds every pose within 1e-9
+// times (1 + the coordinates' magnitude) of the nearest, far above the two distances' rounding
+// differences, and those are measured with pose_distance itself. When they are one distance, exact
+// ties or a single pose, that is the scan's answer; anything else near a tie is left to the scan.
+// Without the tree every query cost the search tree's size: the longest plans spent a sixth of
+// their time here.
+//
+// A query keeps the index up and uses scratch space: one object serves one thread.
 class NearestPoses {
  public:
   // `index_from`: the number of poses from which the k-d tree is searched (the tests and the
@@ -55,7 +57,8 @@ class NearestPoses {
   template <class Usable>
   void nearest(const Pose& target, Usable usable, std::vector<int>& ties) const;
 
-  // Queries the k-d tree answered (the others were scanned).
+  // Queries answered by the k-d tree's search (with the newest poses beside it), the others by
+  // the scan.
   std::int64_t indexed_queries() const { return indexed_queries_; }
 
   // From this many poses on, the k-d tree is searched: below it the scan is cheaper
@@ -65,7 +68,7 @@ class NearestPoses {
 
  private:
   // The poses scaled so that the weighted distance is Euclidean, headings wrapped into
-  // [-pi, pi): nanoflann's view of them.
+  // (-pi, pi]: nanoflann's view of them.
   struct ScaledPoses {
     std::vector<std::array<double, 3>> points;
     std::size_t kdtree_get_point_count() const { return points.size(); }
@@ -201,18 +204,21 @@ bool NearestPoses::search_tree(const Pose& target, Usable& usable, std::vector<i
   if (index_->indexed > 0) {
     const nanoflann::SearchParams params(0, 0.0F, false);
     index_->tree->findNeighbors(within, query.data(), params);
-    // The images a turn away matter only when the reach crosses the heading's wrap.
-    if (heading + half_turn < within.reach()) {  // the poses near -pi, seen from below
+    // The images a turn away matter only when the reach crosses the heading's wrap (with no
+    // heading weight there is none).
+    if (turn_ > 0.0 && heading + half_turn < within.reach()) {  // from near -pi, those near +pi
       query[2] = heading + turn_;
       index_->tree->findNeighbors(within, query.data(), params);
     }
-    if (half_turn - heading < within.reach()) {
+    if (turn_ > 0.0 && half_turn - heading < within.reach()) {
       query[2] = heading - turn_;
       index_->tree->findNeighbors(within, query.data(), params);
     }
   }
   ties.clear();
-  if (found_.empty()) return true;  // no pose is usable
+  // No pose is usable. (Or every usable pose is infinitely far, where the scan would list them
+  // all: the planner's poses are finite.)
+  if (found_.empty()) return true;
   std::sort(found_.begin(), found_.end());
   found_.erase(std::unique(found_.begin(), found_.end()), found_.end());
   double nearest = std::numeric_limits<double>::infinity();

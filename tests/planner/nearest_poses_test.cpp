@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -81,7 +82,8 @@ TEST(NearestPoses, GivesTheFullScansNearestAndTies) {
 }
 
 // Past the threshold the k-d tree answers: poses added between queries as the planner adds
-// nodes, duplicates (regrasps), headings at the wrap, near-ties and unusable poses. Once with
+// nodes, duplicates (regrasps), headings and targets at the wrap, a heading a turn past it,
+// near-ties and unusable poses. Once with
 // the tree from the first pose on, once from the planner's threshold.
 class NearestPosesTree : public ::testing::TestWithParam<std::size_t> {};
 
@@ -98,8 +100,10 @@ TEST_P(NearestPosesTree, GivesTheFullScansAnswer) {
     std::vector<bool> usable;
     int queries = 0;
     int queries_with_ties = 0;
+    int tree_answers_with_ties = 0;
     for (int round = 0; round < 400; ++round) {
-      const Pose target{field(random), field(random), angle(random)};
+      Pose target{field(random), field(random), angle(random)};
+      if (round % 25 == 0) target.theta = round % 50 == 0 ? kPi : -kPi;
       for (int added = 0; added < 12; ++added) {
         Pose pose{field(random), field(random), angle(random)};
         const double kind = unit(random);
@@ -112,19 +116,27 @@ TEST_P(NearestPosesTree, GivesTheFullScansAnswer) {
           pose = {target.x + 0.5 + 4e-13 * std::floor(3 * unit(random)), target.y, target.theta};
         } else if (kind < 0.25) {
           pose = {target.x, target.y, wrap_angle(target.theta + kPi - 1e-3 * unit(random))};
+        } else if (kind < 0.27) {
+          pose.theta += 2 * kPi;  // a heading not wrapped, a turn past
         }
         poses.push_back(pose);
         usable.push_back(unit(random) > 0.1);
         index.add(pose);
       }
+      const std::int64_t tree_answers = index.indexed_queries();
       const Answers answers = both_answers(index, weights, poses, usable, target);
       ASSERT_EQ(answers.index, answers.scan) << "weight " << heading_weight << ", round " << round;
       if (poses.size() >= index_from) ++queries;
       if (answers.scan.size() > 1) ++queries_with_ties;
+      if (answers.scan.size() > 1 && index.indexed_queries() > tree_answers) {
+        ++tree_answers_with_ties;
+      }
     }
     // Most queries past the threshold were the tree's, not the scan's.
     EXPECT_GT(index.indexed_queries(), queries * 3 / 4) << "weight " << heading_weight;
     EXPECT_GT(queries_with_ties, 10) << "weight " << heading_weight;
+    // Exact ties (duplicates) that the tree itself answered, not only those left to the scan.
+    EXPECT_GT(tree_answers_with_ties, 3) << "weight " << heading_weight;
   }
 }
 
