@@ -61,8 +61,9 @@ class NearestPoses {
   // the scan.
   std::int64_t indexed_queries() const { return indexed_queries_; }
 
-  // From this many poses on, the k-d tree is searched: below it the scan is cheaper
-  // (bench/nearest_poses_benchmarks.cpp). Poses join it kBatch at a time.
+  // From this many poses on, the k-d tree is searched. Grown from none with a query per pose, the
+  // two cost the same between 256 and 1,024 poses (bench/nearest_poses_benchmarks.cpp); by
+  // 4,096 the tree is 2.4 times cheaper. Poses join it kBatch at a time.
   static constexpr std::size_t kIndexFrom = 1024;
   static constexpr std::size_t kBatch = 128;
 
