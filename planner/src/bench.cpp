@@ -176,8 +176,7 @@ BenchSummary summarize(const std::vector<TrialResult>& trials) {
     summary.median_plan_to_check_ratio = percentile(ratios, 0.5);
   }
   if (!cpu.empty()) {
-    summary.mean_cpu_s =
-        std::accumulate(cpu.begin(), cpu.end(), 0.0) / static_cast<double>(cpu.size());
+    summary.mean_cpu_s = mean(cpu);
     summary.mean_cpu_standard_error_s = standard_error(cpu, summary.mean_cpu_s);
     summary.median_cpu_s = percentile(cpu, 0.5);
     summary.p90_cpu_s = percentile(cpu, 0.9);

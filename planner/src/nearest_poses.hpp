@@ -138,7 +138,8 @@ class NearestPoses {
   double coordinate_scale_ = 0.0;
   std::vector<Pose> poses_;
   std::unique_ptr<Index> index_;
-  mutable std::vector<std::uint32_t> found_;  // search_tree's scratch
+  mutable std::vector<std::uint32_t> found_;     // search_tree's scratch: the poses near
+  mutable std::vector<double> found_distances_;  // and their distances
   mutable std::int64_t indexed_queries_ = 0;
 };
 
@@ -222,15 +223,15 @@ bool NearestPoses::search_tree(const Pose& target, Usable& usable, std::vector<i
   if (found_.empty()) return true;
   std::sort(found_.begin(), found_.end());
   found_.erase(std::unique(found_.begin(), found_.end()), found_.end());
-  double nearest = std::numeric_limits<double>::infinity();
+  found_distances_.clear();
   for (const std::uint32_t i : found_) {
-    nearest = std::min(nearest, pose_distance(weights_, poses_[i], target));
+    found_distances_.push_back(pose_distance(weights_, poses_[i], target));
   }
-  for (const std::uint32_t i : found_) {
-    const double d = pose_distance(weights_, poses_[i], target);
-    if (d == nearest) {
-      ties.push_back(static_cast<int>(i));
-    } else if (d <= nearest + kSeparation) {
+  const double nearest = *std::min_element(found_distances_.begin(), found_distances_.end());
+  for (std::size_t k = 0; k < found_.size(); ++k) {
+    if (found_distances_[k] == nearest) {
+      ties.push_back(static_cast<int>(found_[k]));
+    } else if (found_distances_[k] <= nearest + kSeparation) {
       return false;
     }
   }

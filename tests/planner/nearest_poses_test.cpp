@@ -83,8 +83,8 @@ TEST(NearestPoses, GivesTheFullScansNearestAndTies) {
 
 // Past the threshold the k-d tree answers: poses added between queries as the planner adds
 // nodes, duplicates (regrasps), headings and targets at the wrap, a heading a turn past it,
-// near-ties and unusable poses. Once with
-// the tree from the first pose on, once from the planner's threshold.
+// near-ties and unusable poses. Once with the tree from the first pose on, once from the
+// planner's threshold.
 class NearestPosesTree : public ::testing::TestWithParam<std::size_t> {};
 
 TEST_P(NearestPosesTree, GivesTheFullScansAnswer) {
