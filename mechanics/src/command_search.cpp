@@ -304,11 +304,18 @@ CommandChoice CommandSearch::closest(CornerSolver& corners, std::span<const Cont
   const std::vector<double> goal = force_commands(target);
   std::vector<double> point = goal;
   CommandChoice choice;
+  // The cuts are valid inequalities, so a master without a solution shows that no commands
+  // reach z_required.
+  const auto next_point = [&] {
+    const DenseSimplex::Status status = solve_closest_master(goal, z_required, point);
+    if (status == DenseSimplex::Status::kInfeasible) {
+      choice.outcome = CommandChoice::Outcome::kInfeasible;
+    }
+    return status == DenseSimplex::Status::kOptimal;
+  };
   if (seed != nullptr) {
     add_cuts(*seed, goal, z_required);
-    if (solve_closest_master(goal, z_required, point) != DenseSimplex::Status::kOptimal) {
-      return choice;
-    }
+    if (!next_point()) return choice;
   }
   for (int evaluation = 0; evaluation < kMaxEvaluations; ++evaluation) {
     const CornerEvaluation& e = evaluate(corners, point, z_min);
@@ -320,12 +327,7 @@ CommandChoice CommandSearch::closest(CornerSolver& corners, std::span<const Cont
       return choice;
     }
     add_cuts(e, point, z_required);
-    const DenseSimplex::Status status = solve_closest_master(goal, z_required, point);
-    if (status == DenseSimplex::Status::kInfeasible) {
-      choice.outcome = CommandChoice::Outcome::kInfeasible;
-      return choice;
-    }
-    if (status != DenseSimplex::Status::kOptimal) return choice;
+    if (!next_point()) return choice;
   }
   return choice;
 }

@@ -329,13 +329,21 @@ StabilityResult ReferenceStabilityEvaluator::evaluate_step(
 StabilityResult ReferenceStabilityEvaluator::step_controls(
     const Pose& pose, const Eigen::Vector3d& step, std::span<const FingerLocation> fingers,
     double z_min, std::span<const FingerControl> previous) {
-  std::vector<ControlMode> previous_modes;
-  for (const auto& control : previous) previous_modes.push_back(control.mode);
   const bool keep_previous =
       !previous.empty() && model_.planning_controls_admissible(fingers, previous);
+  std::vector<ControlMode> previous_modes;
+  std::vector<double> previous_commands;
+  for (const auto& control : previous) {
+    previous_modes.push_back(control.mode);
+    if (control.mode == ControlMode::kForce) previous_commands.push_back(control.normal_force);
+  }
   if (keep_previous) {
     const double z = evaluate_fixed(pose, step, fingers, previous);
     if (z >= z_min) return {z, std::vector<FingerControl>(previous.begin(), previous.end())};
+    if (auto kept =
+            closest_commands(pose, step, fingers, previous_modes, previous_commands, z_min)) {
+      return std::move(*kept);
+    }
   }
   StabilityResult best = best_modes(pose, step, fingers, true);
   if (best.z < z_min || !keep_previous) return best;
@@ -348,18 +356,25 @@ StabilityResult ReferenceStabilityEvaluator::step_controls(
       target.push_back(same_mode ? previous[i].normal_force : best.controls[i].normal_force);
     }
   }
-  if (target.empty()) return best;
+  auto closest = closest_commands(pose, step, fingers, modes, target, z_min);
+  return closest ? std::move(*closest) : best;
+}
+
+std::optional<StabilityResult> ReferenceStabilityEvaluator::closest_commands(
+    const Pose& pose, const Eigen::Vector3d& step, std::span<const FingerLocation> fingers,
+    std::span<const ControlMode> modes, std::span<const double> target, double z_min) {
+  if (target.empty()) return std::nullopt;
   model_.build_generators(pose, step, fingers, generators_);
   // Aim a hair above z_min: the LP's optimum sits on r = z_min, and recomputed at fixed commands
   // it lands on either side of it by rounding, which would discard the closest commands.
   const double r_min = z_min + kClosestCommandsMargin * std::max(1.0, std::abs(z_min));
   const auto ceilings = model_.planning_command_ceilings(fingers);
   const auto layout = load_coupled_lp(modes, target, r_min, ceilings);
-  if (coupled_lp_.maximize() != LinearProgram::Status::kOptimal) return best;
+  if (coupled_lp_.maximize() != LinearProgram::Status::kOptimal) return std::nullopt;
   std::vector<FingerControl> closest = read_commands(modes, layout, ceilings);
   const double z = evaluate_fixed(pose, step, fingers, closest);
-  if (z < z_min) return best;
-  return {z, closest};
+  if (z < z_min) return std::nullopt;
+  return StabilityResult(z, std::move(closest));
 }
 
 }  // namespace graspless::mechanics

@@ -7,6 +7,7 @@
 // be created, used and destroyed in one thread (see glpk_lp.hpp).
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -100,6 +101,12 @@ class ReferenceStabilityEvaluator {
                                 std::span<const ControlMode> modes, bool planning);
   StabilityResult best_modes(const Pose& pose, const Eigen::Vector3d& step,
                              std::span<const FingerLocation> fingers, bool planning);
+  // Under `modes`, the commands closest in L1 to `target` (per force finger) among those reaching
+  // z_min with the planning ceilings; none without a force finger or when no commands reach it.
+  std::optional<StabilityResult> closest_commands(const Pose& pose, const Eigen::Vector3d& step,
+                                                  std::span<const FingerLocation> fingers,
+                                                  std::span<const ControlMode> modes,
+                                                  std::span<const double> target, double z_min);
 
   ContactModel model_;
   LinearProgram corner_lp_;

@@ -242,6 +242,7 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
       return kept;
     }
   }
+  const std::vector<double>& ceilings = impl_->planning_ceilings(fingers);
   if (keep_previous) {
     const CornerEvaluation& e = impl_->fixed(previous, z_min);
     if (e.outcome == CornerEvaluation::Outcome::kFailed) return fall_back();
@@ -249,8 +250,25 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
       return {e.z, std::vector<FingerControl>(previous.begin(), previous.end())};
     }
     at_previous = e;
+    // The previous modes stay while some commands under them reach z_min (the closest to the
+    // previous ones): a finger switching between position and force control in the middle of a
+    // move is a jolt the model does not see, and choosing the modes again costs several times
+    // more.
+    std::vector<ControlMode> modes;
+    std::vector<double> target;
+    for (const FingerControl& control : previous) {
+      modes.push_back(control.mode);
+      target.push_back(control.normal_force);
+    }
+    if (has_force(modes)) {
+      const CommandChoice choice =
+          impl_->search.closest(impl_->corners, modes, target, z_min, &*at_previous, ceilings);
+      if (choice.outcome == CommandChoice::Outcome::kFailed) return fall_back();
+      if (choice.outcome == CommandChoice::Outcome::kFound) {
+        return {choice.z, controls_of(modes, choice.commands)};
+      }
+    }
   }
-  const std::vector<double>& ceilings = impl_->planning_ceilings(fingers);
   auto selection = impl_->select_modes(fingers, z_min, previous, ceilings);
   if (selection.outcome == Outcome::kFailed) return fall_back();
   StabilityResult& best = selection.result;

@@ -157,8 +157,9 @@ CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
 CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
 
 bool CollisionChecker::object_inside_field(const Pose& pose) const {
+  const ObjectToWorld to_world(pose);
   for (const auto& vertex : impl_->footprint) {
-    const Eigen::Vector3d world = to_world(pose, {vertex.x(), vertex.y(), 0.0});
+    const Eigen::Vector3d world = to_world({vertex.x(), vertex.y(), 0.0});
     if (world.x() < 0.0 || world.y() < 0.0 || world.x() > impl_->field.x() ||
         world.y() > impl_->field.y()) {
       return false;
@@ -174,9 +175,9 @@ bool CollisionChecker::object_clear_of_obstacles(const Pose& pose) const {
 bool CollisionChecker::sphere_free(const Eigen::Vector3d& world_center) const {
   const double radius = impl_->finger_radius;
   if (world_center.z() < radius - 1e-9) return false;
-  return !impl_->hits_an_obstacle(
-      impl_->finger_shape,
-      planar_transform(world_center.x(), world_center.y(), world_center.z(), 0.0));
+  fcl::Transform3d at_center = fcl::Transform3d::Identity();  // a sphere needs no rotation
+  at_center.translation() = world_center;
+  return !impl_->hits_an_obstacle(impl_->finger_shape, at_center);
 }
 
 bool CollisionChecker::fingers_free(const Pose& pose,
@@ -184,8 +185,9 @@ bool CollisionChecker::fingers_free(const Pose& pose,
   const double radius = impl_->finger_radius;
   std::vector<Eigen::Vector3d> centers;
   centers.reserve(fingers.size());
+  const ObjectToWorld to_world(pose);
   for (const auto& finger : fingers) {
-    centers.push_back(to_world(pose, impl_->body->sphere_center(finger, radius)));
+    centers.push_back(to_world(impl_->body->sphere_center(finger, radius)));
     if (!sphere_free(centers.back())) return false;
   }
   for (std::size_t i = 0; i < centers.size(); ++i) {

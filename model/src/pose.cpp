@@ -46,11 +46,11 @@ Eigen::Isometry3d pose_transform(const Pose& pose) {
 }
 
 Eigen::Vector3d to_world(const Pose& pose, const Eigen::Vector3d& object_point) {
-  const double c = std::cos(pose.theta);
-  const double s = std::sin(pose.theta);
-  return {pose.x + c * object_point.x() - s * object_point.y(),
-          pose.y + s * object_point.x() + c * object_point.y(), object_point.z()};
+  return ObjectToWorld(pose)(object_point);
 }
+
+ObjectToWorld::ObjectToWorld(const Pose& pose)
+    : x_(pose.x), y_(pose.y), c_(std::cos(pose.theta)), s_(std::sin(pose.theta)) {}
 
 Eigen::Vector2d world_to_object_direction(const Pose& pose, const Eigen::Vector2d& world_vector) {
   return WorldToObject(pose)(world_vector);

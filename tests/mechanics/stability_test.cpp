@@ -188,6 +188,36 @@ TEST_F(Analytic, StepKeepsPreviousCommandsWhenTheyStillWork) {
   EXPECT_LT(moved.controls[0].normal_force, 5.0);
 }
 
+// When the previous commands fall short, the previous modes stay if some commands under them
+// reach z_min, whichever assignment has the largest z; the GLPK reference agrees.
+TEST_F(Analytic, StepKeepsPreviousModesWhileTheirCommandsCanReachZMin) {
+  const std::vector<FingerLocation> pinch{{0, 0, -2}, {1, 0, -2}};
+  const Eigen::Vector3d step{0, 1, 0};
+  const std::vector<ControlMode> best_modes = [&] {
+    std::vector<ControlMode> modes;
+    for (const auto& c : evaluator_.evaluate_auto(Pose{}, step, pinch).controls) {
+      modes.push_back(c.mode);
+    }
+    return modes;
+  }();
+  ReferenceStabilityEvaluator reference(scene_, body_);
+  int kept_against_the_best = 0;
+  for (const std::vector<FingerControl>& weak : {std::vector<FingerControl>{{F, 1.0}, {P, 0.0}},
+                                                 std::vector<FingerControl>{{P, 0.0}, {F, 1.0}}}) {
+    ASSERT_LT(evaluator_.evaluate_fixed(Pose{}, step, pinch, weak), 0.5);
+    for (const StabilityResult& moved : {evaluator_.evaluate_step(Pose{}, step, pinch, 0.5, weak),
+                                         reference.evaluate_step(Pose{}, step, pinch, 0.5, weak)}) {
+      ASSERT_GE(moved.z, 0.5 - 1e-9);
+      ASSERT_EQ(moved.controls.size(), 2u);
+      for (int i = 0; i < 2; ++i) EXPECT_EQ(moved.controls[i].mode, weak[i].mode);
+      const bool against_the_best = moved.controls[0].mode != best_modes[0];
+      kept_against_the_best += against_the_best ? 1 : 0;
+    }
+  }
+  // One of the two assignments is not the best one, so the rule was what kept it.
+  EXPECT_EQ(kept_against_the_best, 2);
+}
+
 // A low pinch pushed along its axis: z is largest at N = Nmax (z as defined, with vertical
 // finger friction pressing the box down), but the planner keeps the command where the leading
 // position finger stays within Nmax on the floor friction and z_min alone.

@@ -67,10 +67,12 @@ class StabilityEvaluator {
                                 std::span<const FingerLocation> fingers);
 
   // The planner's step check. With `previous` (controls of the step before), keeps those controls
-  // when they still reach z_min, else prefers, among commands reaching z_min, the ones closest to
-  // them. When the step is accepted (z >= z_min) the returned z is the stability at the returned
-  // controls. When it is rejected, z < z_min is only an upper bound on the best stability (the
-  // search stops once no controls can reach z_min) and the controls need not attain it.
+  // when they still reach z_min, else keeps their modes when some commands under them reach z_min,
+  // else chooses the modes by the largest z; the commands are then those reaching z_min closest
+  // to the previous ones. When the step is accepted (z >= z_min) the returned z is the stability at
+  // the returned controls. When it is rejected, z < z_min is only an upper bound on the best
+  // stability (the search stops once no controls can reach z_min) and the controls need not attain
+  // it.
   //
   // The planner's own rules (scene planner.step_rules, docs/mechanics.md) make it stricter than
   // z alone (z is still the model's, exact at the returned controls): the commands of fingers in

@@ -38,6 +38,23 @@ Eigen::Isometry3d pose_transform(const Pose& pose);
 // Object-frame point -> world point.
 Eigen::Vector3d to_world(const Pose& pose, const Eigen::Vector3d& object_point);
 
+// The same transform with its cosine and sine computed once, for many points at one pose; each
+// gives what to_world() gives.
+class ObjectToWorld {
+ public:
+  explicit ObjectToWorld(const Pose& pose);
+  Eigen::Vector3d operator()(const Eigen::Vector3d& object_point) const {
+    return {x_ + c_ * object_point.x() - s_ * object_point.y(),
+            y_ + s_ * object_point.x() + c_ * object_point.y(), object_point.z()};
+  }
+
+ private:
+  double x_;
+  double y_;
+  double c_;
+  double s_;
+};
+
 // World-frame planar vector -> object frame (rotation by -theta).
 Eigen::Vector2d world_to_object_direction(const Pose& pose, const Eigen::Vector2d& world_vector);
 
