@@ -356,6 +356,9 @@ StabilityResult ReferenceStabilityEvaluator::step_controls(
       target.push_back(same_mode ? previous[i].normal_force : best.controls[i].normal_force);
     }
   }
+  // Under the previous modes no commands reach z_min (above): `best` then reaches it only within
+  // rounding.
+  if (modes == previous_modes) return best;
   auto closest = closest_commands(pose, step, fingers, modes, target, z_min);
   return closest ? std::move(*closest) : best;
 }

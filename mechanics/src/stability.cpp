@@ -230,7 +230,6 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
       !previous.empty() && impl_->model.planning_controls_admissible(
                                fingers, previous, impl_->planning_ceilings(fingers));
   impl_->load(pose, step, fingers);
-  std::optional<CornerEvaluation> at_previous;
   // Shown with a margin above z_min, so that the exact z the branch below finds is at least
   // z_min too and both keep the previous controls; otherwise that branch decides. (The corner
   // searches need a cap inside (0, kZCap).)
@@ -249,7 +248,6 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
     if (e.outcome == CornerEvaluation::Outcome::kSolved && e.complete && e.z >= z_min) {
       return {e.z, std::vector<FingerControl>(previous.begin(), previous.end())};
     }
-    at_previous = e;
     // The previous modes stay while some commands under them reach z_min (the closest to the
     // previous ones): a finger switching between position and force control in the middle of a
     // move is a jolt the model does not see, and choosing the modes again costs several times
@@ -261,8 +259,10 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
       target.push_back(control.normal_force);
     }
     if (has_force(modes)) {
+      // A copy: the search's own evaluations overwrite the corner solver's.
+      const CornerEvaluation at_previous = e;
       const CommandChoice choice =
-          impl_->search.closest(impl_->corners, modes, target, z_min, &*at_previous, ceilings);
+          impl_->search.closest(impl_->corners, modes, target, z_min, &at_previous, ceilings);
       if (choice.outcome == CommandChoice::Outcome::kFailed) return fall_back();
       if (choice.outcome == CommandChoice::Outcome::kFound) {
         return {choice.z, controls_of(modes, choice.commands)};
@@ -282,12 +282,14 @@ StabilityResult StabilityEvaluator::step_controls(const Pose& pose, const Eigen:
     target.push_back(same_force ? previous[i].normal_force : best.controls[i].normal_force);
   }
   if (!has_force(modes)) return std::move(best);
+  // Under the previous modes the search above already found no commands reaching z_min: `best`
+  // reaches it only within rounding.
   const bool same_modes = std::equal(
       modes.begin(), modes.end(), previous.begin(), previous.end(),
       [](ControlMode mode, const FingerControl& control) { return mode == control.mode; });
-  const CornerEvaluation* seed = same_modes ? &*at_previous : nullptr;
+  if (same_modes) return std::move(best);
   const CommandChoice choice =
-      impl_->search.closest(impl_->corners, modes, target, z_min, seed, ceilings);
+      impl_->search.closest(impl_->corners, modes, target, z_min, nullptr, ceilings);
   switch (choice.outcome) {
     case CommandChoice::Outcome::kFound:
       return {choice.z, controls_of(modes, choice.commands)};
